@@ -1,0 +1,87 @@
+cmake_minimum_required(VERSION 3.20)
+project(hrimpact VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+# Tests and benchmarks on by default only when this is the top-level project (as fmt does).
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(HRIMPACT_TOP ON)
+else()
+  set(HRIMPACT_TOP OFF)
+endif()
+option(HRIMPACT_BUILD_TESTS "Build the GoogleTest suite" ${HRIMPACT_TOP})
+option(HRIMPACT_BUILD_BENCH "Build the Google Benchmark suite" ${HRIMPACT_TOP})
+option(HRIMPACT_BUILD_EXAMPLES "Build the examples" ${HRIMPACT_TOP})
+option(HRIMPACT_SANITIZE "Build with ASan + UBSan" OFF)
+option(HRIMPACT_FUZZ "Build libFuzzer targets (clang only)" OFF)
+
+if(HRIMPACT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Boost 1.74 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(NLopt REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+# The library: every src/*.cpp (new units are picked up without editing this file).
+file(GLOB HRIMPACT_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
+add_library(hrimpact ${HRIMPACT_SOURCES})
+add_library(hrimpact::hrimpact ALIAS hrimpact)
+target_include_directories(hrimpact
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
+  PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_compile_options(hrimpact PRIVATE -Wall -Wextra -Wpedantic)
+target_link_libraries(hrimpact
+  PUBLIC fmt::fmt Threads::Threads
+  PRIVATE Boost::boost tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json NLopt::nlopt Eigen3::Eigen)
+target_compile_definitions(hrimpact PRIVATE HRIMPACT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+
+# The command-line tool: every apps/*.cpp.
+file(GLOB HRIMPACT_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/*.cpp)
+add_executable(hrimpact_cli ${HRIMPACT_APP_SOURCES})
+set_target_properties(hrimpact_cli PROPERTIES OUTPUT_NAME hrimpact)
+target_include_directories(hrimpact_cli PRIVATE ${PROJECT_SOURCE_DIR}/apps ${PROJECT_SOURCE_DIR}/src)
+target_compile_options(hrimpact_cli PRIVATE -Wall -Wextra)
+target_link_libraries(hrimpact_cli PRIVATE hrimpact CLI11::CLI11 nlohmann_json::nlohmann_json
+  tomlplusplus::tomlplusplus)
+target_compile_definitions(hrimpact_cli PRIVATE HRIMPACT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+
+if(HRIMPACT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(HRIMPACT_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+if(HRIMPACT_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(HRIMPACT_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+
+# Install + export hrimpact::hrimpact.
+include(GNUInstallDirs)
+install(TARGETS hrimpact EXPORT hrimpactTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS hrimpact_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/hrimpact DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT hrimpactTargets NAMESPACE hrimpact:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hrimpact)
+include(CMakePackageConfigHelpers)
+file(WRITE ${CMAKE_BINARY_DIR}/hrimpactConfig.cmake.in
+  "@PACKAGE_INIT@\ninclude(CMakeFindDependencyMacro)\nfind_dependency(fmt)\nfind_dependency(Threads)\ninclude(\"\${CMAKE_CURRENT_LIST_DIR}/hrimpactTargets.cmake\")\n")
+configure_package_config_file(${CMAKE_BINARY_DIR}/hrimpactConfig.cmake.in
+  ${CMAKE_BINARY_DIR}/hrimpactConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hrimpact)
+install(FILES ${CMAKE_BINARY_DIR}/hrimpactConfig.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hrimpact)

@@ -1,0 +1,106 @@
+#include "cli_common.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include <fmt/format.h>
+
+#include "commands.hpp"
+#include "hrimpact/error.hpp"
+
+namespace hrimpact::cli {
+
+ModelKind ParseModelFlag(const std::string& text) {
+  auto k = ParseModelKind(text);
+  if (!k) throw InputError(fmt::format("--model: unknown model '{}' (expected pmla or human)", text));
+  return *k;
+}
+
+Contact ParseContactFlag(const std::string& text) {
+  auto c = ParseContact(text);
+  if (!c)
+    throw InputError(
+        fmt::format("--contact: unknown contact law '{}' (expected bilateral or unilateral)", text));
+  return *c;
+}
+
+ModelParams LoadModelParams(ModelKind kind, const std::string& params_file,
+                            const std::vector<std::string>& sets) {
+  ModelParams p(kind);
+  if (!params_file.empty()) p = LoadParamFile(params_file, kind).params;
+  for (const auto& s : sets) ApplySetting(p, s, "--set");
+  return p;
+}
+
+std::string SamplesCsv(ModelKind kind, const std::vector<Sample>& samples) {
+  std::string out;
+  out.reserve(samples.size() * 120 + 100);
+  if (kind == ModelKind::kPmla) {
+    out += "t,s,force,x,phi,omega,disp,vel,mode\n";
+    for (const auto& s : samples)
+      fmt::format_to(std::back_inserter(out), "{:.9g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{}\n",
+                     s.t, s.s, s.force, s.x, s.phi1, s.omega1, s.disp, s.vel, s.mode1);
+  } else {
+    out += "t,s,force,x,phi1,omega1,phi2,omega2,disp,vel,mode1,mode2\n";
+    for (const auto& s : samples)
+      fmt::format_to(std::back_inserter(out),
+                     "{:.9g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{},{}\n",
+                     s.t, s.s, s.force, s.x, s.phi1, s.omega1, s.phi2, s.omega2, s.disp, s.vel,
+                     s.mode1, s.mode2);
+  }
+  return out;
+}
+
+nlohmann::json MetricsJson(ModelKind kind, const Scenario& sc, const SimResult& res) {
+  const Metrics& m = res.metrics;
+  nlohmann::json j;
+  j["model"] = std::string(ModelName(kind));
+  j["contact"] = std::string(ContactName(sc.contact));
+  j["depth"] = sc.robot.depth;
+  j["decel"] = sc.robot.decel;
+  j["t_end"] = sc.t_end;
+  j["v_init"] = m.v_init;
+  j["t_imp"] = m.t_imp;
+  j["peak_force"] = m.peak_force;
+  j["t_peak_force"] = m.t_peak_force;
+  j["peak_vel"] = m.peak_vel;
+  j["t_peak_vel"] = m.t_peak_vel;
+  j["max_disp"] = m.max_disp;
+  j["t_max_disp"] = m.t_max_disp;
+  j["final_force"] = m.final_force;
+  j["final_disp"] = m.final_disp;
+  j["max_rotation"] = m.max_rotation;
+  j["switches"] = m.switches;
+  j["steps"] = m.steps;
+  j["rhs_evals"] = m.rhs_evals;
+  j["status"] = std::string(SimStatusName(res.status));
+  nlohmann::json ev = nlohmann::json::array();
+  for (const auto& e : res.events)
+    ev.push_back({{"t", e.t}, {"kind", std::string(EventKindName(e.kind))}, {"joint", e.joint}});
+  j["events"] = ev;
+  return j;
+}
+
+void WriteOutput(const std::string& path, const std::string& content) {
+  if (path == "-") {
+    std::fwrite(content.data(), 1, content.size(), stdout);
+    std::fflush(stdout);
+    return;
+  }
+  WriteFileAtomic(path, content);
+}
+
+double RequirePositive(double v, const std::string& flag) {
+  if (!std::isfinite(v) || v <= 0)
+    throw InputError(fmt::format("{}: must be a finite number > 0 (got {})", flag, v));
+  return v;
+}
+
+void ThrowIfFailed(const SimResult& res) {
+  if (res.status == SimStatus::kOk) return;
+  if (res.status == SimStatus::kInvalidInput) throw InputError(res.message);
+  throw CliExit(3, fmt::format("simulation failed ({}): {}", SimStatusName(res.status),
+                               res.message));
+}
+
+}  // namespace hrimpact::cli

@@ -1,0 +1,40 @@
+// Helpers shared by the subcommands: parameter loading, CSV/JSON output, flag checks.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "hrimpact/params.hpp"
+#include "hrimpact/params_io.hpp"
+#include "hrimpact/simulate.hpp"
+
+namespace hrimpact::cli {
+
+/// Parses --model (throws InputError naming the flag).
+ModelKind ParseModelFlag(const std::string& text);
+/// Parses --contact.
+Contact ParseContactFlag(const std::string& text);
+
+/// Defaults, overridden by --params FILE, then by each --set NAME=VALUE.
+ModelParams LoadModelParams(ModelKind kind, const std::string& params_file,
+                            const std::vector<std::string>& sets);
+
+/// CSV of the samples with the model's columns (header row; mode columns as integers).
+std::string SamplesCsv(ModelKind kind, const std::vector<Sample>& samples);
+
+/// The metrics JSON object of the `simulate --metrics-json` contract.
+nlohmann::json MetricsJson(ModelKind kind, const Scenario& sc, const SimResult& res);
+
+/// Writes text to a file atomically, or to stdout for "-".
+void WriteOutput(const std::string& path, const std::string& content);
+
+/// Throws InputError "FLAG: must be > 0 (got X)" unless finite and > 0.
+double RequirePositive(double v, const std::string& flag);
+
+/// Maps a SimResult's failure to an exit (code 3, message naming the cause and time).
+void ThrowIfFailed(const SimResult& res);
+
+}  // namespace hrimpact::cli

@@ -1,0 +1,97 @@
+// hrimpact params / hrimpact simulate.
+#include <cstdio>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "cli_common.hpp"
+#include "commands.hpp"
+#include "hrimpact/error.hpp"
+#include "hrimpact/units.hpp"
+
+namespace hrimpact::cli {
+
+void RegisterParams(CLI::App& app) {
+  auto* cmd = app.add_subcommand("params", "Print the default parameter file (TOML) of a model");
+  auto model = std::make_shared<std::string>("pmla");
+  cmd->add_option("--model", *model, "pmla | human")->required();
+  cmd->callback([model] {
+    const ModelKind kind = ParseModelFlag(*model);
+    const std::string text = FormatParamFile(
+        ModelParams(kind), {},
+        fmt::format("hrimpact default parameters, {} model (MODEL.md {}). SI units.", *model,
+                    kind == ModelKind::kPmla ? "§3" : "§4"));
+    std::fputs(text.c_str(), stdout);
+  });
+}
+
+namespace {
+struct SimulateArgs {
+  std::string model, depth, decel, params, contact = "bilateral", output;
+  std::vector<std::string> sets;
+  double t_end = 0.5, dt = 1e-3, rtol = 1e-8;
+  bool metrics_json = false;
+};
+}  // namespace
+
+void RegisterSimulate(CLI::App& app) {
+  auto* cmd = app.add_subcommand("simulate", "Simulate one impact and report metrics / samples");
+  auto a = std::make_shared<SimulateArgs>();
+  cmd->add_option("--model", a->model, "pmla | human")->required();
+  cmd->add_option("--depth", a->depth, "stop depth h (20mm, 2cm, 0.02m or 0.02 [m])")->required();
+  cmd->add_option("--decel", a->decel, "deceleration a [m/s^2]")->required();
+  cmd->add_option("--params", a->params, "parameter file (TOML), see `hrimpact params`");
+  cmd->add_option("--set", a->sets, "override a parameter: NAME=VALUE (repeatable)");
+  cmd->add_option("--contact", a->contact, "bilateral (default, the paper's) | unilateral");
+  cmd->add_option("--t-end", a->t_end, "end time [s] (default 0.5)");
+  cmd->add_option("--dt", a->dt, "output sample spacing [s] (default 0.001)");
+  cmd->add_option("--rtol", a->rtol, "relative tolerance (default 1e-8)");
+  cmd->add_option("--output", a->output, "write samples as CSV to FILE, or - for stdout");
+  cmd->add_flag("--metrics-json", a->metrics_json, "print the metrics as one JSON object");
+  cmd->callback([a] {
+    const ModelKind kind = ParseModelFlag(a->model);
+    Scenario sc;
+    sc.robot.depth = RequirePositive(ParseLength(a->depth, "--depth"), "--depth");
+    sc.robot.decel = RequirePositive(ParseNumber(a->decel, "--decel", "m/s^2"), "--decel");
+    sc.contact = ParseContactFlag(a->contact);
+    sc.t_end = RequirePositive(a->t_end, "--t-end");
+    SimOptions opt;
+    opt.output_dt = RequirePositive(a->dt, "--dt");
+    if (!(a->rtol > 0 && a->rtol < 1))
+      throw InputError(fmt::format("--rtol: must be in (0, 1) (got {})", a->rtol));
+    if (a->rtol < 1e-13)
+      throw InputError(fmt::format("--rtol: {} is below what double precision can meet (>= 1e-13)",
+                                   a->rtol));
+    opt.rtol = a->rtol;
+    if (sc.t_end / opt.output_dt > 5e7)
+      throw InputError(fmt::format("--dt: {} s gives {:.3g} samples over --t-end {} s (at most 5e7)",
+                                   a->dt, sc.t_end / a->dt, sc.t_end));
+    opt.store_samples = !a->output.empty();
+    const ModelParams params = LoadModelParams(kind, a->params, a->sets);
+
+    Workspace ws;
+    const SimResult& res = Simulate(params, sc, opt, ws);
+    ThrowIfFailed(res);
+    if (!a->output.empty()) WriteOutput(a->output, SamplesCsv(kind, res.samples));
+    if (a->metrics_json) {
+      std::puts(MetricsJson(kind, sc, res).dump(2).c_str());
+    } else if (a->output != "-") {
+      const Metrics& m = res.metrics;
+      std::printf(
+          "%s impact, h = %.4g mm, a = %.4g m/s^2, %s contact, t_end = %.4g s\n"
+          "  contact speed      %.5g m/s   (robot stops at %.4g ms)\n"
+          "  peak force         %.5g N     at %.4g ms\n"
+          "  peak velocity      %.5g m/s\n"
+          "  max displacement   %.5g mm    at %.4g ms\n"
+          "  force at t_end     %.5g N\n"
+          "  disp at t_end      %.5g mm\n"
+          "  mode switches      %d   (steps %ld, rhs evaluations %ld)\n",
+          a->model.c_str(), sc.robot.depth * 1e3, sc.robot.decel,
+          std::string(ContactName(sc.contact)).c_str(), sc.t_end, m.v_init, m.t_imp * 1e3,
+          m.peak_force, m.t_peak_force * 1e3, m.peak_vel, m.max_disp * 1e3, m.t_max_disp * 1e3,
+          m.final_force, m.final_disp * 1e3, m.switches, m.steps, m.rhs_evals);
+    }
+  });
+}
+
+}  // namespace hrimpact::cli

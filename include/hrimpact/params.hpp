@@ -1,0 +1,106 @@
+// Model parameters: small value types a fit or a sweep swaps (MODEL.md §3, §4).
+#pragma once
+
+#include <array>
+#include <numbers>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace hrimpact {
+
+/// Which impact model.
+enum class ModelKind { kPmla, kHuman };
+
+/// "pmla" / "human".
+std::string_view ModelName(ModelKind kind);
+/// Parses "pmla" / "human"; returns nullopt otherwise.
+std::optional<ModelKind> ParseModelKind(std::string_view name);
+
+/// Parameters of the PMLA (passive mechanical lower arm, 1 DOF elbow), MODEL.md §3.
+struct PmlaParams {
+  double J = 0.040;     ///< lower-arm inertia about the elbow [kg m^2]
+  double r = 0.16;      ///< impact point to elbow axis [m]
+  double Kr = 5000.0;   ///< tissue stiffness [N/m]
+  double br = 20.0;     ///< tissue damping [N s/m]
+  double b = 0.2;       ///< pneumatic cylinder damping [N m s/rad]
+  double PL = 0.02;     ///< friction lever [m]
+  double Kcoul = 100.0; ///< Coulomb friction [N]
+  double Kvisc = 5.0;   ///< viscous friction [N s/rad]
+  double Kstat = 0.5;   ///< static excess over Coulomb [-], >= 0
+  double Kstri = 10.0;  ///< Stribeck decay [s/rad], >= 0
+};
+
+/// Parameters of the 2-DOF human arm model (shoulder + elbow), MODEL.md §4.
+struct HumanParams {
+  double m1 = 2.0;     ///< upper-arm mass [kg]
+  double l1 = 0.28;    ///< upper-arm length [m]
+  double r1 = 0.045;   ///< upper-arm radius [m]
+  double m2 = 1.6;     ///< lower-arm mass [kg]
+  double l2 = 0.27;    ///< lower-arm length [m]
+  double r2 = 0.035;   ///< lower-arm radius [m]
+  double phi0 = std::numbers::pi / 2;  ///< elbow angle at rest [rad]
+  double r = 0.135;    ///< impact point to elbow [m]
+  double Kr = 9162.7;  ///< tissue stiffness [N/m]
+  double br = 0.56749; ///< tissue damping [N s/m]
+  double b1 = 51.829;  ///< shoulder damping [N m s/rad]
+  double b2 = 1.939;   ///< elbow damping [N m s/rad]
+  double K1 = 0.51367; ///< shoulder static/Coulomb muscle torque [N m]
+  double K2 = 0.57373; ///< elbow static/Coulomb muscle torque [N m]
+};
+
+/// Description of one parameter: its name (as in MODEL.md and the TOML files), unit,
+/// meaning, whether the paper fits it, whether zero is allowed, and default fit bounds.
+struct ParamInfo {
+  std::string_view name;
+  std::string_view unit;
+  std::string_view meaning;
+  bool fitted;       ///< estimated from experiments in the paper
+  bool allow_zero;   ///< true for Kstat, Kstri (>= 0); all others must be > 0
+  double lower;      ///< default lower bound for fits (in the parameter's unit)
+  double upper;      ///< default upper bound for fits
+};
+
+/// Parameters of either model, addressable by name. A small value type (no heap).
+class ModelParams {
+ public:
+  ModelParams() = default;
+  explicit ModelParams(ModelKind kind) : kind_(kind) {}
+  explicit ModelParams(const PmlaParams& p) : kind_(ModelKind::kPmla), pmla_(p) {}
+  explicit ModelParams(const HumanParams& p) : kind_(ModelKind::kHuman), human_(p) {}
+
+  ModelKind kind() const { return kind_; }
+  const PmlaParams& pmla() const { return pmla_; }
+  const HumanParams& human() const { return human_; }
+  PmlaParams& pmla() { return pmla_; }
+  HumanParams& human() { return human_; }
+
+  /// Descriptions of this model's parameters, in the order of MODEL.md's table.
+  std::span<const ParamInfo> Info() const { return InfoFor(kind_); }
+  static std::span<const ParamInfo> InfoFor(ModelKind kind);
+  /// Number of parameters.
+  std::size_t size() const { return Info().size(); }
+  /// Index of a parameter by name, or -1.
+  int IndexOf(std::string_view name) const;
+  /// Value by index (order of Info()).
+  double Get(std::size_t index) const;
+  void Set(std::size_t index, double value);
+  /// Value by name; throws InputError naming the parameter if unknown.
+  double Get(std::string_view name) const;
+  void Set(std::string_view name, double value);
+  /// Names of the parameters the paper fits (PMLA: 8, human: 6).
+  std::vector<std::string_view> FittedNames() const;
+
+  /// Checks every value (finite, > 0 or >= 0 as ParamInfo says, geometry consistent).
+  /// Returns an empty string when valid, otherwise a one-line reason naming the parameter.
+  std::string Validate() const;
+
+ private:
+  ModelKind kind_ = ModelKind::kPmla;
+  PmlaParams pmla_{};
+  HumanParams human_{};
+};
+
+}  // namespace hrimpact

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Install hrimpact's build and runtime dependencies from Debian's packages.
+# Idempotent: only packages that are missing are installed. Needs root (or sudo).
+set -euo pipefail
+
+pkgs=(
+  cmake ninja-build g++ make pkg-config
+  libgtest-dev libgmock-dev libbenchmark-dev  # tests, benchmarks
+  libboost-dev                                # Boost.Odeint (header-only)
+  libnlopt-cxx-dev                            # bounded / global optimizers
+  libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev
+  libeigen3-dev                               # small linear algebra (identifiability)
+  gnuplot-nox                                 # figures (SVG + PNG via pngcairo)
+  clang libclang-rt-14-dev                    # fuzzers, sanitizers
+)
+
+missing=()
+for p in "${pkgs[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed'; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+
+echo "install-deps: installing ${missing[*]}" >&2
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null

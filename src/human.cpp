@@ -1,0 +1,182 @@
+// Human arm model (2 DOF shoulder + elbow, posture-dependent inertia, per-joint muscle
+// stick-slip), MODEL.md §4.
+//
+// Note on energy: the paper's decoupled equations (22, 24) omit the inertia-coupling
+// term ½·J'(φ2)·φ̇2·φ̇1² (and the off-diagonal inertia), so this model does not conserve
+// energy exactly; no energy balance is asserted for it.
+#include <cmath>
+
+#include "hybrid.hpp"
+#include "models.hpp"
+
+namespace hrimpact::detail {
+namespace {
+
+/// The human arm in one hybrid mode. State: φ1, ω1, φ2, ω2.
+struct HumanSystem {
+  using State = std::array<double, 4>;
+  static constexpr int kNumWitness = 4;  // robot stop, shoulder, elbow, contact
+
+  const HumanParams& p;
+  RobotMotion robot;
+  bool unilateral;
+  double v0, t_imp;
+  double Rx, Ry;      // elbow at rest [m]
+  double J_const;     // posture-independent part of J(φ2) [kg m^2]
+  double J_elbow;     // Ĵ [kg m^2]
+  bool stopped = false;
+  std::array<int, 2> joint{0, 0};  // 0 stick, ±1 slip direction
+  bool pushing = true;
+  mutable long rhs_evals = 0;
+
+  HumanSystem(const HumanParams& params, const Scenario& sc)
+      : p(params),
+        robot(sc.robot),
+        unilateral(sc.contact == Contact::kUnilateral),
+        v0(sc.robot.ContactSpeed()),
+        t_imp(sc.robot.StopTime()) {
+    Rx = -p.l1 * std::cos(p.phi0);
+    Ry = -p.l1 * std::sin(p.phi0);
+    J_const = 0.25 * (p.m1 * p.r1 * p.r1 + p.m2 * p.r2 * p.r2) + p.m1 * p.l1 * p.l1 / 3 +
+              p.m2 * p.l2 * p.l2 / 12 + p.m2 * (p.l1 * p.l1 + 0.25 * p.l2 * p.l2);
+    J_elbow = 0.25 * p.m2 * p.r2 * p.r2 + p.m2 * p.l2 * p.l2 / 3;
+  }
+
+  /// Shoulder inertia J(φ2), eq. 21 (with the cylinder's (1/12) m l² [choice]).
+  double JShoulder(double phi2) const {
+    return J_const - p.m2 * p.l1 * p.l2 * std::cos(p.phi0 + phi2);
+  }
+
+  void Robot(double t, double& s, double& sd, double& sdd) const {
+    if (stopped) {
+      s = robot.depth; sd = 0; sdd = 0;
+    } else {
+      s = v0 * t - 0.5 * robot.decel * t * t; sd = v0 - robot.decel * t; sdd = -robot.decel;
+    }
+  }
+
+  /// Kinematics of the impact point and the contact force at a state.
+  struct Kin {
+    double Px, Py, c12, s12;  // impact point, cos/sin(φ1+φ2)
+    double vel;               // -dPy/dt [m/s]
+    double x, xd, f_raw, f;   // compression, rate, raw and actual force
+    double Q1, Q2;            // generalized forces [N m]
+  };
+  Kin KinAt(double t, const State& q) const {
+    double s, sd, sdd;
+    Robot(t, s, sd, sdd);
+    const double c1 = std::cos(q[0]), s1 = std::sin(q[0]);
+    const double c2 = std::cos(q[2]), s2 = std::sin(q[2]);
+    Kin k;
+    const double ax = Rx + p.r * c2, ay = Ry - p.r * s2;
+    k.Px = c1 * ax + s1 * ay;
+    k.Py = -s1 * ax + c1 * ay;
+    k.c12 = c1 * c2 - s1 * s2;
+    k.s12 = s1 * c2 + c1 * s2;
+    k.vel = k.Px * q[1] + p.r * k.c12 * q[3];
+    k.x = k.Py - Ry + s;
+    k.xd = sd - k.vel;
+    k.f_raw = p.Kr * k.x + p.br * k.xd;
+    k.f = (!unilateral || pushing) ? k.f_raw : 0.0;
+    k.Q1 = k.f * k.Px;
+    k.Q2 = k.f * p.r * k.c12;
+    return k;
+  }
+
+  void operator()(const State& q, State& dq, double t) const {
+    ++rhs_evals;
+    const Kin k = KinAt(t, q);
+    dq[0] = joint[0] != 0 ? q[1] : 0.0;
+    dq[1] = joint[0] != 0 ? (k.Q1 - p.b1 * q[1] - p.K1 * joint[0]) / JShoulder(q[2]) : 0.0;
+    dq[2] = joint[1] != 0 ? q[3] : 0.0;
+    dq[3] = joint[1] != 0 ? (k.Q2 - p.b2 * q[3] - p.K2 * joint[1]) / J_elbow : 0.0;
+  }
+
+  void Witnesses(double t, const State& q, std::array<double, kNumWitness>& g) const {
+    const Kin k = KinAt(t, q);
+    g[0] = stopped ? 1.0 : t_imp - t;
+    g[1] = joint[0] == 0 ? p.K1 - std::abs(k.Q1) : joint[0] * q[1];
+    g[2] = joint[1] == 0 ? p.K2 - std::abs(k.Q2) : joint[1] * q[3];
+    if (!unilateral) g[3] = 1.0;
+    else g[3] = pushing ? k.f_raw : -std::min(k.x, k.f_raw);
+  }
+
+  void Apply(int ev, double t, State& q, SimResult& res) {
+    if (ev == 0) {
+      stopped = true;
+      res.events.push_back({t, Event::Kind::kRobotStop, -1});
+    } else if (ev == 1 || ev == 2) {
+      const int j = ev - 1;
+      const double K = j == 0 ? p.K1 : p.K2;
+      if (joint[j] == 0) {
+        const Kin k = KinAt(t, q);
+        const double Q = j == 0 ? k.Q1 : k.Q2;
+        joint[j] = Q >= 0 ? 1 : -1;
+        res.events.push_back({t, Event::Kind::kStickToSlip, j});
+      } else {
+        q[2 * j + 1] = 0.0;
+        const Kin k = KinAt(t, q);
+        const double Q = j == 0 ? k.Q1 : k.Q2;
+        if (std::abs(Q) <= K) {
+          joint[j] = 0;
+          res.events.push_back({t, Event::Kind::kSlipToStick, j});
+        } else {
+          joint[j] = Q > 0 ? 1 : -1;
+          res.events.push_back({t, Event::Kind::kReversal, j});
+        }
+      }
+    } else {
+      pushing = !pushing;
+      res.events.push_back(
+          {t, pushing ? Event::Kind::kContactRegained : Event::Kind::kContactLost, -1});
+    }
+  }
+
+  void InitModes(double t, State& q) {
+    if (t == 0 && !stopped) {
+      pushing = true;
+      joint = {0, 0};
+    }
+    // A stuck joint whose torque already reaches its limit breaks away now.
+    const Kin k = KinAt(t, q);
+    if (joint[0] == 0 && std::abs(k.Q1) >= p.K1 && k.Q1 != 0) joint[0] = k.Q1 > 0 ? 1 : -1;
+    if (joint[1] == 0 && std::abs(k.Q2) >= p.K2 && k.Q2 != 0) joint[1] = k.Q2 > 0 ? 1 : -1;
+  }
+
+  Observables Observe(double t, const State& q, const State& dq) const {
+    double s, sd, sdd;
+    Robot(t, s, sd, sdd);
+    const Kin k = KinAt(t, q);
+    const double w1 = q[1], w2 = q[3];
+    const double Pxd = k.Py * w1 - p.r * k.s12 * w2;
+    Observables o;
+    o.disp = Ry - k.Py;
+    o.vel = k.vel;
+    o.ddisp = k.vel;
+    o.dvel = Pxd * w1 + k.Px * dq[1] - p.r * k.s12 * (w1 + w2) * w2 + p.r * k.c12 * dq[3];
+    o.force = k.f;
+    o.dforce = (!unilateral || pushing) ? p.Kr * k.xd + p.br * (sdd - o.dvel) : 0.0;
+    o.rotation = std::max(std::abs(q[0]), std::abs(q[2]));
+    return o;
+  }
+
+  Sample MakeSample(double t, const State& q) const {
+    double s, sd, sdd;
+    Robot(t, s, sd, sdd);
+    const Kin k = KinAt(t, q);
+    return Sample{t, s, k.f, k.x, q[0], q[1], q[2], q[3], Ry - k.Py, k.vel, joint[0], joint[1]};
+  }
+
+  bool Stationary() const { return stopped && joint[0] == 0 && joint[1] == 0; }
+  void Finish(double, const State&, Metrics&) const {}
+};
+
+}  // namespace
+
+void SimulateHuman(const HumanParams& p, const Scenario& sc, const SimOptions& opt,
+                   SimResult& res) {
+  HumanSystem sys(p, sc);
+  RunHybrid(sys, sc, opt, res);
+}
+
+}  // namespace hrimpact::detail
