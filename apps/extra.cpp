@@ -4,6 +4,22 @@
 
 namespace hrimpact::cli {
 
-void RegisterExtra(CLI::App& app) { (void)app; }
+void RegisterSynth(CLI::App& app);     // apps/cmd_synth.cpp     (campaigns)
+void RegisterFit(CLI::App& app);       // apps/cmd_fit.cpp       (parameter estimation)
+void RegisterValidate(CLI::App& app);  // apps/cmd_validate.cpp
+void RegisterSweep(CLI::App& app);     // apps/cmd_sweep.cpp     (parallel sweeps)
+void RegisterBench(CLI::App& app);     // apps/cmd_bench.cpp
+void RegisterSafety(CLI::App& app);    // apps/cmd_safety.cpp    (iso, assess, limit)
+void RegisterReport(CLI::App& app);    // apps/cmd_report.cpp    (HTML report, figures)
+
+void RegisterExtra(CLI::App& app) {
+  RegisterSynth(app);
+  RegisterFit(app);
+  RegisterValidate(app);
+  RegisterSweep(app);
+  RegisterBench(app);
+  RegisterSafety(app);
+  RegisterReport(app);
+}
 
 }  // namespace hrimpact::cli

@@ -1,0 +1,8 @@
+// hrimpact sweep — placeholder until its issue lands (replaced by the real command).
+#include "commands.hpp"
+
+namespace hrimpact::cli {
+
+void RegisterSweep(CLI::App& app) { (void)app; }
+
+}  // namespace hrimpact::cli
