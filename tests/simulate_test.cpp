@@ -1,0 +1,369 @@
+// Core simulation: MODEL.md §8 conformance, analytic limits, energy balance, event timing,
+// tolerance convergence, agreement with the independent reference (tools/reference).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "hrimpact/simulate.hpp"
+
+namespace hrimpact {
+namespace {
+
+Scenario MakeScenario(double h, double a, Contact c = Contact::kBilateral, double t_end = 0.5) {
+  Scenario sc;
+  sc.robot.depth = h;
+  sc.robot.decel = a;
+  sc.contact = c;
+  sc.t_end = t_end;
+  return sc;
+}
+
+void ExpectRel(double value, double expected, double rel, const char* what) {
+  EXPECT_LE(std::abs(value - expected), rel * std::abs(expected))
+      << what << ": got " << value << ", expected " << expected;
+}
+
+// MODEL.md §8, to 0.05 %.
+TEST(Conformance, PmlaH20A3) {
+  Workspace ws;
+  const auto& r = Simulate(ModelParams(PmlaParams{}), MakeScenario(0.020, 3.0), {}, ws);
+  ASSERT_EQ(r.status, SimStatus::kOk) << r.message;
+  ExpectRel(r.metrics.peak_force, 35.656, 5e-4, "peak F");
+  ExpectRel(r.metrics.t_peak_force * 1e3, 27.66, 5e-4, "t of peak");
+  ExpectRel(r.metrics.max_disp * 1e3, 20.170, 5e-4, "max disp");
+  ExpectRel(r.metrics.peak_vel, 0.39887, 5e-4, "peak vel");
+  ExpectRel(r.metrics.final_force, -0.8507, 5e-4, "F(t_end)");
+}
+
+TEST(Conformance, HumanH20A3) {
+  Workspace ws;
+  const auto& r = Simulate(ModelParams(HumanParams{}), MakeScenario(0.020, 3.0), {}, ws);
+  ASSERT_EQ(r.status, SimStatus::kOk) << r.message;
+  ExpectRel(r.metrics.peak_force, 50.800, 5e-4, "peak F");
+  ExpectRel(r.metrics.t_peak_force * 1e3, 28.10, 5e-4, "t of peak");
+  ExpectRel(r.metrics.max_disp * 1e3, 19.886, 5e-4, "max disp");
+  ExpectRel(r.metrics.peak_vel, 0.33888, 5e-4, "peak vel");
+  ExpectRel(r.metrics.final_force, 1.0484, 5e-4, "F(t_end)");
+}
+
+// Kinematics (MODEL.md §1): s(t_imp) = h, s'(t_imp) = 0, v_init = sqrt(2ah).
+TEST(Robot, StopsAtDepth) {
+  for (double h : {0.005, 0.02, 0.03}) {
+    for (double a : {1.0, 3.0, 5.0}) {
+      RobotMotion m{h, a};
+      const double ti = m.StopTime();
+      EXPECT_NEAR(m.Position(ti), h, 1e-15);
+      EXPECT_EQ(m.Speed(ti), 0.0);
+      EXPECT_NEAR(m.ContactSpeed() * ti - 0.5 * a * ti * ti, h, 1e-15);
+      EXPECT_NEAR(m.Speed(ti * (1 - 1e-9)), a * ti * 1e-9, 1e-12);
+      EXPECT_DOUBLE_EQ(m.ContactSpeed(), std::sqrt(2 * a * h));
+      EXPECT_EQ(m.Position(2 * ti), h);
+    }
+  }
+}
+
+TEST(Robot, SimulationRecordsStopEvent) {
+  Workspace ws;
+  const auto sc = MakeScenario(0.01, 2.0);
+  const auto& r = Simulate(ModelParams(PmlaParams{}), sc, {}, ws);
+  ASSERT_EQ(r.status, SimStatus::kOk);
+  int stops = 0;
+  for (const auto& e : r.events)
+    if (e.kind == Event::Kind::kRobotStop) {
+      ++stops;
+      EXPECT_NEAR(e.t, sc.robot.StopTime(), 1e-12);
+    }
+  EXPECT_EQ(stops, 1);
+  for (const auto& s : r.samples) EXPECT_NEAR(s.s, sc.robot.Position(s.t), 1e-15);
+}
+
+// A stuck arm never moves and F follows Kr s + br s' exactly.
+TEST(Analytic, StuckPmlaFollowsRobot) {
+  PmlaParams p;
+  p.Kcoul = 1e9;
+  Workspace ws;
+  const auto sc = MakeScenario(0.03, 2.0);
+  const auto& r = Simulate(ModelParams(p), sc, {}, ws);
+  ASSERT_EQ(r.status, SimStatus::kOk);
+  ASSERT_GT(r.samples.size(), 400u);
+  for (const auto& s : r.samples) {
+    EXPECT_EQ(s.phi1, 0.0);
+    EXPECT_EQ(s.omega1, 0.0);
+    EXPECT_EQ(s.mode1, 0);
+    const double f = p.Kr * sc.robot.Position(s.t) + p.br * sc.robot.Speed(s.t);
+    EXPECT_NEAR(s.force, f, 1e-12 * std::max(1.0, std::abs(f)));
+  }
+  // Continuous peak = analytic maximum of Kr s + br s' (at s' = 0 side or interior).
+  // d/dt (Kr s + br s') = Kr s' - br a = 0 at s' = br a / Kr.
+  const double a = sc.robot.decel, v0 = sc.robot.ContactSpeed();
+  const double t_star = (v0 - p.br * a / p.Kr) / a;
+  const double f_star = p.Kr * sc.robot.Position(t_star) + p.br * sc.robot.Speed(t_star);
+  EXPECT_NEAR(r.metrics.peak_force, f_star, 1e-9 * f_star);
+  EXPECT_NEAR(r.metrics.t_peak_force, t_star, 1e-9);
+  EXPECT_EQ(r.metrics.max_disp, 0.0);
+}
+
+TEST(Analytic, StuckHumanFollowsRobot) {
+  HumanParams p;
+  p.K1 = 1e9;
+  p.K2 = 1e9;
+  Workspace ws;
+  const auto sc = MakeScenario(0.02, 3.0);
+  const auto& r = Simulate(ModelParams(p), sc, {}, ws);
+  ASSERT_EQ(r.status, SimStatus::kOk);
+  for (const auto& s : r.samples) {
+    EXPECT_EQ(s.phi1, 0.0);
+    EXPECT_EQ(s.phi2, 0.0);
+    EXPECT_EQ(s.disp, 0.0);
+    const double f = p.Kr * sc.robot.Position(s.t) + p.br * sc.robot.Speed(s.t);
+    EXPECT_NEAR(s.force, f, 1e-12 * std::max(1.0, std::abs(f)));
+  }
+}
+
+// Zero friction and damping: the PMLA's small-angle motion is the forced oscillator
+// (J/r²) y'' + Kr y = Kr s(t), y = r φ, y(0) = y'(0) = 0, with the closed form below.
+TEST(Analytic, FrictionlessPmlaIsForcedOscillator) {
+  PmlaParams p;
+  p.br = 1e-12;
+  p.b = 1e-12;
+  p.Kcoul = 1e-12;
+  p.Kvisc = 1e-12;
+  p.Kstat = 0;
+  const double h = 2e-5, a = 2.0;  // tiny depth: φ ~ 2.5e-4 rad, sin φ = φ to 1e-8
+  const auto sc = MakeScenario(h, a, Contact::kBilateral, 0.3);
+  SimOptions opt;
+  opt.rtol = 1e-10;
+  opt.output_dt = 1e-4;
+  Workspace ws;
+  const auto& r = Simulate(ModelParams(p), sc, opt, ws);
+  ASSERT_EQ(r.status, SimStatus::kOk) << r.message;
+  const double w = std::sqrt(p.Kr * p.r * p.r / p.J);
+  const double v0 = sc.robot.ContactSpeed(), ti = sc.robot.StopTime();
+  auto before = [&](double t, double& y, double& yd) {
+    y = v0 * t - 0.5 * a * t * t + a / (w * w) - a / (w * w) * std::cos(w * t) -
+        v0 / w * std::sin(w * t);
+    yd = v0 - a * t + a / w * std::sin(w * t) - v0 * std::cos(w * t);
+  };
+  double yi, ydi;
+  before(ti, yi, ydi);
+  double max_err = 0;
+  for (const auto& s : r.samples) {
+    double y, yd;
+    if (s.t < ti) {
+      before(s.t, y, yd);
+    } else {
+      const double tau = s.t - ti;
+      y = h + (yi - h) * std::cos(w * tau) + ydi / w * std::sin(w * tau);
+    }
+    max_err = std::max(max_err, std::abs(p.r * s.phi1 - y));
+  }
+  EXPECT_LT(max_err, 1e-6 * h) << "max |r φ - y| = " << max_err;
+  EXPECT_GT(r.metrics.max_disp, 1.5 * h);  // it really oscillates (overshoot ~2h)
+}
+
+// Energy balance (PMLA): ∫ r F ω dt = ½ J ω² + ∫ b ω² dt + ∫ N ω dt, to 1e-6 relative.
+TEST(Energy, PmlaBalanceHolds) {
+  struct Case { double h, a; Contact c; double br; };
+  for (const Case& k : {Case{0.02, 3.0, Contact::kBilateral, 20}, Case{0.005, 1.0, Contact::kBilateral, 20},
+                        Case{0.03, 5.0, Contact::kUnilateral, 20}, Case{0.03, 5.0, Contact::kBilateral, 200}}) {
+    PmlaParams p;
+    p.br = k.br;
+    SimOptions opt;
+    opt.track_energy = true;
+    opt.store_samples = false;
+    opt.rtol = 1e-10;
+    Workspace ws;
+    const auto& r = Simulate(ModelParams(p), MakeScenario(k.h, k.a, k.c, 0.3), opt, ws);
+    ASSERT_EQ(r.status, SimStatus::kOk) << r.message;
+    const Metrics& m = r.metrics;
+    ASSERT_GT(m.work_robot, 1e-3);
+    const double out = m.kinetic + m.dissipated_damper + m.dissipated_friction;
+    EXPECT_NEAR(m.work_robot, out, 1e-6 * m.work_robot)
+        << "h=" << k.h << " a=" << k.a << " W=" << m.work_robot << " out=" << out;
+    EXPECT_GT(m.dissipated_friction, 0.0);
+    EXPECT_GT(m.dissipated_damper, 0.0);
+  }
+}
+
+// Event timing: the first stick→slip time against a bisection on the analytic force
+// (while the elbow sticks φ = 0, so r F(t) = r (Kr s(t) + br s'(t)) exactly).
+TEST(Events, StickToSlipTimeMatchesBisection) {
+  for (double a : {1.0, 3.0, 5.0}) {
+    PmlaParams p;
+    const auto sc = MakeScenario(0.02, a);
+    Workspace ws;
+    const auto& r = Simulate(ModelParams(p), sc, {}, ws);
+    ASSERT_EQ(r.status, SimStatus::kOk);
+    ASSERT_FALSE(r.events.empty());
+    const Event& e = r.events.front();
+    ASSERT_EQ(e.kind, Event::Kind::kStickToSlip);
+    const double Ns = p.PL * p.Kcoul * (1 + p.Kstat);
+    auto g = [&](double t) {
+      return p.r * (p.Kr * sc.robot.Position(t) + p.br * sc.robot.Speed(t)) - Ns;
+    };
+    double lo = 0, hi = sc.robot.StopTime();
+    ASSERT_LT(g(lo), 0);
+    ASSERT_GT(g(hi), 0);
+    for (int i = 0; i < 200; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (g(mid) < 0 ? lo : hi) = mid;
+    }
+    EXPECT_NEAR(e.t, hi, 1e-9) << "a = " << a;
+  }
+}
+
+// Every slip→stick event has ω = 0 and a torque inside the static limit right after.
+TEST(Events, SlipToStickIsConsistent) {
+  PmlaParams p;
+  Workspace ws;
+  SimOptions opt;
+  opt.output_dt = 1e-5;
+  const auto& r = Simulate(ModelParams(p), MakeScenario(0.03, 2.0), opt, ws);
+  ASSERT_EQ(r.status, SimStatus::kOk);
+  int sticks = 0;
+  for (const auto& e : r.events) sticks += e.kind == Event::Kind::kSlipToStick;
+  EXPECT_GE(sticks, 1);
+  // Samples in stick mode have ω exactly 0 (no chattering, no tiny drift).
+  for (const auto& s : r.samples)
+    if (s.mode1 == 0) EXPECT_EQ(s.omega1, 0.0);
+  EXPECT_LT(r.metrics.switches, 20);
+}
+
+// Halving rtol changes the peak force by less than the tolerance.
+TEST(Convergence, HalvingRtol) {
+  for (ModelKind kind : {ModelKind::kPmla, ModelKind::kHuman}) {
+    for (double rtol : {1e-6, 1e-8, 1e-10}) {
+      SimOptions o1, o2;
+      o1.rtol = rtol;
+      o2.rtol = rtol / 2;
+      o1.store_samples = o2.store_samples = false;
+      Workspace ws;
+      const double f1 = Simulate(ModelParams(kind), MakeScenario(0.02, 3.0), o1, ws).metrics.peak_force;
+      const double f2 = Simulate(ModelParams(kind), MakeScenario(0.02, 3.0), o2, ws).metrics.peak_force;
+      EXPECT_LT(std::abs(f1 - f2), rtol * std::abs(f2)) << ModelName(kind) << " rtol " << rtol;
+    }
+  }
+}
+
+// Metrics come from the continuous solution: they do not depend on the output rate, and
+// the peak is never below any sample.
+TEST(Metrics, IndependentOfOutputRate) {
+  for (ModelKind kind : {ModelKind::kPmla, ModelKind::kHuman}) {
+    SimOptions coarse, fine, none;
+    coarse.output_dt = 2e-2;
+    fine.output_dt = 1e-5;
+    none.store_samples = false;
+    Workspace w1, w2, w3;
+    const auto sc = MakeScenario(0.025, 4.0, Contact::kUnilateral);
+    const auto& a = Simulate(ModelParams(kind), sc, coarse, w1);
+    const auto& b = Simulate(ModelParams(kind), sc, fine, w2);
+    const auto& c = Simulate(ModelParams(kind), sc, none, w3);
+    EXPECT_EQ(a.metrics.peak_force, b.metrics.peak_force);
+    EXPECT_EQ(a.metrics.max_disp, c.metrics.max_disp);
+    EXPECT_EQ(a.metrics.peak_vel, c.metrics.peak_vel);
+    EXPECT_EQ(a.metrics.steps, b.metrics.steps);
+    double max_sample = -1e300;
+    for (const auto& s : b.samples) max_sample = std::max(max_sample, s.force);
+    EXPECT_GE(a.metrics.peak_force, max_sample - 1e-9);
+    EXPECT_LT(a.metrics.peak_force - max_sample, 1e-3);  // 10 µs samples nearly touch it
+    EXPECT_TRUE(c.samples.empty());
+    ASSERT_FALSE(b.samples.empty());
+    EXPECT_DOUBLE_EQ(b.samples.back().t, sc.t_end);
+  }
+}
+
+// Unilateral contact: the force is never negative; contact losses are located events.
+TEST(Contact, UnilateralNeverPulls) {
+  PmlaParams p;
+  p.Kcoul = 20;  // a loosely held arm swings away from the robot and loses contact
+  Workspace ws;
+  SimOptions opt;
+  opt.output_dt = 1e-4;
+  const auto& r = Simulate(ModelParams(p), MakeScenario(0.03, 5.0, Contact::kUnilateral), opt, ws);
+  ASSERT_EQ(r.status, SimStatus::kOk) << r.message;
+  int lost = 0;
+  for (const auto& e : r.events) lost += e.kind == Event::Kind::kContactLost;
+  EXPECT_GE(lost, 1);
+  for (const auto& s : r.samples) EXPECT_GE(s.force, 0.0);
+  // Bilateral in the same scenario pulls (negative force) at some point.
+  const auto& rb = Simulate(ModelParams(p), MakeScenario(0.03, 5.0, Contact::kBilateral), opt, ws);
+  double fmin = 1e300;
+  for (const auto& s : rb.samples) fmin = std::min(fmin, s.force);
+  EXPECT_LT(fmin, 0.0);
+}
+
+TEST(Status, InvalidInputIsReportedNotThrown) {
+  Workspace ws;
+  Scenario sc = MakeScenario(-0.01, 3.0);
+  EXPECT_EQ(Simulate(ModelParams(PmlaParams{}), sc, {}, ws).status, SimStatus::kInvalidInput);
+  sc = MakeScenario(0.01, std::nan(""));
+  EXPECT_EQ(Simulate(ModelParams(PmlaParams{}), sc, {}, ws).status, SimStatus::kInvalidInput);
+  PmlaParams p;
+  p.Kr = -1;
+  const auto& r = Simulate(ModelParams(p), MakeScenario(0.01, 3.0), {}, ws);
+  EXPECT_EQ(r.status, SimStatus::kInvalidInput);
+  EXPECT_NE(r.message.find("Kr"), std::string::npos);
+}
+
+TEST(Status, StepBudgetIsAStatus) {
+  SimOptions opt;
+  opt.max_steps = 5;
+  Workspace ws;
+  const auto& r = Simulate(ModelParams(PmlaParams{}), MakeScenario(0.02, 3.0), opt, ws);
+  EXPECT_EQ(r.status, SimStatus::kTooManySteps);
+  EXPECT_NE(r.message.find("t ="), std::string::npos);
+}
+
+// Agreement with the independent Python/scipy implementation over the paper's whole grid,
+// both models and both contact laws (tools/reference/grid_reference.csv, rtol 1e-11).
+TEST(Reference, WholeGridAgrees) {
+  std::ifstream in(std::string(HRIMPACT_SOURCE_DIR) + "/tools/reference/grid_reference.csv");
+  ASSERT_TRUE(in) << "missing tools/reference/grid_reference.csv";
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  {
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) header.push_back(c);
+  }
+  auto col = [&](const char* name) {
+    for (std::size_t i = 0; i < header.size(); ++i)
+      if (header[i] == name) return i;
+    ADD_FAILURE() << "no column " << name;
+    return std::size_t{0};
+  };
+  int rows = 0;
+  Workspace ws;
+  SimOptions opt;
+  opt.store_samples = false;
+  opt.rtol = 1e-10;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) f.push_back(c);
+    const ModelKind kind = *ParseModelKind(f[col("model")]);
+    const Contact contact = *ParseContact(f[col("contact")]);
+    const auto sc = MakeScenario(std::stod(f[col("depth")]), std::stod(f[col("decel")]), contact);
+    const auto& r = Simulate(ModelParams(kind), sc, opt, ws);
+    ASSERT_EQ(r.status, SimStatus::kOk) << line;
+    auto near = [&](double v, const char* name, double scale) {
+      const double ref = std::stod(f[col(name)]);
+      EXPECT_NEAR(v, ref, 1e-5 * std::max(std::abs(ref), scale)) << name << " in " << line;
+    };
+    near(r.metrics.peak_force, "peak_force", 1.0);
+    near(r.metrics.t_peak_force, "t_peak_force", 1e-3);
+    near(r.metrics.peak_vel, "peak_vel", 1e-3);
+    near(r.metrics.max_disp, "max_disp", 1e-4);
+    near(r.metrics.final_force, "final_force", 1.0);
+    near(r.metrics.final_disp, "final_disp", 1e-4);
+    ++rows;
+  }
+  EXPECT_EQ(rows, 90);
+}
+
+}  // namespace
+}  // namespace hrimpact
