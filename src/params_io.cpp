@@ -77,7 +77,7 @@ ParamFile ParseParamText(std::string_view text, std::string_view src,
         const int idx = p.IndexOf(bk.str());
         if (idx < 0)
           throw InputError(fmt::format("{}: unknown parameter '{}' in [bounds]",
-                                       Where(src, bn.source()), bk.str()));
+                                       Where(src, bk.source()), bk.str()));
         const toml::array* arr = bn.as_array();
         if (!arr || arr->size() != 2)
           throw InputError(fmt::format("{}: bounds.{} must be [lower, upper]",
@@ -97,7 +97,7 @@ ParamFile ParseParamText(std::string_view text, std::string_view src,
       std::string known;
       for (const auto& i : p.Info()) known += (known.empty() ? "" : ", ") + std::string(i.name);
       throw InputError(fmt::format("{}: unknown {} parameter '{}' (expected one of {}, bounds)",
-                                   Where(src, node.source()), ModelName(kind), k, known));
+                                   Where(src, key.source()), ModelName(kind), k, known));
     }
     const auto& info = p.Info()[static_cast<std::size_t>(idx)];
     const double v = NumberOf(node, src, k, &info);
