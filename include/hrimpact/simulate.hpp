@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -46,6 +47,10 @@ struct SimOptions {
   int max_switches = 10000;   ///< chattering guard: mode switches allowed
   /// Extra quadrature states for the PMLA energy balance (tests, diagnostics).
   bool track_energy = false;
+  /// Samples at these sorted times in [0, t_end] instead of the output_dt grid (used by
+  /// SimulateAt; not owned, must outlive the call). nullptr: the uniform grid.
+  const double* sample_times = nullptr;
+  std::size_t n_sample_times = 0;
 };
 
 /// Outcome of a simulation; anything but kOk means the metrics are incomplete.
@@ -138,5 +143,13 @@ const SimResult& Simulate(const ModelParams& params, const Scenario& scenario,
 
 /// Checks a scenario; empty string when valid, otherwise a one-line reason.
 std::string ValidateScenario(const Scenario& scenario);
+
+/// Simulates like Simulate() and evaluates the solution's dense output at `times` [s]
+/// (sorted ascending, any spacing; times < 0 give the pre-contact rest state, times
+/// > scenario.t_end are not allowed). `out` receives one Sample per time; metrics are
+/// those of Simulate() over [0, t_end]. Returns the result (its samples are not used).
+const SimResult& SimulateAt(const ModelParams& params, const Scenario& scenario,
+                            const SimOptions& options, Workspace& ws,
+                            std::span<const double> times, std::vector<Sample>& out);
 
 }  // namespace hrimpact
