@@ -1,0 +1,24 @@
+// 02: many simulations with one reusable workspace (no allocation after the first):
+// peak force of the human arm model over the paper's grid, metrics only.
+#include <cstdio>
+
+#include "hrimpact/simulate.hpp"
+
+int main() {
+  const hrimpact::ModelParams human(hrimpact::HumanParams{});
+  hrimpact::SimOptions options;
+  options.store_samples = false;  // metrics only: the fastest mode
+  hrimpact::Workspace ws;
+
+  std::printf("peak force [N]  h \\ a [m/s^2]:    1        2        3        4        5\n");
+  for (double h_mm : {10.0, 20.0, 30.0}) {
+    std::printf("h = %2.0f mm                   ", h_mm);
+    for (double a = 1; a <= 5; ++a) {
+      hrimpact::Scenario sc;
+      sc.robot = {.depth = h_mm * 1e-3, .decel = a};
+      std::printf(" %8.3f", hrimpact::Simulate(human, sc, options, ws).metrics.peak_force);
+    }
+    std::printf("\n");
+  }
+  return 0;
+}
