@@ -140,7 +140,7 @@ std::string FormatParamFile(const ModelParams& p, const ParamBounds& bounds,
   out += fmt::format("model = \"{}\"\n\n", ModelName(p.kind()));
   const auto info = p.Info();
   for (std::size_t i = 0; i < info.size(); ++i) {
-    const std::string val = fmt::format("{:.17g}", p.Get(i));
+    const std::string val = fmt::format("{}", p.Get(i));  // shortest round-trip
     // Keep integers readable as floats for TOML ("5000.0").
     const bool needs_dot = val.find_first_of(".eE") == std::string::npos;
     out += fmt::format("{:<6}= {:<22} # [{}] {}{}\n", info[i].name, val + (needs_dot ? ".0" : ""),
@@ -149,7 +149,7 @@ std::string FormatParamFile(const ModelParams& p, const ParamBounds& bounds,
   if (!bounds.empty()) {
     out += "\n[bounds]  # fit bounds [lower, upper]\n";
     for (const auto& [name, b] : bounds)
-      out += fmt::format("{} = [{:.17g}, {:.17g}]\n", name, b.first, b.second);
+      out += fmt::format("{} = [{}, {}]\n", name, b.first, b.second);
   }
   return out;
 }
