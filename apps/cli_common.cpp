@@ -7,6 +7,8 @@
 
 #include "commands.hpp"
 #include "hrimpact/error.hpp"
+#include "hrimpact/iso.hpp"
+#include "hrimpact/units.hpp"
 
 namespace hrimpact::cli {
 
@@ -94,6 +96,26 @@ double RequirePositive(double v, const std::string& flag) {
   if (!std::isfinite(v) || v <= 0)
     throw InputError(fmt::format("{}: must be a finite number > 0 (got {})", flag, v));
   return v;
+}
+
+double ResolveDepth(const std::string& depth, const std::string& speed, double decel) {
+  if (!depth.empty() && !speed.empty())
+    throw InputError(
+        "--depth and --speed are mutually exclusive (--speed V gives the depth h = V^2/(2a))");
+  if (depth.empty() && speed.empty())
+    throw InputError("give exactly one of --depth LEN (stop depth) or --speed V (contact speed, m/s)");
+  if (!depth.empty()) return RequirePositive(ParseLength(depth, "--depth"), "--depth");
+  const double v = RequirePositive(ParseNumber(speed, "--speed", "m/s"), "--speed");
+  return v * v / (2 * RequirePositive(decel, "--decel"));
+}
+
+void WarnOutsideDomain(const Scenario& sc, const Metrics* metrics) {
+  const std::vector<std::string> w = DomainWarnings(sc, metrics);
+  if (w.empty()) return;
+  std::string line;
+  for (const auto& s : w) line += (line.empty() ? "" : "; ") + s;
+  std::fprintf(stderr, "hrimpact: warning: outside the validated domain of the models: %s\n",
+               line.c_str());
 }
 
 void ThrowIfFailed(const SimResult& res) {

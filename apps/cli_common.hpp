@@ -34,6 +34,16 @@ void WriteOutput(const std::string& path, const std::string& content);
 /// Throws InputError "FLAG: must be > 0 (got X)" unless finite and > 0.
 double RequirePositive(double v, const std::string& flag);
 
+/// Stop depth h [m] from --depth LEN or --speed V (the robot's speed at contact [m/s]:
+/// h = V^2 / (2 decel)); exactly one of the two texts must be non-empty.
+/// Throws InputError naming the flags otherwise or when a value is not > 0.
+double ResolveDepth(const std::string& depth, const std::string& speed, double decel);
+
+/// Prints one line to stderr when the scenario (or its result) leaves the models'
+/// validated domain (hrimpact::DomainWarnings: depth > 30 mm, decel > 5 m/s^2, a joint
+/// rotation > 45 deg). `metrics` may be null.
+void WarnOutsideDomain(const Scenario& sc, const Metrics* metrics);
+
 /// Maps a SimResult's failure to an exit (code 3, message naming the cause and time).
 void ThrowIfFailed(const SimResult& res);
 

@@ -27,7 +27,7 @@ void RegisterParams(CLI::App& app) {
 
 namespace {
 struct SimulateArgs {
-  std::string model, depth, decel, params, contact = "bilateral", output;
+  std::string model, depth, speed, decel, params, contact = "bilateral", output;
   std::vector<std::string> sets;
   double t_end = 0.5, dt = 1e-3, rtol = 1e-8;
   bool metrics_json = false;
@@ -38,7 +38,8 @@ void RegisterSimulate(CLI::App& app) {
   auto* cmd = app.add_subcommand("simulate", "Simulate one impact and report metrics / samples");
   auto a = std::make_shared<SimulateArgs>();
   cmd->add_option("--model", a->model, "pmla | human")->required();
-  cmd->add_option("--depth", a->depth, "stop depth h (20mm, 2cm, 0.02m or 0.02 [m])")->required();
+  cmd->add_option("--depth", a->depth, "stop depth h (20mm, 2cm, 0.02m or 0.02 [m])");
+  cmd->add_option("--speed", a->speed, "contact speed V [m/s] instead of --depth: h = V^2/(2a)");
   cmd->add_option("--decel", a->decel, "deceleration a [m/s^2]")->required();
   cmd->add_option("--params", a->params, "parameter file (TOML), see `hrimpact params`");
   cmd->add_option("--set", a->sets, "override a parameter: NAME=VALUE (repeatable)");
@@ -51,8 +52,8 @@ void RegisterSimulate(CLI::App& app) {
   cmd->callback([a] {
     const ModelKind kind = ParseModelFlag(a->model);
     Scenario sc;
-    sc.robot.depth = RequirePositive(ParseLength(a->depth, "--depth"), "--depth");
     sc.robot.decel = RequirePositive(ParseNumber(a->decel, "--decel", "m/s^2"), "--decel");
+    sc.robot.depth = ResolveDepth(a->depth, a->speed, sc.robot.decel);
     sc.contact = ParseContactFlag(a->contact);
     sc.t_end = RequirePositive(a->t_end, "--t-end");
     SimOptions opt;
@@ -72,6 +73,7 @@ void RegisterSimulate(CLI::App& app) {
     Workspace ws;
     const SimResult& res = Simulate(params, sc, opt, ws);
     ThrowIfFailed(res);
+    WarnOutsideDomain(sc, &res.metrics);
     if (!a->output.empty()) WriteOutput(a->output, SamplesCsv(kind, res.samples));
     if (a->metrics_json) {
       std::puts(MetricsJson(kind, sc, res).dump(2).c_str());
