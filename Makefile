@@ -29,3 +29,23 @@ bench: build
 
 clean:
 	rm -rf $(BUILD) out
+
+# --- Robustness (docs/robustness.md) ---
+# ASan + UBSan build of the whole test suite (library, CLI, tests, examples).
+SAN_BUILD ?= build-asan
+test-sanitize: deps
+	cmake -S . -B $(SAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHRIMPACT_SANITIZE=ON \
+	  -DHRIMPACT_BUILD_BENCH=OFF $(CMAKE_FLAGS)
+	cmake --build $(SAN_BUILD) -j $(JOBS)
+	cd $(SAN_BUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1 \
+	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j $(JOBS)
+
+# libFuzzer targets (clang), each run for FUZZ_SECONDS; fails on any crash.
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 60
+fuzz: deps
+	cmake -S . -B $(FUZZ_BUILD) -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DHRIMPACT_FUZZ=ON -DHRIMPACT_BUILD_TESTS=OFF -DHRIMPACT_BUILD_BENCH=OFF \
+	  -DHRIMPACT_BUILD_EXAMPLES=OFF
+	cmake --build $(FUZZ_BUILD) --target hrimpact_fuzzers -j $(JOBS)
+	./fuzz/run.sh $(FUZZ_BUILD) $(FUZZ_SECONDS)
