@@ -8,6 +8,7 @@
 
 #include "hybrid.hpp"
 #include "models.hpp"
+#include "rhs_probe.hpp"
 
 namespace hrimpact::detail {
 namespace {
@@ -24,6 +25,8 @@ struct HumanSystem {
   double Rx, Ry;      // elbow at rest [m]
   double J_const;     // posture-independent part of J(φ2) [kg m^2]
   double J_elbow;     // Ĵ [kg m^2]
+  double J_coupling;  // m2 l1 l2 [kg m^2]
+  double cos_phi0, sin_phi0;
   bool stopped = false;
   std::array<int, 2> joint{0, 0};  // 0 stick, ±1 slip direction
   bool pushing = true;
@@ -40,11 +43,15 @@ struct HumanSystem {
     J_const = 0.25 * (p.m1 * p.r1 * p.r1 + p.m2 * p.r2 * p.r2) + p.m1 * p.l1 * p.l1 / 3 +
               p.m2 * p.l2 * p.l2 / 12 + p.m2 * (p.l1 * p.l1 + 0.25 * p.l2 * p.l2);
     J_elbow = 0.25 * p.m2 * p.r2 * p.r2 + p.m2 * p.l2 * p.l2 / 3;
+    J_coupling = p.m2 * p.l1 * p.l2;
+    cos_phi0 = std::cos(p.phi0);
+    sin_phi0 = std::sin(p.phi0);
   }
 
   /// Shoulder inertia J(φ2), eq. 21 (with the cylinder's (1/12) m l² [choice]).
-  double JShoulder(double phi2) const {
-    return J_const - p.m2 * p.l1 * p.l2 * std::cos(p.phi0 + phi2);
+  /// From cos φ2, sin φ2 (no further trigonometry): cos(φ0 + φ2) expanded.
+  double JShoulder(double c2, double s2) const {
+    return J_const - J_coupling * (cos_phi0 * c2 - sin_phi0 * s2);
   }
 
   void Robot(double t, double& s, double& sd, double& sdd) const {
@@ -61,13 +68,17 @@ struct HumanSystem {
     double vel;               // -dPy/dt [m/s]
     double x, xd, f_raw, f;   // compression, rate, raw and actual force
     double Q1, Q2;            // generalized forces [N m]
+    double c2, s2;            // cos/sin φ2
+    double s, sd, sdd;        // robot position, speed, acceleration
   };
   Kin KinAt(double t, const State& q) const {
-    double s, sd, sdd;
-    Robot(t, s, sd, sdd);
+    Kin k;
+    Robot(t, k.s, k.sd, k.sdd);
+    const double s = k.s, sd = k.sd;
     const double c1 = std::cos(q[0]), s1 = std::sin(q[0]);
     const double c2 = std::cos(q[2]), s2 = std::sin(q[2]);
-    Kin k;
+    k.c2 = c2;
+    k.s2 = s2;
     const double ax = Rx + p.r * c2, ay = Ry - p.r * s2;
     k.Px = c1 * ax + s1 * ay;
     k.Py = -s1 * ax + c1 * ay;
@@ -85,15 +96,28 @@ struct HumanSystem {
 
   void operator()(const State& q, State& dq, double t) const {
     ++rhs_evals;
+    if (joint[0] == 0 && joint[1] == 0) {  // both joints stuck: nothing moves
+      dq = {0.0, 0.0, 0.0, 0.0};
+      return;
+    }
     const Kin k = KinAt(t, q);
     dq[0] = joint[0] != 0 ? q[1] : 0.0;
-    dq[1] = joint[0] != 0 ? (k.Q1 - p.b1 * q[1] - p.K1 * joint[0]) / JShoulder(q[2]) : 0.0;
+    dq[1] = joint[0] != 0 ? (k.Q1 - p.b1 * q[1] - p.K1 * joint[0]) / JShoulder(k.c2, k.s2) : 0.0;
     dq[2] = joint[1] != 0 ? q[3] : 0.0;
     dq[3] = joint[1] != 0 ? (k.Q2 - p.b2 * q[3] - p.K2 * joint[1]) / J_elbow : 0.0;
   }
 
   void Witnesses(double t, const State& q, std::array<double, kNumWitness>& g) const {
+    WitnessesOf(t, q, KinAt(t, q), g);
+  }
+  void Probe(double t, const State& q, const State& dq, std::array<double, kNumWitness>& g,
+             Observables& o) const {
     const Kin k = KinAt(t, q);
+    WitnessesOf(t, q, k, g);
+    o = ObserveOf(q, dq, k);
+  }
+  void WitnessesOf(double t, const State& q, const Kin& k,
+                   std::array<double, kNumWitness>& g) const {
     g[0] = stopped ? 1.0 : t_imp - t;
     g[1] = joint[0] == 0 ? p.K1 - std::abs(k.Q1) : joint[0] * q[1];
     g[2] = joint[1] == 0 ? p.K2 - std::abs(k.Q2) : joint[1] * q[3];
@@ -144,9 +168,10 @@ struct HumanSystem {
   }
 
   Observables Observe(double t, const State& q, const State& dq) const {
-    double s, sd, sdd;
-    Robot(t, s, sd, sdd);
-    const Kin k = KinAt(t, q);
+    return ObserveOf(q, dq, KinAt(t, q));
+  }
+  Observables ObserveOf(const State& q, const State& dq, const Kin& k) const {
+    const double sdd = k.sdd;
     const double w1 = q[1], w2 = q[3];
     const double Pxd = k.Py * w1 - p.r * k.s12 * w2;
     Observables o;
@@ -161,10 +186,8 @@ struct HumanSystem {
   }
 
   Sample MakeSample(double t, const State& q) const {
-    double s, sd, sdd;
-    Robot(t, s, sd, sdd);
     const Kin k = KinAt(t, q);
-    return Sample{t, s, k.f, k.x, q[0], q[1], q[2], q[3], Ry - k.Py, k.vel, joint[0], joint[1]};
+    return Sample{t, k.s, k.f, k.x, q[0], q[1], q[2], q[3], Ry - k.Py, k.vel, joint[0], joint[1]};
   }
 
   bool Stationary() const { return stopped && joint[0] == 0 && joint[1] == 0; }
@@ -177,6 +200,21 @@ void SimulateHuman(const HumanParams& p, const Scenario& sc, const SimOptions& o
                    SimResult& res) {
   HumanSystem sys(p, sc);
   RunHybrid(sys, sc, opt, res);
+}
+
+double HumanRhsProbe(const HumanParams& p, const Scenario& sc, long n) {
+  HumanSystem sys(p, sc);
+  sys.joint = {1, 1};  // both joints slipping: the full right-hand side
+  HumanSystem::State q{0.01, 0.2, 0.02, 0.5}, dq{};
+  double t = 0.01, acc = 0;
+  for (long i = 0; i < n; ++i) {
+    sys(q, dq, t);
+    // Chain the next state on this derivative, as the stages of a step do.
+    for (std::size_t j = 0; j < q.size(); ++j) q[j] += 1e-9 * dq[j];
+    t += 1e-9;
+    acc += dq[1];
+  }
+  return acc + q[0];
 }
 
 }  // namespace hrimpact::detail

@@ -1,18 +1,24 @@
 // The hybrid integrator: adaptive dopri5 with dense output between mode switches, and
 // event location by root finding on the dense output (private header).
 //
-// Why Boost.Odeint's dense-output dopri5 over std::array: for 2–5 states the whole cost
-// is the right-hand side (≈ 10 ns here) and the stepper's bookkeeping; odeint over
-// std::array keeps everything on the stack (no allocation, fully inlined), and its dense
-// output is the 4th-order Hermite-free dopri5 interpolant we need for event location and
-// metrics. SUNDIALS CVODE costs ≈ 1 µs per step for such tiny systems (its N_Vector
-// machinery dominates) and its Debian package pulls ~140 packages; it is not used.
+// The stepper is a dopri5 written out here for 2–5 states on std::array. It reproduces
+// Boost.Odeint's `make_dense_output(atol, rtol, max_dt, runge_kutta_dopri5)` exactly
+// (same tableau, error norm, step-size controller and dense-output formula, so the
+// step sequence is the same as odeint's), but exposes what odeint keeps private: the
+// FSAL derivative at the step's end (observables at a step end cost no extra right-hand
+// side evaluation) and a failure status instead of an exception. For such tiny systems
+// the whole cost is the right-hand side (≈ 10–20 ns here) and the bookkeeping around
+// it; everything stays on the stack (no allocation) and is inlined. SUNDIALS CVODE costs
+// ≈ 1 µs per step for such tiny systems (its N_Vector machinery dominates); not used.
 //
 // The System (a model in one hybrid mode) provides:
 //   using State = std::array<double, N>;  static constexpr int kNumWitness;
 //   void operator()(const State& x, State& dxdt, double t) const;  // smooth RHS of the mode
 //   void Witnesses(double t, const State& x, std::array<double, kNumWitness>& g) const;
 //        // g[k] > 0: no event; an event is g[k] crossing to <= 0. Inactive: +1.
+//   void Probe(double t, const State& x, const State& dxdt,
+//              std::array<double, kNumWitness>& g, Observables& o) const;
+//        // Witnesses and Observe at one point, sharing the kinematics
 //   void Apply(int k, double t, State& x, SimResult& res);  // reset map of event k
 //   void InitModes(double t, State& x);       // consistent modes at t (start, restarts)
 //   Observables Observe(double t, const State& x, const State& dxdt) const;
@@ -25,9 +31,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 
-#include <boost/numeric/odeint.hpp>
 #include <fmt/format.h>
 
 #include "hrimpact/simulate.hpp"
@@ -86,34 +92,181 @@ struct ExtremumTracker {
   }
 };
 
+/// Dormand–Prince 5(4) with FSAL, odeint's step-size control and 4th-order dense output.
+template <std::size_t N>
+class Dopri5 {
+ public:
+  using State = std::array<double, N>;
+
+  Dopri5(double eps_abs, double eps_rel, double max_dt)
+      : eps_abs_(eps_abs), eps_rel_(eps_rel), max_dt_(max_dt) {}
+
+  /// Starts at (t, x) whose derivative is dxdt, with a first trial step dt.
+  void Initialize(const State& x, const State& dxdt, double t, double dt) {
+    x1_ = x;
+    k1_ = dxdt;
+    t1_ = t;
+    dt_ = dt;
+  }
+
+  /// One accepted step (retrying rejected ones). Returns false when the step size
+  /// could not be adjusted within 500 tries (odeint's step_adjustment_error).
+  template <class Sys>
+  bool DoStep(Sys& sys) {
+    x0_ = x1_;
+    k0_ = k1_;
+    t0_ = t1_;
+    for (int tries = 0; tries < 500; ++tries) {
+      if (dt_ - max_dt_ > std::numeric_limits<double>::epsilon()) {
+        // odeint: clip to max_dt, count as a failed try
+        dt_ = max_dt_;
+        continue;
+      }
+      const double dt = dt_;
+      const double err = Attempt(sys, dt);
+      if (err > 1.0) {
+        dt_ = dt * std::max(0.9 * std::pow(err, -1.0 / 3.0), 0.2);
+        dt_ = std::min(dt_, max_dt_);
+        continue;
+      }
+      t1_ = t0_ + dt;
+      if (err < 0.5) {
+        const double e = std::max(std::pow(5.0, -5.0), err);
+        dt_ = std::min(dt * 0.9 * std::pow(e, -1.0 / 5.0), max_dt_);
+      }
+      return true;
+    }
+    return false;
+  }
+
+  /// Dense output at t in [t_old, t_new] (odeint's formula, Hairer–Nørsett–Wanner p. 191).
+  void CalcState(double t, State& x) const {
+    constexpr double b1 = 35.0 / 384, b3 = 500.0 / 1113, b4 = 125.0 / 192,
+                     b5 = -2187.0 / 6784, b6 = 11.0 / 84;
+    const double dt = t1_ - t0_;
+    const double theta = (t - t0_) / dt;
+    const double X1 = 5.0 * (2558722523.0 - 31403016.0 * theta) / 11282082432.0;
+    const double X3 = 100.0 * (882725551.0 - 15701508.0 * theta) / 32700410799.0;
+    const double X4 = 25.0 * (443332067.0 - 31403016.0 * theta) / 1880347072.0;
+    const double X5 = 32805.0 * (23143187.0 - 3489224.0 * theta) / 199316789632.0;
+    const double X6 = 55.0 * (29972135.0 - 7076736.0 * theta) / 822651844.0;
+    const double X7 = 10.0 * (7414447.0 - 829305.0 * theta) / 29380423.0;
+    const double tm1 = theta - 1.0;
+    const double th2 = theta * theta;
+    const double A = th2 * (3.0 - 2.0 * theta);
+    const double B = th2 * tm1;
+    const double C = th2 * tm1 * tm1;
+    const double D = theta * tm1 * tm1;
+    const double w1 = dt * (A * b1 - C * X1 + D), w3 = dt * (A * b3 + C * X3),
+                 w4 = dt * (A * b4 - C * X4), w5 = dt * (A * b5 + C * X5),
+                 w6 = dt * (A * b6 - C * X6), w7 = dt * (B + C * X7);
+    for (std::size_t i = 0; i < N; ++i)
+      x[i] = x0_[i] + w1 * k0_[i] + w3 * k3_[i] + w4 * k4_[i] + w5 * k5_[i] + w6 * k6_[i] +
+             w7 * k1_[i];
+  }
+
+  const State& state() const { return x1_; }       ///< at the step's end
+  const State& deriv() const { return k1_; }       ///< RHS at the step's end (FSAL)
+  double time() const { return t1_; }               ///< the step's end
+  double previous_time() const { return t0_; }      ///< the step's start
+  double next_step() const { return dt_; }          ///< proposed next step size
+  void limit_next_step(double dt) { dt_ = std::min(dt_, dt); }
+
+ private:
+  // One trial step of size dt from (t0_, x0_, k0_) into (x1_, k1_); returns the error
+  // norm (odeint's default_error_checker with a_x = a_dxdt = 1, max norm).
+  template <class Sys>
+  double Attempt(Sys& sys, double dt) {
+    constexpr double a2 = 1.0 / 5, a3 = 3.0 / 10, a4 = 4.0 / 5, a5 = 8.0 / 9;
+    constexpr double b21 = 1.0 / 5;
+    constexpr double b31 = 3.0 / 40, b32 = 9.0 / 40;
+    constexpr double b41 = 44.0 / 45, b42 = -56.0 / 15, b43 = 32.0 / 9;
+    constexpr double b51 = 19372.0 / 6561, b52 = -25360.0 / 2187, b53 = 64448.0 / 6561,
+                     b54 = -212.0 / 729;
+    constexpr double b61 = 9017.0 / 3168, b62 = -355.0 / 33, b63 = 46732.0 / 5247,
+                     b64 = 49.0 / 176, b65 = -5103.0 / 18656;
+    constexpr double c1 = 35.0 / 384, c3 = 500.0 / 1113, c4 = 125.0 / 192,
+                     c5 = -2187.0 / 6784, c6 = 11.0 / 84;
+    constexpr double dc1 = c1 - 5179.0 / 57600, dc3 = c3 - 7571.0 / 16695,
+                     dc4 = c4 - 393.0 / 640, dc5 = c5 - -92097.0 / 339200,
+                     dc6 = c6 - 187.0 / 2100, dc7 = -1.0 / 40;
+    const double t = t0_;
+    State xt;
+    for (std::size_t i = 0; i < N; ++i) xt[i] = x0_[i] + dt * b21 * k0_[i];
+    sys(xt, k2_, t + dt * a2);
+    for (std::size_t i = 0; i < N; ++i) xt[i] = x0_[i] + dt * b31 * k0_[i] + dt * b32 * k2_[i];
+    sys(xt, k3_, t + dt * a3);
+    for (std::size_t i = 0; i < N; ++i)
+      xt[i] = x0_[i] + dt * b41 * k0_[i] + dt * b42 * k2_[i] + dt * b43 * k3_[i];
+    sys(xt, k4_, t + dt * a4);
+    for (std::size_t i = 0; i < N; ++i)
+      xt[i] = x0_[i] + dt * b51 * k0_[i] + dt * b52 * k2_[i] + dt * b53 * k3_[i] +
+              dt * b54 * k4_[i];
+    sys(xt, k5_, t + dt * a5);
+    for (std::size_t i = 0; i < N; ++i)
+      xt[i] = x0_[i] + dt * b61 * k0_[i] + dt * b62 * k2_[i] + dt * b63 * k3_[i] +
+              dt * b64 * k4_[i] + dt * b65 * k5_[i];
+    sys(xt, k6_, t + dt);
+    for (std::size_t i = 0; i < N; ++i)
+      x1_[i] = x0_[i] + dt * c1 * k0_[i] + dt * c3 * k3_[i] + dt * c4 * k4_[i] +
+               dt * c5 * k5_[i] + dt * c6 * k6_[i];
+    sys(x1_, k1_, t + dt);
+    double err = 0;
+    const double adt = std::abs(dt);
+    for (std::size_t i = 0; i < N; ++i) {
+      const double e = dt * dc1 * k0_[i] + dt * dc3 * k3_[i] + dt * dc4 * k4_[i] +
+                       dt * dc5 * k5_[i] + dt * dc6 * k6_[i] + dt * dc7 * k1_[i];
+      const double r =
+          std::abs(e) / (eps_abs_ + eps_rel_ * (std::abs(x0_[i]) + adt * std::abs(k0_[i])));
+      err = std::max(err, r);
+    }
+    return err;
+  }
+
+  double eps_abs_, eps_rel_, max_dt_;
+  State x0_{}, k0_{}, x1_{}, k1_{}, k2_{}, k3_{}, k4_{}, k5_{}, k6_{};
+  double t0_ = 0, t1_ = 0, dt_ = 0;
+};
+
+#ifndef HRIMPACT_EVENT_AIM
+inline constexpr double kEventAim = 1.25;       // next step <= 1.25 x predicted crossing
+#else
+inline const double kEventAim = HRIMPACT_EVENT_AIM;
+#endif
+inline constexpr double kEventAimFloor = 1e-3;  // ... but >= 1e-3 max_step
+
 template <class System>
 void RunHybrid(System& sys, const Scenario& sc, const SimOptions& opt, SimResult& res) {
-  namespace odeint = boost::numeric::odeint;
   using State = typename System::State;
   constexpr int K = System::kNumWitness;
-  using Stepper = odeint::runge_kutta_dopri5<State, double, State, double,
-                                             odeint::array_algebra>;
+  using Witness = std::array<double, K>;
 
   Metrics& m = res.metrics;
   const double t_end = sc.t_end;
-  const bool store = opt.store_samples && opt.output_dt > 0;
+  const bool at_times = opt.sample_times != nullptr;  // SimulateAt: given sorted times
+  const bool store = opt.store_samples && (opt.output_dt > 0 || at_times);
   const double dt_out = opt.output_dt;
   long n_out = 0;  // samples are at k * dt_out, k < n_grid, then t_end
   long n_grid = 0;
-  if (store) {
+  long n_total = 0;
+  if (store && at_times) {
+    n_grid = static_cast<long>(opt.n_sample_times);
+    n_total = n_grid;
+  } else if (store) {
     n_grid = static_cast<long>(std::floor(t_end / dt_out * (1 + 1e-12))) + 1;
     const bool extra = (n_grid - 1) * dt_out < t_end * (1 - 1e-12);
-    res.samples.reserve(static_cast<std::size_t>(n_grid + (extra ? 1 : 0)));
+    n_total = n_grid + (extra ? 1 : 0);
   }
-  auto sample_time = [&](long k) { return k < n_grid ? k * dt_out : t_end; };
-  const long n_total = store ? (((n_grid - 1) * dt_out < t_end * (1 - 1e-12)) ? n_grid + 1 : n_grid) : 0;
+  if (store) res.samples.reserve(static_cast<std::size_t>(n_total));
+  auto sample_time = [&](long k) {
+    return at_times ? opt.sample_times[k] : k < n_grid ? k * dt_out : t_end;
+  };
 
   State x{};
   double t = 0;
   sys.InitModes(t, x);
 
-  auto dense = odeint::make_dense_output(opt.rtol * opt.atol_scale, opt.rtol, opt.max_step,
-                                         Stepper());
+  Dopri5<std::tuple_size_v<State>> stepper(opt.rtol * opt.atol_scale, opt.rtol, opt.max_step);
   ExtremumTracker f_max, d_max, v_max, v_min;
   double max_rot = 0;
 
@@ -140,17 +293,27 @@ void RunHybrid(System& sys, const Scenario& sc, const SimOptions& opt, SimResult
     v_min.Offer(tt, -o.vel);
     max_rot = std::max(max_rot, o.rotation);
   };
-  // Emit the samples with times in (.., tb] from the current dense output.
+  // Emit the samples with times in (.., tb] from the current step's dense output.
   State xi{};
-  auto emit_until = [&](double tb, bool use_dense) {
-    while (n_out < n_total && sample_time(n_out) <= tb) {
+  auto emit_dense = [&](double tb) {
+    while (n_out < n_total) {
       const double ts = sample_time(n_out);
-      if (use_dense) {
-        dense.calc_state(ts, xi);
-        res.samples.push_back(sys.MakeSample(ts, xi));
-      } else {
-        res.samples.push_back(sys.MakeSample(ts, x));
-      }
+      if (!(ts <= tb)) break;
+      stepper.CalcState(ts, xi);
+      res.samples.push_back(sys.MakeSample(ts, xi));
+      ++n_out;
+    }
+  };
+  // Emit the samples with times in (.., tb] of a constant state (t = 0, stationary):
+  // one sample computed, then copied with its time changed.
+  auto emit_constant = [&](double tb) {
+    if (n_out >= n_total || !(sample_time(n_out) <= tb)) return;
+    Sample s = sys.MakeSample(sample_time(n_out), x);
+    while (n_out < n_total) {
+      const double ts = sample_time(n_out);
+      if (!(ts <= tb)) break;
+      s.t = ts;
+      res.samples.push_back(s);
       ++n_out;
     }
   };
@@ -158,25 +321,34 @@ void RunHybrid(System& sys, const Scenario& sc, const SimOptions& opt, SimResult
   double dt_guess = std::min(1e-5, opt.max_step);
   long steps = 0;
   int switches = 0;
-  emit_until(0.0, false);
+  emit_constant(0.0);
+
+  // Observables at the current (t, x) in the current modes, valid unless a switch
+  // happened since they were computed.
+  Observables o_last{};
+  bool o_last_valid = false;
 
   // Phases: integrate from t with the current modes until an event or t_end.
   while (t < t_end) {
     if (sys.Stationary()) {
       // Robot stopped and every joint stuck: the state is constant for all later time.
-      Observables o = observe(t, x);
-      offer(t, o);
-      emit_until(t_end, false);
+      o_last = observe(t, x);
+      o_last_valid = true;
+      offer(t, o_last);
+      emit_constant(t_end);
       t = t_end;
       break;
     }
-    dense.initialize(x, t, dt_guess);
-    std::array<double, K> g0{}, g1{};
-    sys.Witnesses(t, x, g0);
+    // Phase start: the derivative serves the stepper (FSAL) and the observables.
+    sys(x, dxdt, t);
+    stepper.Initialize(x, dxdt, t, dt_guess);
+    Witness g0{}, g1{};
+    Observables o0{}, o1{};
+    sys.Probe(t, x, dxdt, g0, o0);
     std::array<bool, K> armed{};
     for (int k = 0; k < K; ++k) armed[k] = g0[k] > 0;
-    Observables o0 = observe(t, x);
     offer(t, o0);
+    Witness g_prev = g0;  // witnesses at the current step's start (cached)
 
     bool phase_done = false;
     while (!phase_done) {
@@ -185,18 +357,16 @@ void RunHybrid(System& sys, const Scenario& sc, const SimOptions& opt, SimResult
              fmt::format("more than {} integration steps at t = {:.9g} s", opt.max_steps, t));
         return;
       }
-      double ta, tb1;
-      try {
-        std::tie(ta, tb1) = dense.do_step(std::ref(sys));
-      } catch (const odeint::step_adjustment_error&) {
+      if (!stepper.DoStep(sys)) {
         fail(SimStatus::kStepUnderflow,
              fmt::format("step size underflow (tolerance rtol = {:g} not met) at t = {:.9g} s",
                          opt.rtol, t));
         return;
       }
+      const double ta = stepper.previous_time(), tb1 = stepper.time();
       ++steps;
-      dt_guess = dense.current_time_step();
-      if (!is_finite(dense.current_state())) {
+      dt_guess = stepper.next_step();
+      if (!is_finite(stepper.state())) {
         fail(SimStatus::kNonFinite, fmt::format("non-finite state at t = {:.9g} s", tb1));
         return;
       }
@@ -204,12 +374,20 @@ void RunHybrid(System& sys, const Scenario& sc, const SimOptions& opt, SimResult
         fail(SimStatus::kStepUnderflow, fmt::format("step size underflow at t = {:.9g} s", ta));
         return;
       }
-      // The step's end, clipped to t_end.
+      // The step's end, clipped to t_end. Unclipped, the FSAL derivative gives the
+      // observables there for free.
       const bool last = tb1 >= t_end;
       const double tb = last ? t_end : tb1;
-      State xb{};
-      if (last) dense.calc_state(tb, xb); else xb = dense.current_state();
-      sys.Witnesses(tb, xb, g1);
+      State xb;
+      bool o1_valid = false;
+      if (last) {
+        stepper.CalcState(tb, xb);
+        sys.Witnesses(tb, xb, g1);
+      } else {
+        xb = stepper.state();
+        sys.Probe(tb, xb, stepper.deriv(), g1, o1);
+        o1_valid = true;
+      }
 
       // Earliest event in (ta, tb].
       int k_ev = -1;
@@ -217,20 +395,14 @@ void RunHybrid(System& sys, const Scenario& sc, const SimOptions& opt, SimResult
       for (int k = 0; k < K; ++k) {
         if (armed[k]) {
           if (g1[k] <= 0) {
-            const double ga = [&] {
-              std::array<double, K> gg{};
-              State xa{};
-              dense.calc_state(ta, xa);
-              sys.Witnesses(ta, xa, gg);
-              return gg[k];
-            }();
+            const double ga = g_prev[k];
             if (ga <= 0) {  // crossed at the step's start (restart point)
               if (ta <= t_ev) { t_ev = ta; k_ev = k; }
               continue;
             }
             auto gk = [&](double tt) {
-              std::array<double, K> gg{};
-              dense.calc_state(tt, xi);
+              Witness gg{};
+              stepper.CalcState(tt, xi);
               sys.Witnesses(tt, xi, gg);
               return gg[k];
             };
@@ -246,20 +418,25 @@ void RunHybrid(System& sys, const Scenario& sc, const SimOptions& opt, SimResult
       }
 
       const double t_stop = (k_ev >= 0) ? t_ev : tb;
-      State xs{};
-      if (t_stop == tb1) xs = dense.current_state(); else dense.calc_state(t_stop, xs);
+      State xs;
+      if (t_stop == tb1) {
+        xs = stepper.state();
+      } else {
+        stepper.CalcState(t_stop, xs);
+        o1_valid = false;
+      }
+      if (!o1_valid) o1 = observe(t_stop, xs);
 
       // Extrema of the observables inside (ta, t_stop): roots of their derivatives.
-      Observables o1 = observe(t_stop, xs);
       auto interior_max = [&](auto get_q, auto get_dq, ExtremumTracker& tr, double sign) {
         const double da = sign * get_dq(o0), db = sign * get_dq(o1);
         if (da > 0 && db < 0) {
           auto h = [&](double tt) {
-            dense.calc_state(tt, xi);
+            stepper.CalcState(tt, xi);
             return sign * get_dq(observe(tt, xi));
           };
           const double tm = RootIllinois(h, ta, da, t_stop, db, 1e-13 * std::max(1.0, t_stop));
-          dense.calc_state(tm, xi);
+          stepper.CalcState(tm, xi);
           tr.Offer(tm, sign * get_q(observe(tm, xi)));
         }
       };
@@ -274,15 +451,32 @@ void RunHybrid(System& sys, const Scenario& sc, const SimOptions& opt, SimResult
                      [](const Observables& o) { return o.dvel; }, v_min, -1.0);
       }
       offer(t_stop, o1);
-      emit_until(t_stop, true);
+      emit_dense(t_stop);
+      if (k_ev < 0 && !last) {
+        // Aim the next step just past the earliest predicted crossing (witness
+        // extrapolated linearly from this step). Past a switch the mode's right-hand
+        // side is unphysical (e.g. Stribeck friction with the wrong sign of ω), so a
+        // step reaching far beyond it is rejected; the part beyond the event is
+        // discarded anyway, so a shorter step costs nothing.
+        double tau = std::numeric_limits<double>::infinity();
+        for (int k = 0; k < K; ++k)
+          if (armed[k] && g1[k] > 0 && g1[k] < g_prev[k])
+            tau = std::min(tau, g1[k] * (tb - ta) / (g_prev[k] - g1[k]));
+        if (tau < stepper.next_step())
+          stepper.limit_next_step(std::max(kEventAim * tau, kEventAimFloor * opt.max_step));
+      }
       o0 = o1;
+      g_prev = g1;
       t = t_stop;
       x = xs;
+      o_last = o1;
+      o_last_valid = true;
 
       if (k_ev >= 0) {
         // Reset map, then consistent modes; a new phase starts at t.
         sys.Apply(k_ev, t, x, res);
         sys.InitModes(t, x);
+        o_last_valid = false;
         if (++switches > opt.max_switches) {
           fail(SimStatus::kTooManySwitches,
                fmt::format("more than {} mode switches by t = {:.9g} s (chattering)",
@@ -296,8 +490,8 @@ void RunHybrid(System& sys, const Scenario& sc, const SimOptions& opt, SimResult
     }
   }
 
-  // Final values at t_end.
-  Observables of = observe(t_end, x);
+  // Final values at t_end (in the final modes).
+  const Observables of = o_last_valid ? o_last : observe(t_end, x);
   m.final_force = of.force;
   m.final_disp = of.disp;
   m.peak_force = f_max.value;

@@ -3,6 +3,7 @@
 
 #include "hybrid.hpp"
 #include "models.hpp"
+#include "rhs_probe.hpp"
 
 namespace hrimpact::detail {
 namespace {
@@ -40,19 +41,21 @@ struct PmlaSystem {
       s = v0 * t - 0.5 * robot.decel * t * t; sd = v0 - robot.decel * t; sdd = -robot.decel;
     }
   }
-  // Compression, its rate, and the raw spring-damper force.
-  struct ContactState { double x, xd, f_raw, f; };
-  ContactState ContactAt(double t, double phi, double omega) const {
-    double s, sd, sdd;
-    Robot(t, s, sd, sdd);
-    const double c = std::cos(phi);
-    ContactState k;
-    k.x = s - p.r * std::sin(phi);
-    k.xd = sd - p.r * c * omega;
+  // Kinematics at a point: robot motion, sin/cos of φ (one evaluation), compression,
+  // its rate, the raw spring-damper force and the actual force.
+  struct Kin { double s, sd, sdd, sn, c, x, xd, f_raw, f; };
+  Kin KinAt(double t, double phi, double omega) const {
+    Kin k;
+    Robot(t, k.s, k.sd, k.sdd);
+    k.sn = std::sin(phi);
+    k.c = std::cos(phi);
+    k.x = k.s - p.r * k.sn;
+    k.xd = k.sd - p.r * k.c * omega;
     k.f_raw = p.Kr * k.x + p.br * k.xd;
     k.f = (!unilateral || pushing) ? k.f_raw : 0.0;
     return k;
   }
+  double ForceAt(double t, double phi, double omega) const { return KinAt(t, phi, omega).f; }
   // Friction torque N in slip direction d (eq. 11-12), with |ω| = d ω.
   double Friction(double omega) const {
     const double d = elbow;
@@ -62,14 +65,21 @@ struct PmlaSystem {
   void operator()(const State& x, State& dxdt, double t) const {
     ++rhs_evals;
     const double phi = x[0], omega = x[1];
-    const double f = ContactAt(t, phi, omega).f;
-    double n_fr = 0, wd = 0;
-    if (elbow != 0) {
-      n_fr = Friction(omega);
-      wd = (p.r * f - p.b * omega - n_fr) / p.J;
+    if (elbow == 0) {
+      // Stuck: φ and ω are frozen (the force only matters for the energy terms).
+      dxdt[0] = 0.0;
+      dxdt[1] = 0.0;
+      if constexpr (kEnergy) {
+        dxdt[2] = p.r * ForceAt(t, phi, omega) * omega;
+        dxdt[3] = p.b * omega * omega;
+        dxdt[4] = 0.0;
+      }
+      return;
     }
-    dxdt[0] = elbow != 0 ? omega : 0.0;
-    dxdt[1] = wd;
+    const double f = ForceAt(t, phi, omega);
+    const double n_fr = Friction(omega);
+    dxdt[0] = omega;
+    dxdt[1] = (p.r * f - p.b * omega - n_fr) / p.J;
     if constexpr (kEnergy) {
       dxdt[2] = p.r * f * omega;
       dxdt[3] = p.b * omega * omega;
@@ -77,12 +87,35 @@ struct PmlaSystem {
     }
   }
 
-  void Witnesses(double t, const State& x, std::array<double, kNumWitness>& g) const {
-    const ContactState k = ContactAt(t, x[0], x[1]);
+  void WitnessesOf(double t, const State& x, const Kin& k,
+                   std::array<double, kNumWitness>& g) const {
     g[0] = stopped ? 1.0 : t_imp - t;
     g[1] = elbow == 0 ? Ns - std::abs(p.r * k.f) : elbow * x[1];
     if (!unilateral) g[2] = 1.0;
     else g[2] = pushing ? k.f_raw : -std::min(k.x, k.f_raw);
+  }
+  Observables ObserveOf(const State& x, const State& dxdt, const Kin& k) const {
+    const double phi = x[0], omega = x[1], wd = dxdt[1];
+    Observables o;
+    o.disp = p.r * k.sn;
+    o.vel = p.r * k.c * omega;
+    o.ddisp = o.vel;
+    o.dvel = -p.r * k.sn * omega * omega + p.r * k.c * wd;
+    o.force = k.f;
+    const double xdd = k.sdd - o.dvel;
+    o.dforce = (!unilateral || pushing) ? p.Kr * k.xd + p.br * xdd : 0.0;
+    o.rotation = std::abs(phi);
+    return o;
+  }
+
+  void Witnesses(double t, const State& x, std::array<double, kNumWitness>& g) const {
+    WitnessesOf(t, x, KinAt(t, x[0], x[1]), g);
+  }
+  void Probe(double t, const State& x, const State& dxdt, std::array<double, kNumWitness>& g,
+             Observables& o) const {
+    const Kin k = KinAt(t, x[0], x[1]);
+    WitnessesOf(t, x, k, g);
+    o = ObserveOf(x, dxdt, k);
   }
 
   void Apply(int k, double t, State& x, SimResult& res) {
@@ -91,12 +124,12 @@ struct PmlaSystem {
       res.events.push_back({t, Event::Kind::kRobotStop, -1});
     } else if (k == 1) {
       if (elbow == 0) {
-        const double f = ContactAt(t, x[0], x[1]).f;
+        const double f = ForceAt(t, x[0], x[1]);
         elbow = (p.r * f >= 0) ? 1 : -1;
         res.events.push_back({t, Event::Kind::kStickToSlip, 0});
       } else {
         x[1] = 0.0;
-        const double rf = p.r * ContactAt(t, x[0], 0.0).f;
+        const double rf = p.r * ForceAt(t, x[0], 0.0);
         if (std::abs(rf) <= Ns) {
           elbow = 0;
           res.events.push_back({t, Event::Kind::kSlipToStick, 0});
@@ -120,36 +153,19 @@ struct PmlaSystem {
     // Stuck but the torque already exceeds the static limit: break away now
     // (at t = 0: r br v_init >= Ns).
     if (elbow == 0) {
-      const double rf = p.r * ContactAt(t, x[0], x[1]).f;
+      const double rf = p.r * ForceAt(t, x[0], x[1]);
       if (std::abs(rf) >= Ns && rf != 0) elbow = rf > 0 ? 1 : -1;
     }
     (void)x;
   }
 
   Observables Observe(double t, const State& x, const State& dxdt) const {
-    double s, sd, sdd;
-    Robot(t, s, sd, sdd);
-    const double phi = x[0], omega = x[1], wd = dxdt[1];
-    const double c = std::cos(phi), sn = std::sin(phi);
-    const ContactState k = ContactAt(t, phi, omega);
-    Observables o;
-    o.disp = p.r * sn;
-    o.vel = p.r * c * omega;
-    o.ddisp = o.vel;
-    o.dvel = -p.r * sn * omega * omega + p.r * c * wd;
-    o.force = k.f;
-    const double xdd = sdd - o.dvel;
-    o.dforce = (!unilateral || pushing) ? p.Kr * k.xd + p.br * xdd : 0.0;
-    o.rotation = std::abs(phi);
-    return o;
+    return ObserveOf(x, dxdt, KinAt(t, x[0], x[1]));
   }
 
   Sample MakeSample(double t, const State& x) const {
-    double s, sd, sdd;
-    Robot(t, s, sd, sdd);
-    const ContactState k = ContactAt(t, x[0], x[1]);
-    return Sample{t, s, k.f, k.x, x[0], x[1], 0.0, 0.0,
-                  p.r * std::sin(x[0]), p.r * std::cos(x[0]) * x[1], elbow, 0};
+    const Kin k = KinAt(t, x[0], x[1]);
+    return Sample{t, k.s, k.f, k.x, x[0], x[1], 0.0, 0.0, p.r * k.sn, p.r * k.c * x[1], elbow, 0};
   }
 
   bool Stationary() const { return stopped && elbow == 0; }
@@ -175,6 +191,22 @@ void SimulatePmla(const PmlaParams& p, const Scenario& sc, const SimOptions& opt
     PmlaSystem<2> sys(p, sc);
     RunHybrid(sys, sc, opt, res);
   }
+}
+
+double PmlaRhsProbe(const PmlaParams& p, const Scenario& sc, long n) {
+  PmlaSystem<2> sys(p, sc);
+  sys.elbow = 1;  // slipping: the full right-hand side (contact, Stribeck friction)
+  PmlaSystem<2>::State x{0.01, 0.3}, dx{};
+  double t = 0.01, acc = 0;
+  for (long i = 0; i < n; ++i) {
+    sys(x, dx, t);
+    // Chain the next state on this derivative, as the stages of a step do.
+    x[0] += 1e-9 * dx[0];
+    x[1] += 1e-9 * dx[1];
+    t += 1e-9;
+    acc += dx[1];
+  }
+  return acc + x[0];
 }
 
 }  // namespace hrimpact::detail

@@ -1,0 +1,17 @@
+// Raw right-hand-side evaluation loops, for measuring ns per RHS evaluation (benchmarks,
+// `hrimpact bench`). Private header.
+#pragma once
+
+#include "hrimpact/params.hpp"
+#include "hrimpact/simulate.hpp"
+
+namespace hrimpact::detail {
+
+/// Evaluates the PMLA's right-hand side (elbow slipping) `n` times along a chained
+/// state, each evaluation depending on the previous one as the stages of a dopri5 step
+/// do. Returns a checksum (keeps the loop from being optimized away).
+double PmlaRhsProbe(const PmlaParams& p, const Scenario& sc, long n);
+/// Same for the human arm (both joints slipping).
+double HumanRhsProbe(const HumanParams& p, const Scenario& sc, long n);
+
+}  // namespace hrimpact::detail
