@@ -134,7 +134,7 @@ SpecificArea ParseSite(const toml::table& t, std::string_view src, std::string_v
     } else {
       throw InputError(fmt::format("{}: unknown key '{}' in [[{}]] (expected id, name, number, "
                                    "pressure_qs)",
-                                   Where(src, node.source()), k, what));
+                                   Where(src, key.source()), k, what));
     }
   }
   Require(t, src, fmt::format("[[{}]]", what), {"id", "pressure_qs"});
@@ -170,7 +170,7 @@ BodyRegion ParseRegion(const toml::table& t, std::string_view src, std::string_v
     } else {
       throw InputError(fmt::format("{}: unknown key '{}' in [region.{}] (expected name, force_qs, "
                                    "stiffness, mass, site)",
-                                   Where(src, node.source()), k, id));
+                                   Where(src, key.source()), k, id));
     }
   }
   Require(t, src, fmt::format("[region.{}]", id), {"force_qs", "stiffness", "mass", "site"});
@@ -205,7 +205,7 @@ IsoData ParseIsoText(std::string_view text, std::string_view src) {
     else
       throw InputError(fmt::format("{}: unknown key '{}' (expected standard, tables, "
                                    "transient_factor, region)",
-                                   Where(src, node.source()), k));
+                                   Where(src, key.source()), k));
   }
   if (d.standard.empty())
     throw InputError(fmt::format("{}:1:1: missing key 'standard' (cite the standard's version)", src));
