@@ -349,6 +349,21 @@ SafetyVerdict Judge(const BodyRegion& region, const Metrics& m, std::optional<do
   return v;
 }
 
+VerdictSummary JudgeSummary(const BodyRegion& region, const SpecificArea& site, const Metrics& m,
+                            std::optional<double> area) {
+  const double clamp = std::max(0.0, m.final_force);
+  VerdictSummary v{true, 1e300};
+  auto check = [&](double value, double limit) {
+    v.pass = v.pass && value <= limit;
+    v.margin = std::min(v.margin, (limit - value) / limit * 100.0);
+  };
+  check(m.peak_force, region.ForceLimit(ContactType::kTransient));
+  if (area) check(m.peak_force / *area, region.PressureLimit(ContactType::kTransient, site));
+  check(clamp, region.ForceLimit(ContactType::kQuasiStatic));
+  if (area) check(clamp / *area, region.PressureLimit(ContactType::kQuasiStatic, site));
+  return v;
+}
+
 // ---------------------------------------------------------------------------------------
 // Model side.
 

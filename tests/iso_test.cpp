@@ -220,6 +220,22 @@ TEST(IsoJudge, MarginsAndVerdict) {
   EXPECT_EQ(v.checks[2].value, 0);
 }
 
+TEST(IsoJudge, SummaryMatchesTheFullVerdict) {
+  const BodyRegion& ua = Bundled().Region("upper-arm");
+  for (double peak : {50.0, 250.0, 310.0})
+    for (double fin : {-2.0, 10.0, 151.0})
+      for (std::optional<double> area : {std::optional<double>{}, std::optional<double>(0.5),
+                                         std::optional<double>(2.0)}) {
+        Metrics m;
+        m.peak_force = peak;
+        m.final_force = fin;
+        const SafetyVerdict v = Judge(ua, m, area, "humerus");
+        const VerdictSummary s = JudgeSummary(ua, ua.Site("humerus"), m, area);
+        EXPECT_EQ(s.pass, v.pass);
+        EXPECT_DOUBLE_EQ(s.margin, v.checks[v.governing].margin);
+      }
+}
+
 // ------------------------------------------------------------------------ model side
 
 TEST(IsoModel, EffectiveMassPmlaIsJOverR2) {

@@ -144,6 +144,16 @@ struct SafetyVerdict {
 SafetyVerdict Judge(const BodyRegion& region, const Metrics& metrics,
                     std::optional<double> area, std::string_view site = {});
 
+/// Allocation-free summary of Judge for per-row use (a sweep's pass/fail column): the
+/// smallest margin [%] over the same checks and whether all pass. Resolve `site` once
+/// with BodyRegion::Site.
+struct VerdictSummary {
+  bool pass = true;
+  double margin = 0;  ///< smallest margin [%]
+};
+VerdictSummary JudgeSummary(const BodyRegion& region, const SpecificArea& site,
+                            const Metrics& metrics, std::optional<double> area);
+
 /// The model's effective mass at the impact point in the direction of the contact force
 /// [kg], from the inertia as the model uses it:
 ///   PMLA: J / r^2;
