@@ -1,8 +1,193 @@
-// hrimpact sweep — placeholder until its issue lands (replaced by the real command).
+// hrimpact sweep: a cartesian grid (or Monte Carlo samples) of scenarios and parameters,
+// simulated in parallel, one CSV row per scenario in a deterministic order.
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "cli_common.hpp"
 #include "commands.hpp"
+#include "hrimpact/error.hpp"
+#include "hrimpact/sweep.hpp"
 
 namespace hrimpact::cli {
+namespace {
 
-void RegisterSweep(CLI::App& app) { (void)app; }
+struct SweepArgs {
+  std::string model, depth, decel, params, contact = "bilateral", output = "-";
+  std::vector<std::string> sets;
+  int threads = 0;
+  std::uint64_t random = 0;
+  std::uint64_t seed = 1;
+  double t_end = 0.5, rtol = 1e-6;
+  bool quiet = false;
+};
+
+// Streams the CSV to a temporary file beside the target and renames it at the end, so
+// a reader never sees a partial file (as WriteFileAtomic, without holding it in memory).
+class AtomicStream {
+ public:
+  explicit AtomicStream(const std::string& path) : path_(path) {
+    namespace fs = std::filesystem;
+    if (path == "-") {
+      file_ = stdout;
+      return;
+    }
+    const fs::path target(path);
+    const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec))
+      throw InputError(fmt::format("--output {}: folder '{}' does not exist", path, dir.string()));
+    if (fs::is_directory(target, ec))
+      throw InputError(fmt::format("--output {}: is a folder", path));
+    tmp_ = (dir / fmt::format(".{}.tmp{}", target.filename().string(), ::getpid())).string();
+    file_ = std::fopen(tmp_.c_str(), "wb");
+    if (!file_) throw InputError(fmt::format("--output {}: cannot write (permission?)", path));
+  }
+  ~AtomicStream() {
+    if (file_ && file_ != stdout) {
+      std::fclose(file_);
+      std::error_code ec;
+      std::filesystem::remove(tmp_, ec);
+    }
+  }
+  void Write(std::string_view s) {
+    if (std::fwrite(s.data(), 1, s.size(), file_) != s.size())
+      throw InputError(fmt::format("--output {}: write failed (disk full?)", path_));
+  }
+  void Commit() {
+    if (file_ == stdout) {
+      std::fflush(stdout);
+      return;
+    }
+    const bool ok = std::fflush(file_) == 0;
+    std::fclose(file_);
+    file_ = nullptr;
+    std::error_code ec;
+    if (!ok) {
+      std::filesystem::remove(tmp_, ec);
+      throw InputError(fmt::format("--output {}: write failed (disk full?)", path_));
+    }
+    std::filesystem::rename(tmp_, path_, ec);
+    if (ec) {
+      std::filesystem::remove(tmp_, ec);
+      throw InputError(fmt::format("--output {}: cannot replace file: {}", path_, ec.message()));
+    }
+  }
+
+ private:
+  std::string path_, tmp_;
+  std::FILE* file_ = nullptr;
+};
+
+void RunSweepCommand(const SweepArgs& a) {
+  const ModelKind kind = ParseModelFlag(a.model);
+  const bool random = a.random > 0;
+  SweepPlan plan;
+  // --set NAME=A:B:STEP sweeps NAME; --set NAME=VALUE fixes it (like `simulate --set`).
+  std::vector<std::string> fixed;
+  std::vector<std::pair<std::string, std::string>> swept;
+  for (const auto& s : a.sets) {
+    const auto eq = s.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw InputError(fmt::format("--set '{}': expected NAME=A:B:STEP or NAME=VALUE", s));
+    if (s.find(':', eq) != std::string::npos) swept.emplace_back(s.substr(0, eq), s.substr(eq + 1));
+    else fixed.push_back(s);
+  }
+  plan.base = LoadModelParams(kind, a.params, fixed);
+  plan.contact = ParseContactFlag(a.contact);
+  plan.t_end = RequirePositive(a.t_end, "--t-end");
+  if (!(a.rtol >= 1e-13 && a.rtol < 1))
+    throw InputError(fmt::format("--rtol: must be in [1e-13, 1) (got {})", a.rtol));
+  plan.options.rtol = a.rtol;
+  plan.random = a.random;
+  plan.seed = a.seed;
+  plan.axes.push_back(ParseSweepAxis("depth", a.depth, kind, random, "--depth"));
+  plan.axes.push_back(ParseSweepAxis("decel", a.decel, kind, random, "--decel"));
+  for (const auto& [name, range] : swept) {
+    const std::string flag = fmt::format("--set {}", name);
+    if (name == "depth" || name == "decel")
+      throw InputError(fmt::format("{}: use --{} for the robot's motion", flag, name));
+    plan.axes.push_back(ParseSweepAxis(name, range, kind, random, flag));
+  }
+  if (std::string why = plan.Validate(); !why.empty())
+    throw InputError(fmt::format("sweep: {}", why));
+  int threads = a.threads;
+  if (threads < 0) throw InputError(fmt::format("--threads: must be >= 1 (got {})", threads));
+  if (threads == 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+
+  const std::size_t total = plan.size();
+  AtomicStream out(a.output);
+  out.Write(SweepCsvHeader(plan));
+  std::string buf;
+  std::size_t failed = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto last = t0;
+  const bool tty = ::isatty(2) != 0;
+  SweepRunOptions ro;
+  ro.threads = threads;
+  if (!a.quiet) {
+    ro.progress = [&](std::size_t done, std::size_t n) {
+      const auto now = std::chrono::steady_clock::now();
+      const double since = std::chrono::duration<double>(now - last).count();
+      if (done < n && since < (tty ? 0.25 : 5.0)) return;
+      last = now;
+      const double el = std::chrono::duration<double>(now - t0).count();
+      const double eta = done > 0 ? el * static_cast<double>(n - done) / static_cast<double>(done) : 0;
+      std::fprintf(stderr, "%ssweep: %zu / %zu scenarios (%.1f %%), %.1f s elapsed, %.1f s left%s",
+                   tty ? "\r" : "", done, n, 100.0 * static_cast<double>(done) / static_cast<double>(n),
+                   el, eta, tty ? (done == n ? "\n" : "") : "\n");
+      std::fflush(stderr);
+    };
+  }
+  RunSweep(plan, ro, [&](std::span<const SweepRow> rows) {
+    buf.clear();
+    AppendSweepCsv(plan, rows, buf);
+    for (const auto& r : rows) failed += r.status != SimStatus::kOk;
+    out.Write(buf);
+  });
+  out.Commit();
+  if (!a.quiet) {
+    const double el =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::fprintf(stderr, "sweep: %zu scenarios in %.2f s on %d thread%s (%.1f us each)\n", total,
+                 el, threads, threads == 1 ? "" : "s", 1e6 * el / static_cast<double>(std::max<std::size_t>(1, total)));
+  }
+  if (failed > 0)
+    std::fprintf(stderr, "hrimpact: warning: %zu of %zu simulations failed (see the status column)\n",
+                 failed, total);
+}
+
+}  // namespace
+
+void RegisterSweep(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "sweep", "Simulate a grid (or Monte Carlo samples) of scenarios/parameters, one CSV row each");
+  auto a = std::make_shared<SweepArgs>();
+  cmd->add_option("--model", a->model, "pmla | human")->required();
+  cmd->add_option("--depth", a->depth, "stop depth range A:B:STEP (e.g. 5mm:30mm:5mm), or a value")
+      ->required();
+  cmd->add_option("--decel", a->decel, "deceleration range A:B:STEP [m/s^2], or a value")->required();
+  cmd->add_option("--set", a->sets,
+                  "sweep a parameter NAME=A:B:STEP (repeatable, cartesian grid), or fix NAME=VALUE");
+  cmd->add_option("--params", a->params, "parameter file (TOML) for the values not swept");
+  cmd->add_option("--contact", a->contact, "bilateral (default) | unilateral");
+  cmd->add_option("--threads", a->threads, "worker threads (default: all cores)");
+  cmd->add_option("--random", a->random,
+                  "Monte Carlo: N samples, each input uniform in its range A:B (no step)");
+  cmd->add_option("--seed", a->seed, "seed of --random (default 1); sample i depends on (seed, i) only");
+  cmd->add_option("--t-end", a->t_end, "end time [s] (default 0.5)");
+  cmd->add_option("--rtol", a->rtol, "relative tolerance (default 1e-6)");
+  cmd->add_option("--output", a->output, "CSV file (written atomically), or - for stdout (default)");
+  cmd->add_flag("--quiet", a->quiet, "no progress on stderr");
+  cmd->callback([a] { RunSweepCommand(*a); });
+}
 
 }  // namespace hrimpact::cli
