@@ -78,6 +78,7 @@ install(TARGETS hrimpact EXPORT hrimpactTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS hrimpact_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/hrimpact DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES data/iso15066.toml DESTINATION ${CMAKE_INSTALL_DATADIR}/hrimpact)
 install(EXPORT hrimpactTargets NAMESPACE hrimpact:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hrimpact)
 include(CMakePackageConfigHelpers)
 file(WRITE ${CMAKE_BINARY_DIR}/hrimpactConfig.cmake.in
