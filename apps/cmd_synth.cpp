@@ -1,8 +1,91 @@
-// hrimpact synth — placeholder until its issue lands (replaced by the real command).
+// hrimpact synth: a synthetic campaign of the paper's experiment grid.
+#include <cstdio>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "cli_common.hpp"
 #include "commands.hpp"
+#include "hrimpact/error.hpp"
+#include "hrimpact/synth.hpp"
+#include "hrimpact/units.hpp"
 
 namespace hrimpact::cli {
 
-void RegisterSynth(CLI::App& app) { (void)app; }
+namespace {
+struct SynthArgs {
+  std::string model, out, params, depths, decels, ringing, contact = "bilateral";
+  std::vector<std::string> sets;
+  double rate = 1000, pre_trigger = 0.05, duration = 0.5, noise_force = 0.2, noise_vel = -1,
+         noise_disp = 5e-5;
+  std::uint64_t seed = 1;
+};
+
+std::vector<std::string> SplitList(const std::string& s) {
+  std::vector<std::string> out;
+  std::size_t a = 0;
+  while (a <= s.size()) {
+    const std::size_t c = s.find(',', a);
+    const std::string item = s.substr(a, c == std::string::npos ? std::string::npos : c - a);
+    if (!item.empty()) out.push_back(item);
+    if (c == std::string::npos) break;
+    a = c + 1;
+  }
+  return out;
+}
+}  // namespace
+
+void RegisterSynth(CLI::App& app) {
+  auto* cmd = app.add_subcommand("synth", "Write a synthetic campaign (campaign.toml + CSVs)");
+  auto a = std::make_shared<SynthArgs>();
+  cmd->add_option("--model", a->model, "pmla | human")->required();
+  cmd->add_option("--out", a->out, "output folder")->required();
+  cmd->add_option("--params", a->params, "true parameters (TOML); default: the model's defaults");
+  cmd->add_option("--set", a->sets, "override a true parameter NAME=VALUE (repeatable)");
+  cmd->add_option("--depths", a->depths, "stop depths, e.g. 5mm,10mm (default: MODEL.md §5 grid)");
+  cmd->add_option("--decels", a->decels, "decelerations [m/s^2], e.g. 1,2,3 (default 1..5)");
+  cmd->add_option("--contact", a->contact, "bilateral (default) | unilateral");
+  cmd->add_option("--rate", a->rate, "sample rate [Hz] (default 1000)");
+  cmd->add_option("--pre-trigger", a->pre_trigger, "logging before contact [s] (default 0.05)");
+  cmd->add_option("--duration", a->duration, "logging after contact [s] (default 0.5)");
+  cmd->add_option("--noise-force", a->noise_force, "force noise sigma [N] (default 0.2)");
+  cmd->add_option("--noise-vel", a->noise_vel,
+                  "velocity noise sigma: PMLA omega [rad/s] (default 0.02), human vel [m/s] (0.002)");
+  cmd->add_option("--noise-disp", a->noise_disp, "displacement noise sigma [m] (default 5e-5)");
+  cmd->add_option("--ringing", a->ringing, "force-sensor resonance after the peak: HZ,DAMPING,AMPLITUDE[N]");
+  cmd->add_option("--seed", a->seed, "random seed (same seed: byte-identical files)");
+  cmd->callback([a] {
+    const ModelKind kind = ParseModelFlag(a->model);
+    SynthOptions o;
+    o.params = LoadModelParams(kind, a->params, a->sets);
+    for (const auto& d : SplitList(a->depths))
+      o.depths.push_back(RequirePositive(ParseLength(d, "--depths"), "--depths"));
+    for (const auto& d : SplitList(a->decels))
+      o.decels.push_back(RequirePositive(ParseNumber(d, "--decels", "m/s^2"), "--decels"));
+    if (!a->depths.empty() && o.depths.empty()) throw InputError("--depths: empty list");
+    if (!a->decels.empty() && o.decels.empty()) throw InputError("--decels: empty list");
+    o.contact = ParseContactFlag(a->contact);
+    o.rate = RequirePositive(a->rate, "--rate");
+    o.pre_trigger = RequirePositive(a->pre_trigger, "--pre-trigger");
+    o.duration = RequirePositive(a->duration, "--duration");
+    o.noise_force = a->noise_force;
+    o.noise_vel = a->noise_vel;
+    o.noise_disp = a->noise_disp;
+    if (!a->ringing.empty()) {
+      const auto parts = SplitList(a->ringing);
+      if (parts.size() != 3)
+        throw InputError(fmt::format("--ringing: '{}' must be HZ,DAMPING,AMPLITUDE", a->ringing));
+      o.ringing.hz = ParseNumber(parts[0], "--ringing", "Hz");
+      o.ringing.damping = ParseNumber(parts[1], "--ringing");
+      o.ringing.amplitude = ParseNumber(parts[2], "--ringing", "N");
+    }
+    if (a->noise_force < 0) throw InputError("--noise-force: must be >= 0");
+    if (a->noise_disp < 0) throw InputError("--noise-disp: must be >= 0");
+    o.seed = a->seed;
+    WriteSynthCampaign(a->out, o);
+    std::printf("wrote synthetic %s campaign to %s (seed %llu)\n", a->model.c_str(), a->out.c_str(),
+                static_cast<unsigned long long>(a->seed));
+  });
+}
 
 }  // namespace hrimpact::cli

@@ -1,0 +1,51 @@
+// Validation of parameters on a campaign: per-experiment peak errors and RMSE (the paper's
+// §3.1.9 / §3.2.7 made numeric).
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "hrimpact/campaign.hpp"
+#include "hrimpact/params.hpp"
+#include "hrimpact/simulate.hpp"
+
+namespace hrimpact {
+
+/// One experiment's comparison. Measured peaks are taken on a Savitzky–Golay smoothed copy
+/// (quadratic, ±5 ms) so that sensor noise does not inflate them; the model's are those of
+/// the continuous solution (MODEL.md §7).
+struct ValidationRow {
+  std::string name;
+  bool train = false;
+  double depth = 0, decel = 0;
+  double peak_force_meas = 0, peak_force_model = 0, err_force_pct = 0;   ///< [N], [%]
+  bool has_vel = false;
+  Channel vel_channel = Channel::kVel;  ///< omega (PMLA gyroscope) or vel
+  double peak_vel_meas = 0, peak_vel_model = 0, err_vel_pct = 0;         ///< max |.|
+  bool has_disp = false;
+  double max_disp_meas = 0, max_disp_model = 0, err_disp_pct = 0;        ///< [m], [%]
+  std::array<double, kNumChannels> rmse{};  ///< per channel (SI), NaN when absent
+};
+
+/// Summary over a group of rows (mean and max of |error| in %).
+struct ValidationStats {
+  int count = 0;
+  double mean_force = 0, max_force = 0, mean_vel = 0, max_vel = 0, mean_disp = 0, max_disp = 0;
+};
+
+struct ValidationReport {
+  std::vector<ValidationRow> rows;
+  ValidationStats held_out, train, all;
+};
+
+/// Simulates every experiment with `params` and compares. Experiments named in `train`
+/// are marked as training ones. Throws std::runtime_error when a simulation fails.
+ValidationReport Validate(const Campaign& campaign, const ModelParams& params,
+                          const std::vector<std::string>& train,
+                          Contact contact = Contact::kBilateral);
+
+/// The `train = [...]` list of a parameter file's [meta] (written by `hrimpact fit`), or empty.
+std::vector<std::string> ReadTrainList(const std::string& params_path);
+
+}  // namespace hrimpact

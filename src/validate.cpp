@@ -1,0 +1,138 @@
+// Validation: peak errors and RMSE per experiment.
+#include "hrimpact/validate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include "hrimpact/criterion.hpp"
+
+namespace hrimpact {
+namespace {
+
+double Pct(double model, double meas) {
+  return std::abs(meas) > 0 ? 100.0 * (model - meas) / std::abs(meas) : 0.0;
+}
+
+void Accumulate(ValidationStats& s, const ValidationRow& r) {
+  ++s.count;
+  auto add = [&](double& mean, double& mx, double e) {
+    mean += std::abs(e);
+    mx = std::max(mx, std::abs(e));
+  };
+  add(s.mean_force, s.max_force, r.err_force_pct);
+  if (r.has_vel) add(s.mean_vel, s.max_vel, r.err_vel_pct);
+  if (r.has_disp) add(s.mean_disp, s.max_disp, r.err_disp_pct);
+}
+
+void Finish(ValidationStats& s, const std::vector<ValidationRow>& rows, int which) {
+  int nv = 0, nd = 0;
+  for (const auto& r : rows)
+    if (which < 0 || r.train == (which == 1)) {
+      nv += r.has_vel;
+      nd += r.has_disp;
+    }
+  if (s.count) s.mean_force /= s.count;
+  if (nv) s.mean_vel /= nv;
+  if (nd) s.mean_disp /= nd;
+}
+
+}  // namespace
+
+ValidationReport Validate(const Campaign& c, const ModelParams& params,
+                          const std::vector<std::string>& train, Contact contact) {
+  ValidationReport rep;
+  Workspace ws;
+  std::vector<Sample> samples;
+  SimOptions opt;
+  opt.store_samples = false;
+  for (const Experiment& e : c.experiments) {
+    ValidationRow r;
+    r.name = e.name;
+    r.train = std::find(train.begin(), train.end(), e.name) != train.end();
+    r.depth = e.robot.depth;
+    r.decel = e.robot.decel;
+    const std::vector<double> times(e.t.begin() + static_cast<std::ptrdiff_t>(e.onset), e.t.end());
+    Scenario sc;
+    sc.robot = e.robot;
+    sc.contact = contact;
+    sc.t_end = std::max(times.back(), 1e-6);
+    const SimResult& res = SimulateAt(params, sc, opt, ws, times, samples);
+    if (res.status != SimStatus::kOk)
+      throw std::runtime_error(fmt::format("validate: simulation of {} failed: {}", e.name, res.message));
+    const Metrics m = res.metrics;
+    const int hw = std::clamp(static_cast<int>(std::lround(0.005 / e.dt)), 2, 25);
+    auto meas_of = [&](Channel ch) {
+      const auto& full = e.Get(ch);
+      return std::vector<double>(full.begin() + static_cast<std::ptrdiff_t>(e.onset), full.end());
+    };
+    auto smooth_max = [&](const std::vector<double>& v, bool absolute) {
+      const auto s = SavitzkyGolay(v, hw);
+      double mx = -std::numeric_limits<double>::infinity();
+      for (double x : s) mx = std::max(mx, absolute ? std::abs(x) : x);
+      return mx;
+    };
+    const auto f = meas_of(Channel::kForce);
+    r.peak_force_meas = smooth_max(f, false);
+    r.peak_force_model = m.peak_force;
+    r.err_force_pct = Pct(r.peak_force_model, r.peak_force_meas);
+    r.vel_channel = (c.model == ModelKind::kPmla && e.Has(Channel::kOmega)) ? Channel::kOmega : Channel::kVel;
+    if (e.Has(r.vel_channel)) {
+      r.has_vel = true;
+      r.peak_vel_meas = smooth_max(meas_of(r.vel_channel), true);
+      if (r.vel_channel == Channel::kVel) {
+        r.peak_vel_model = m.peak_vel;
+      } else {
+        double mx = 0;
+        for (const auto& s : samples) mx = std::max(mx, std::abs(s.omega1));
+        r.peak_vel_model = mx;
+      }
+      r.err_vel_pct = Pct(r.peak_vel_model, r.peak_vel_meas);
+    }
+    if (e.Has(Channel::kDisp)) {
+      r.has_disp = true;
+      r.max_disp_meas = smooth_max(meas_of(Channel::kDisp), false);
+      r.max_disp_model = m.max_disp;
+      r.err_disp_pct = Pct(r.max_disp_model, r.max_disp_meas);
+    }
+    for (int ci = 0; ci < kNumChannels; ++ci) {
+      const auto ch = static_cast<Channel>(ci);
+      if (!e.Has(ch)) {
+        r.rmse[ci] = std::numeric_limits<double>::quiet_NaN();
+        continue;
+      }
+      const auto v = meas_of(ch);
+      double s2 = 0;
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        const double d = ChannelValue(samples[i], ch) - v[i];
+        s2 += d * d;
+      }
+      r.rmse[ci] = std::sqrt(s2 / static_cast<double>(v.size()));
+    }
+    Accumulate(r.train ? rep.train : rep.held_out, r);
+    Accumulate(rep.all, r);
+    rep.rows.push_back(std::move(r));
+  }
+  Finish(rep.train, rep.rows, 1);
+  Finish(rep.held_out, rep.rows, 0);
+  Finish(rep.all, rep.rows, -1);
+  return rep;
+}
+
+std::vector<std::string> ReadTrainList(const std::string& path) {
+  std::vector<std::string> out;
+  try {
+    const toml::table t = toml::parse_file(path);
+    if (const toml::array* a = t["meta"]["train"].as_array())
+      for (const auto& n : *a)
+        if (auto s = n.value<std::string>()) out.push_back(*s);
+  } catch (const std::exception&) {
+  }
+  return out;
+}
+
+}  // namespace hrimpact
