@@ -1,8 +1,135 @@
-// hrimpact bench — placeholder until its issue lands (replaced by the real command).
+// hrimpact bench: the speed figures of issue 4 for both models (default scenario
+// h = 20 mm, a = 3 m/s^2, t_end 0.5 s, rtol 1e-6): median µs per simulation with 1 kHz
+// samples and metrics only, steps, RHS evaluations, ns per RHS evaluation and the
+// overhead ratio time / (RHS evals x ns per RHS).
+#include <time.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <vector>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
 #include "commands.hpp"
+#include "hrimpact/error.hpp"
+#include "hrimpact/simulate.hpp"
+#include "rhs_probe.hpp"
 
 namespace hrimpact::cli {
+namespace {
 
-void RegisterBench(CLI::App& app) { (void)app; }
+// Thread CPU time [µs]: robust against other processes sharing the cores.
+double CpuMicros() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) * 1e-3;
+}
+double WallMicros() {
+  return std::chrono::duration<double, std::micro>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+struct Timing {
+  double wall_us, cpu_us;  // medians per call
+};
+
+// Median over `reps` batches of `batch` calls of fn.
+template <class F>
+Timing Measure(int reps, int batch, F&& fn) {
+  std::vector<double> wall, cpu;
+  for (int r = 0; r < reps; ++r) {
+    const double w0 = WallMicros(), c0 = CpuMicros();
+    for (int i = 0; i < batch; ++i) fn();
+    cpu.push_back((CpuMicros() - c0) / batch);
+    wall.push_back((WallMicros() - w0) / batch);
+  }
+  std::sort(wall.begin(), wall.end());
+  std::sort(cpu.begin(), cpu.end());
+  return {wall[wall.size() / 2], cpu[cpu.size() / 2]};
+}
+
+struct ModelFigures {
+  std::string model;
+  Timing samples, metrics, rhs_ns;
+  long steps, rhs_evals, n_samples;
+};
+
+ModelFigures MeasureModel(ModelKind kind, int reps) {
+  ModelFigures f;
+  f.model = std::string(ModelName(kind));
+  const ModelParams params(kind);
+  const Scenario sc{.robot = {.depth = 0.02, .decel = 3.0}};
+  SimOptions opt;
+  opt.rtol = 1e-6;
+  opt.output_dt = 1e-3;
+  Workspace ws;
+  opt.store_samples = true;
+  if (Simulate(params, sc, opt, ws).status != SimStatus::kOk)
+    throw CliExit(3, "bench: the default scenario failed: " + ws.result.message);
+  f.n_samples = static_cast<long>(ws.result.samples.size());
+  f.samples = Measure(reps, 200, [&] { Simulate(params, sc, opt, ws); });
+  opt.store_samples = false;
+  Simulate(params, sc, opt, ws);
+  f.steps = ws.result.metrics.steps;
+  f.rhs_evals = ws.result.metrics.rhs_evals;
+  f.metrics = Measure(reps, 200, [&] { Simulate(params, sc, opt, ws); });
+  const long n = 20000;
+  volatile double sink = 0;
+  Timing t = Measure(reps, 1, [&] {
+    sink = sink + (kind == ModelKind::kPmla ? detail::PmlaRhsProbe(params.pmla(), sc, n)
+                                            : detail::HumanRhsProbe(params.human(), sc, n));
+  });
+  f.rhs_ns = {t.wall_us * 1e3 / n, t.cpu_us * 1e3 / n};
+  return f;
+}
+
+}  // namespace
+
+void RegisterBench(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "bench", "Time one simulation of each model (default scenario, rtol 1e-6) and its overhead");
+  auto json = std::make_shared<bool>(false);
+  auto reps = std::make_shared<int>(31);
+  cmd->add_flag("--json", *json, "print the figures as one JSON object");
+  cmd->add_option("--reps", *reps, "timed batches (of 200 simulations) per figure, median (default 31)");
+  cmd->callback([json, reps] {
+    if (*reps < 1 || *reps > 100000)
+      throw InputError(fmt::format("--reps: must be in 1..100000 (got {})", *reps));
+    nlohmann::json out;
+    out["scenario"] = {{"depth", 0.02}, {"decel", 3.0}, {"t_end", 0.5}, {"rtol", 1e-6},
+                       {"output_dt", 1e-3}};
+    out["timer"] = "median per simulation; cpu = thread CPU time, wall = steady clock";
+    if (!*json)
+      std::printf("%-6s %-8s %10s %10s %6s %9s %8s %7s\n", "model", "mode", "cpu_us", "wall_us",
+                  "steps", "rhs_evals", "ns/rhs", "ratio");
+    for (ModelKind kind : {ModelKind::kPmla, ModelKind::kHuman}) {
+      const ModelFigures f = MeasureModel(kind, *reps);
+      auto ratio = [&](const Timing& t) { return t.cpu_us * 1e3 / (f.rhs_evals * f.rhs_ns.cpu_us); };
+      if (*json) {
+        auto one = [&](const Timing& t) {
+          return nlohmann::json{{"cpu_us", t.cpu_us}, {"wall_us", t.wall_us}, {"ratio", ratio(t)}};
+        };
+        out["models"][f.model] = {{"samples", one(f.samples)},
+                                  {"metrics_only", one(f.metrics)},
+                                  {"n_samples", f.n_samples},
+                                  {"steps", f.steps},
+                                  {"rhs_evals", f.rhs_evals},
+                                  {"ns_per_rhs", f.rhs_ns.cpu_us},
+                                  {"ns_per_rhs_wall", f.rhs_ns.wall_us}};
+      } else {
+        for (const auto& [mode, t] : {std::pair{"samples", f.samples}, std::pair{"metrics", f.metrics}})
+          std::printf("%-6s %-8s %10.2f %10.2f %6ld %9ld %8.2f %7.2f\n", f.model.c_str(), mode,
+                      t.cpu_us, t.wall_us, f.steps, f.rhs_evals, f.rhs_ns.cpu_us, ratio(t));
+      }
+    }
+    if (*json) std::puts(out.dump(2).c_str());
+    else
+      std::printf("ratio = cpu time / (rhs_evals x ns/rhs); samples: 1 kHz (501 per run)\n");
+  });
+}
 
 }  // namespace hrimpact::cli

@@ -1,0 +1,106 @@
+// Benchmarks (issue 4): one simulation of each model in the default scenario (h = 20 mm,
+// a = 3 m/s^2, t_end 0.5 s, rtol 1e-6), with 1 kHz samples and metrics only; the raw
+// right-hand side (ns per evaluation); the sweep driver. Counters: steps, rhs_evals,
+// ns_per_rhs and ratio = time / (rhs_evals x ns_per_rhs) (1 = nothing but the RHS).
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+
+#include "hrimpact/simulate.hpp"
+#include "hrimpact/sweep.hpp"
+#include "rhs_probe.hpp"
+
+namespace hrimpact {
+namespace {
+
+Scenario DefaultScenario() { return Scenario{.robot = {.depth = 0.02, .decel = 3.0}}; }
+
+// ns per RHS evaluation, measured once per model (chained evaluations, median of 15).
+double NsPerRhs(ModelKind kind) {
+  static double cache[2] = {0, 0};
+  double& c = cache[kind == ModelKind::kPmla ? 0 : 1];
+  if (c > 0) return c;
+  const ModelParams p(kind);
+  const Scenario sc = DefaultScenario();
+  std::vector<double> ts;
+  for (int r = 0; r < 15; ++r) {
+    const long n = 20000;
+    const auto t0 = std::chrono::steady_clock::now();
+    const double chk = kind == ModelKind::kPmla ? detail::PmlaRhsProbe(p.pmla(), sc, n)
+                                                : detail::HumanRhsProbe(p.human(), sc, n);
+    benchmark::DoNotOptimize(chk);
+    ts.push_back(std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() / n);
+  }
+  std::sort(ts.begin(), ts.end());
+  return c = ts[ts.size() / 2];
+}
+
+void BM_Simulate(benchmark::State& state, ModelKind kind, bool samples) {
+  const ModelParams params(kind);
+  const Scenario sc = DefaultScenario();
+  SimOptions opt;
+  opt.rtol = 1e-6;
+  opt.output_dt = 1e-3;
+  opt.store_samples = samples;
+  Workspace ws;
+  Simulate(params, sc, opt, ws);  // grow the workspace
+  for (auto _ : state) {
+    const SimResult& r = Simulate(params, sc, opt, ws);
+    benchmark::DoNotOptimize(r.metrics.peak_force);
+  }
+  const Metrics& m = ws.result.metrics;
+  const double ns_rhs = NsPerRhs(kind);
+  state.counters["steps"] = static_cast<double>(m.steps);
+  state.counters["rhs_evals"] = static_cast<double>(m.rhs_evals);
+  state.counters["ns_per_rhs"] = ns_rhs;
+  state.counters["samples"] = static_cast<double>(ws.result.samples.size());
+  // Time per iteration / (rhs evals x ns per rhs): kIsIterationInvariantRate gives
+  // iterations / time, so invert via kInvert.
+  state.counters["ratio"] = benchmark::Counter(
+      static_cast<double>(m.rhs_evals) * ns_rhs * 1e-9,
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK_CAPTURE(BM_Simulate, pmla_samples, ModelKind::kPmla, true)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Simulate, pmla_metrics, ModelKind::kPmla, false)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Simulate, human_samples, ModelKind::kHuman, true)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Simulate, human_metrics, ModelKind::kHuman, false)->Unit(benchmark::kMicrosecond);
+
+void BM_Rhs(benchmark::State& state, ModelKind kind) {
+  const ModelParams p(kind);
+  const Scenario sc = DefaultScenario();
+  const long n = 1000;
+  for (auto _ : state) {
+    const double chk = kind == ModelKind::kPmla ? detail::PmlaRhsProbe(p.pmla(), sc, n)
+                                                : detail::HumanRhsProbe(p.human(), sc, n);
+    benchmark::DoNotOptimize(chk);
+  }
+  state.SetItemsProcessed(state.iterations() * n);
+  state.counters["ns_per_rhs"] = benchmark::Counter(
+      static_cast<double>(n) * 1e-9, benchmark::Counter::kIsIterationInvariantRate |
+                                         benchmark::Counter::kInvert);
+}
+BENCHMARK_CAPTURE(BM_Rhs, pmla, ModelKind::kPmla);
+BENCHMARK_CAPTURE(BM_Rhs, human, ModelKind::kHuman);
+
+// The sweep driver over a PMLA grid of 2000 scenarios (depth x decel x Kr), metrics
+// only, with arg = threads. Reports scenarios per second.
+void BM_Sweep(benchmark::State& state) {
+  SweepPlan plan;
+  plan.base = ModelParams(ModelKind::kPmla);
+  plan.axes = {{"depth", 0.005, 0.03, 0.0025}, {"decel", 1, 5, 0.5}, {"Kr", 4000, 6000, 100}};
+  SweepRunOptions o;
+  o.threads = static_cast<int>(state.range(0));
+  std::size_t rows = 0;
+  for (auto _ : state) {
+    RunSweep(plan, o, [&](std::span<const SweepRow> r) { rows += r.size(); });
+  }
+  benchmark::DoNotOptimize(rows);
+  state.SetItemsProcessed(static_cast<long>(rows));
+  state.counters["scenarios"] = static_cast<double>(plan.size());
+}
+BENCHMARK(BM_Sweep)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+}  // namespace hrimpact
+
+BENCHMARK_MAIN();
