@@ -19,6 +19,7 @@
 #include "hrimpact/iso.hpp"
 #include "hrimpact/params_io.hpp"
 #include "hrimpact/simulate.hpp"
+#include "hrimpact/validate.hpp"
 
 namespace hrimpact::report {
 namespace {
@@ -45,10 +46,6 @@ std::string Pct(double v) {
   return fmt::format("{:+.2f}", v);
 }
 
-double PctErr(double model, double meas) {
-  if (!std::isfinite(model) || !std::isfinite(meas) || meas == 0) return kNaN;
-  return (model - meas) / std::abs(meas) * 100.0;
-}
 
 // ---- model evaluation on an experiment's samples -----------------------------------
 
@@ -93,23 +90,6 @@ Traces Evaluate(const ModelParams& params, const Experiment& e, Workspace& ws) {
     for (const Sample& s : out) tr.model[c].push_back(ChannelOf(s, static_cast<Channel>(c)));
   }
   return tr;
-}
-
-double MaxOf(const std::vector<double>& v) {
-  double m = -std::numeric_limits<double>::infinity();
-  for (double x : v) m = std::max(m, x);
-  return v.empty() ? kNaN : m;
-}
-double MaxAbsOf(const std::vector<double>& v) {
-  double m = 0;
-  for (double x : v) m = std::max(m, std::abs(x));
-  return v.empty() ? kNaN : m;
-}
-double Rmse(const std::vector<double>& a, const std::vector<double>& b) {
-  if (a.empty() || a.size() != b.size()) return kNaN;
-  double s = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) s += (a[i] - b[i]) * (a[i] - b[i]);
-  return std::sqrt(s / static_cast<double>(a.size()));
 }
 
 // ---- loaded section ----------------------------------------------------------------
@@ -168,6 +148,7 @@ Loaded LoadSection(const Section& s, std::size_t index) {
         train = JsonStrings(L.fit[key]);
         break;
       }
+  if (train.empty()) train = ReadTrainList(s.params_file);
   for (const std::string& t : train) {
     if (!L.campaign.Find(t))
       throw InputError(fmt::format("--train: no experiment '{}' in {}", t, s.campaign_dir));
@@ -187,44 +168,45 @@ Loaded LoadSection(const Section& s, std::size_t index) {
   return L;
 }
 
+// Validation numbers from hrimpact::Validate (the same as `hrimpact validate`); the
+// model's traces on the measured samples for the figures.
 void Validate(Loaded& L) {
   Workspace ws;
   L.out.title = L.title;
   L.out.model = L.campaign.model;
-  double worst_f = kNaN, worst_d = kNaN;
+  Campaign sub = L.campaign;
+  sub.experiments.clear();
   for (std::size_t k : L.exps) {
-    const Experiment& e = L.campaign.experiments[k];
-    L.traces.push_back(Evaluate(L.params, e, ws));
-    const Traces& tr = L.traces.back();
+    sub.experiments.push_back(L.campaign.experiments[k]);
+    L.traces.push_back(Evaluate(L.params, L.campaign.experiments[k], ws));
+  }
+  const std::vector<std::string> train(L.train.begin(), L.train.end());
+  const ValidationReport rep = hrimpact::Validate(sub, L.params, train);
+  for (std::size_t j = 0; j < rep.rows.size(); ++j) {
+    const hrimpact::ValidationRow& v = rep.rows[j];
     ValidationRow r;
-    r.name = e.name;
-    r.subject = e.subject;
-    r.depth = e.robot.depth;
-    r.decel = e.robot.decel;
-    r.train = L.train.count(e.name) > 0;
-    const int f = static_cast<int>(Channel::kForce), d = static_cast<int>(Channel::kDisp);
-    r.peak_force_meas = MaxOf(tr.meas[f]);
-    r.peak_force_model = MaxOf(tr.model[f]);
-    r.peak_force_err = PctErr(r.peak_force_model, r.peak_force_meas);
-    r.rmse_force = Rmse(tr.model[f], tr.meas[f]);
-    r.max_disp_meas = e.Has(Channel::kDisp) ? MaxOf(tr.meas[d]) : kNaN;
-    r.max_disp_model = e.Has(Channel::kDisp) ? MaxOf(tr.model[d]) : kNaN;
-    r.max_disp_err = PctErr(r.max_disp_model, r.max_disp_meas);
-    const int v = static_cast<int>(e.Has(Channel::kVel) ? Channel::kVel : Channel::kOmega);
-    r.peak_vel_meas = tr.meas[v].empty() ? kNaN : MaxAbsOf(tr.meas[v]);
-    r.peak_vel_model = tr.model[v].empty() ? kNaN : MaxAbsOf(tr.model[v]);
-    r.peak_vel_err = PctErr(r.peak_vel_model, r.peak_vel_meas);
-    if (!r.train) {
-      auto upd = [](double& w, double x) {
-        if (std::isfinite(x)) w = std::isfinite(w) ? std::max(w, std::abs(x)) : std::abs(x);
-      };
-      upd(worst_f, r.peak_force_err);
-      upd(worst_d, r.max_disp_err);
-    }
+    r.name = v.name;
+    r.subject = sub.experiments[j].subject;
+    r.depth = v.depth;
+    r.decel = v.decel;
+    r.train = v.train;
+    r.peak_force_meas = v.peak_force_meas;
+    r.peak_force_model = v.peak_force_model;
+    r.peak_force_err = v.err_force_pct;
+    r.max_disp_meas = v.has_disp ? v.max_disp_meas : kNaN;
+    r.max_disp_model = v.has_disp ? v.max_disp_model : kNaN;
+    r.max_disp_err = v.has_disp ? v.err_disp_pct : kNaN;
+    r.peak_vel_meas = v.has_vel ? v.peak_vel_meas : kNaN;
+    r.peak_vel_model = v.has_vel ? v.peak_vel_model : kNaN;
+    r.peak_vel_err = v.has_vel ? v.err_vel_pct : kNaN;
+    r.rmse_force = v.rmse[static_cast<int>(Channel::kForce)];
     L.out.rows.push_back(r);
   }
-  L.out.held_out_max_abs_force_err = worst_f;
-  L.out.held_out_max_abs_disp_err = worst_d;
+  const bool held = rep.held_out.count > 0;
+  L.out.held_out_max_abs_force_err = held ? rep.held_out.max_force : kNaN;
+  L.out.held_out_max_abs_disp_err = held ? rep.held_out.max_disp : kNaN;
+  L.out.held_out_mean_abs_force_err = held ? rep.held_out.mean_force : kNaN;
+  L.out.held_out_mean_abs_disp_err = held ? rep.held_out.mean_disp : kNaN;
 }
 
 // ---- figures -----------------------------------------------------------------------
@@ -242,14 +224,14 @@ struct PaperFig {
 std::vector<PaperFig> PaperFigs(ModelKind m) {
   if (m == ModelKind::kPmla)
     return {{Channel::kForce, 3, "Fig. 4", "impact force", "impact force F [N]", 1, 300},
-            {Channel::kOmega, 4, "Fig. 5", "angular velocity of the elbow",
+            {Channel::kOmega, 4, "Fig. 5", "elbow angular velocity",
              "angular velocity {/Symbol w} [rad/s]", 1, 400},
-            {Channel::kDisp, 1, "Fig. 6", "vertical displacement of the impact point",
+            {Channel::kDisp, 1, "Fig. 6", "vertical displacement",
              "displacement (away from the robot) [mm]", 1e3, 500}};
   return {{Channel::kForce, 3, "Fig. 8", "impact force", "impact force F [N]", 1, 300},
-          {Channel::kVel, 2, "Fig. 9", "vertical velocity of the impact point",
+          {Channel::kVel, 2, "Fig. 9", "vertical velocity",
            "velocity (away from the robot) [m/s]", 1, 400},
-          {Channel::kDisp, 5, "Fig. 10", "vertical displacement of the impact point",
+          {Channel::kDisp, 5, "Fig. 10", "vertical displacement",
            "displacement (away from the robot) [mm]", 1e3, 500}};
 }
 
@@ -335,8 +317,9 @@ std::vector<FigureJob> SectionFigures(const Loaded& L) {
         meas.x.push_back(tms);
         meas.y.push_back(e.q[ch][i] * pf.scale);
       }
-      model.x.push_back(-10.0);
-      model.y.push_back(0.0);
+      // The model at rest before contact (every channel is 0 there), then its samples.
+      model.x = {-10.0, 0.0};
+      model.y = {0.0, 0.0};
       for (std::size_t i = 0; i < tr.t.size(); ++i) {
         const double tms = tr.t[i] * 1e3;
         if (tms > pf.t_max_ms) break;
@@ -353,9 +336,9 @@ std::vector<FigureJob> SectionFigures(const Loaded& L) {
     const std::string who = several_subjects || !subject.empty()
                                 ? fmt::format(", subject {}", subject.empty() ? "?" : subject)
                                 : "";
-    job.fig.title = fmt::format("{}: {}, a = {:g} m/s^2{} (cf. paper {})",
+    job.fig.title = fmt::format("{}{}: {}, a = {:g} m/s^2 (cf. paper {})",
                                 L.campaign.model == ModelKind::kPmla ? "PMLA" : "Human arm",
-                                pf.what, decel, who, pf.paper);
+                                who, pf.what, decel, pf.paper);
     job.fig.body = std::move(chart);
     job.caption = fmt::format(
         "{} — {}: {} at deceleration a = {:g} m/s² and stop depths {}{}; measured "
@@ -476,7 +459,7 @@ FigureJob HeatFigure(const Grid& g, std::size_t index, double limit, const std::
   hm.contours.push_back({.level = limit, .label = fmt::format("{}: {:g} N", limit_name, limit)});
   FigureJob job;
   job.fig.name = fmt::format("heatmap{}", index + 1);
-  job.fig.title = fmt::format("Peak impact force over stop depth x deceleration: {}", g.label);
+  job.fig.title = fmt::format("Peak impact force over h × a: {}", g.label);
   job.fig.body = std::move(hm);
   double zmax = -1, hx = 0, ay = 0;
   for (std::size_t iy = 0; iy < g.decels.size(); ++iy)
@@ -602,7 +585,8 @@ std::string JsonScalar(const json& v) {
   return "";
 }
 
-// Fit statistics and identifiability from `hrimpact fit --json` (keys read loosely).
+// Fit statistics and identifiability from `hrimpact fit --json` (FitResult's fields;
+// unknown scalar keys are shown as they are).
 std::string FitBlock(const Loaded& L) {
   std::ostringstream h;
   if (!L.fit.is_object()) {
@@ -610,45 +594,102 @@ std::string FitBlock(const Loaded& L) {
          "output with <code>--fit FILE</code>).</p>\n";
     return h.str();
   }
+  const json& f = L.fit;
   h << "<h4>Fit statistics</h4><table>";
-  for (auto it = L.fit.begin(); it != L.fit.end(); ++it) {
-    const std::string s = JsonScalar(it.value());
-    if (s.empty()) continue;
-    h << "<tr><th class=l>" << HtmlEscape(it.key()) << "</th><td class=l>" << s << "</td></tr>";
+  static const std::vector<std::pair<const char*, const char*>> kKnown = {
+      {"method", "method"},
+      {"criterion", "criterion (MODEL.md §6)"},
+      {"train", "training experiments"},
+      {"iterations", "iterations (Nelder–Mead)"},
+      {"evaluations", "criterion evaluations"},
+      {"simulations", "simulations run"},
+      {"criterion_start", "criterion at the start"},
+      {"criterion_value", "criterion at the optimum"},
+      {"converged", "converged (tolerances met)"},
+      {"message", "stopped because"},
+      {"seconds", "wall time [s]"},
+      {"log_space", "searched in log space"},
+      {"weights", "weights wv, wf, wd, ρ1, ρ2, ρ3"}};
+  std::set<std::string> shown = {"campaign", "output", "model", "parameters", "identifiability"};
+  for (const auto& [key, label] : kKnown) {
+    shown.insert(key);
+    if (!f.contains(key)) continue;
+    h << "<tr><th class=l>" << label << "</th><td class=l>" << JsonScalar(f[key]) << "</td></tr>";
+  }
+  for (auto it = f.begin(); it != f.end(); ++it) {
+    if (shown.count(it.key())) continue;
+    const std::string v = JsonScalar(it.value());
+    if (!v.empty())
+      h << "<tr><th class=l>" << HtmlEscape(it.key()) << "</th><td class=l>" << v << "</td></tr>";
   }
   h << "</table>\n";
-  // Nested objects with scalar members (e.g. "identifiability", "stats"): one table each.
-  for (auto it = L.fit.begin(); it != L.fit.end(); ++it) {
-    if (!it.value().is_object()) continue;
-    const json& o = it.value();
-    // A correlation matrix: {"names": [...], "correlation": [[...]]}
-    const json* names = o.contains("names") ? &o["names"] : nullptr;
-    const json* corr = o.contains("correlation") ? &o["correlation"] : nullptr;
-    h << "<h4>" << HtmlEscape(it.key()) << "</h4>\n";
-    if (names && corr && names->is_array() && corr->is_array()) {
-      h << "<table><tr><th></th>";
-      for (const json& n : *names) h << "<th>" << JsonScalar(n) << "</th>";
-      h << "</tr>";
-      for (std::size_t i = 0; i < corr->size(); ++i) {
-        h << "<tr><th>" << (i < names->size() ? JsonScalar((*names)[i]) : "") << "</th>";
-        for (const json& c : (*corr)[i]) {
-          const double v = c.is_number() ? c.get<double>() : kNaN;
-          h << "<td" << (std::isfinite(v) && std::abs(v) > 0.95 && std::abs(v) < 0.99999 ? " class=bad" : "")
-            << ">" << (std::isfinite(v) ? fmt::format("{:+.2f}", v) : "–") << "</td>";
-        }
-        h << "</tr>";
-      }
-      h << "</table>\n";
+  if (f.contains("parameters") && f["parameters"].is_array()) {
+    h << "<h4>Estimates</h4><table><tr><th class=l>parameter</th><th class=l>unit</th>"
+         "<th>start</th><th>fitted</th><th>lower bound</th><th>upper bound</th>"
+         "<th class=l>at a bound</th></tr>";
+    for (const json& p : f["parameters"]) {
+      auto num = [&](const char* k) { return p.contains(k) && p[k].is_number() ? Fmt(p[k].get<double>(), 6) : "–"; };
+      h << "<tr><td class=l>" << JsonScalar(p.value("name", json(""))) << "</td><td class=l>"
+        << JsonScalar(p.value("unit", json(""))) << "</td><td>" << num("start") << "</td><td>"
+        << num("value") << "</td><td>" << num("lower") << "</td><td>" << num("upper")
+        << "</td><td class=l" << (p.value("at_bound", false) ? " style=\"color:#b00020\">yes" : ">no")
+        << "</td></tr>";
     }
-    h << "<table>";
-    for (auto jt = o.begin(); jt != o.end(); ++jt) {
-      if (jt.key() == "names" || jt.key() == "correlation") continue;
-      std::string s = JsonScalar(jt.value());
-      if (s.empty() && jt.value().is_array()) {
-        for (const json& x : jt.value()) s += (s.empty() ? "" : "<br>") + HtmlEscape(x.dump());
+    h << "</table>\n";
+  }
+  if (!f.contains("identifiability") || !f["identifiability"].is_object()) return h.str();
+  const json& id = f["identifiability"];
+  h << "<h4>Local identifiability (Jacobian of the residuals at the optimum)</h4>\n";
+  if (id.contains("note") && id["note"].is_string() && !id["note"].get<std::string>().empty())
+    h << "<p>" << HtmlEscape(id["note"].get<std::string>()) << "</p>\n";
+  if (id.contains("flagged") && id["flagged"].is_array() && !id["flagged"].empty())
+    h << "<p class=bad>Not separately identifiable from these data: " << JsonScalar(id["flagged"])
+      << "</p>\n";
+  if (id.contains("unidentifiable") && id["unidentifiable"].is_array() && !id["unidentifiable"].empty()) {
+    h << "<p>Near-null directions of the Jacobian (combinations the data cannot separate):</p><ul>";
+    for (const json& c : id["unidentifiable"])
+      h << "<li>" << JsonScalar(c.value("params", json::array())) << " (relative singular value "
+        << (c.contains("singular_value") && c["singular_value"].is_number()
+                ? fmt::format("{:.1e}", c["singular_value"].get<double>())
+                : "–")
+        << ")</li>";
+    h << "</ul>\n";
+  }
+  if (id.contains("correlated") && id["correlated"].is_array() && !id["correlated"].empty()) {
+    h << "<p>Strongly correlated estimates (|r| &gt; 0.95): ";
+    bool first = true;
+    for (const json& c : id["correlated"]) {
+      h << (first ? "" : ", ") << JsonScalar(c.value("a", json(""))) << "–"
+        << JsonScalar(c.value("b", json(""))) << " (r = "
+        << (c.contains("r") && c["r"].is_number() ? fmt::format("{:+.3f}", c["r"].get<double>()) : "?")
+        << ")";
+      first = false;
+    }
+    h << "</p>\n";
+  }
+  const json* names = id.contains("names") ? &id["names"] : nullptr;
+  const json* corr = id.contains("correlation") ? &id["correlation"] : nullptr;
+  if (names && corr && names->is_array() && corr->is_array()) {
+    h << "<p class=small>Correlation matrix of the estimates (|r| &gt; 0.95 in red)";
+    if (id.contains("sensitivity")) h << "; last row: sensitivity |∂r/∂log p|";
+    h << ":</p><table><tr><th></th>";
+    for (const json& n : *names) h << "<th>" << JsonScalar(n) << "</th>";
+    h << "</tr>";
+    for (std::size_t i = 0; i < corr->size(); ++i) {
+      h << "<tr><th>" << (i < names->size() ? JsonScalar((*names)[i]) : "") << "</th>";
+      for (std::size_t j = 0; j < (*corr)[i].size(); ++j) {
+        const json& c = (*corr)[i][j];
+        const double v = c.is_number() ? c.get<double>() : kNaN;
+        h << "<td" << (i != j && std::isfinite(v) && std::abs(v) > 0.95 ? " class=bad" : "") << ">"
+          << (std::isfinite(v) ? fmt::format("{:+.2f}", v) : "–") << "</td>";
       }
-      if (s.empty()) continue;
-      h << "<tr><th class=l>" << HtmlEscape(jt.key()) << "</th><td class=l>" << s << "</td></tr>";
+      h << "</tr>";
+    }
+    if (id.contains("sensitivity") && id["sensitivity"].is_array()) {
+      h << "<tr><th>sens.</th>";
+      for (const json& v : id["sensitivity"])
+        h << "<td>" << (v.is_number() ? fmt::format("{:.3g}", v.get<double>()) : "–") << "</td>";
+      h << "</tr>";
     }
     h << "</table>\n";
   }
@@ -812,7 +853,7 @@ ReportOutput BuildReport(const ReportInput& input) {
     for (const Loaded& L : secs) {
       if (!done.insert(L.campaign.model).second) continue;
       FigureJob job = HeatFigure(
-          GridFromModel(L.params, fmt::format("{} model, parameters of {}",
+          GridFromModel(L.params, fmt::format("{} model ({})",
                                               L.campaign.model == ModelKind::kPmla ? "PMLA" : "human arm",
                                               L.title)),
           heat.size(), lim.value, limit_name);

@@ -32,7 +32,7 @@ struct Section {
   std::string title;    ///< heading; empty: "<model> — <campaign folder>"
   std::string subject;  ///< only this subject's experiments (empty: all)
   /// Training experiments (marked "train"; the others are held out). Empty: those named
-  /// by fit_json, else none.
+  /// by fit_json, else the parameter file's [meta] train list, else none.
   std::vector<std::string> train;
   /// Optional: the parameters that generated a synthetic campaign, shown beside the
   /// fitted ones (fitted-vs-true column).
@@ -73,7 +73,8 @@ struct FigureOut {
   int series = 0;       ///< plotted series (what the SVG's plot groups should count)
 };
 
-/// Validation of one experiment (errors in % of the measured value, model - measured).
+/// Validation of one experiment (errors in % of the measured value, model - measured), as
+/// hrimpact::Validate computes them (hrimpact/validate.hpp), with the subject.
 struct ValidationRow {
   std::string name, subject;
   double depth = 0, decel = 0;  ///< [m], [m/s^2]
@@ -89,8 +90,10 @@ struct SectionOut {
   std::string title;
   ModelKind model = ModelKind::kPmla;
   std::vector<ValidationRow> rows;
-  double held_out_max_abs_force_err = 0;  ///< [%] (NaN without held-out experiments)
-  double held_out_max_abs_disp_err = 0;   ///< [%]
+  double held_out_max_abs_force_err = 0;   ///< [%] (NaN without held-out experiments)
+  double held_out_max_abs_disp_err = 0;    ///< [%]
+  double held_out_mean_abs_force_err = 0;  ///< [%]
+  double held_out_mean_abs_disp_err = 0;   ///< [%]
 };
 
 /// What BuildReport() wrote.
