@@ -228,11 +228,7 @@ class Dopri5 {
   double t0_ = 0, t1_ = 0, dt_ = 0;
 };
 
-#ifndef HRIMPACT_EVENT_AIM
 inline constexpr double kEventAim = 1.25;       // next step <= 1.25 x predicted crossing
-#else
-inline const double kEventAim = HRIMPACT_EVENT_AIM;
-#endif
 inline constexpr double kEventAimFloor = 1e-3;  // ... but >= 1e-3 max_step
 
 template <class System>
