@@ -143,10 +143,12 @@ Onset DetectOnset(std::span<const double> f, std::string_view where, double thre
   if (n < 3) throw InputError(fmt::format("{}: no onset found (only {} samples)", where, n));
   const auto ipk = static_cast<std::size_t>(std::max_element(f.begin(), f.end()) - f.begin());
   const double peak = f[ipk];
-  // Baseline: the first half of the samples before the force reaches half its rise.
-  std::size_t half = 0;
-  while (half < ipk && f[half] < f[0] + 0.5 * (peak - f[0])) ++half;
-  const std::size_t nb = std::max<std::size_t>(1, half / 2);
+  // Baseline: the first three quarters of the samples before the force first reaches a
+  // tenth of its rise (median and MAD below are robust to a few contact samples in it).
+  const double lo = *std::min_element(f.begin(), f.begin() + static_cast<std::ptrdiff_t>(ipk + 1));
+  std::size_t rough = 0;
+  while (rough < ipk && f[rough] < lo + 0.1 * (peak - lo)) ++rough;
+  const std::size_t nb = std::max<std::size_t>(1, rough * 3 / 4);
   std::vector<double> base_v(f.begin(), f.begin() + static_cast<std::ptrdiff_t>(nb));
   Onset o;
   o.baseline = Median(base_v);
@@ -317,13 +319,6 @@ Campaign LoadCampaign(const std::string& dir, const CampaignOptions& opt) {
         throw InputError(fmt::format("{}:{}:{}: time not strictly increasing ({} after {})",
                                      csv_path, pl.line, pl.column, traw[i], traw[i - 1]));
       }
-    if (t.size() < 3)
-      throw InputError(fmt::format("{}:1:1: too few samples ({})", csv_path, t.size()));
-    {
-      std::vector<double> d(t.size() - 1);
-      for (std::size_t i = 1; i < t.size(); ++i) d[i - 1] = t[i] - t[i - 1];
-      e.dt = Median(d);
-    }
     // Channels.
     for (int ci = 0; ci < kNumChannels; ++ci) {
       const auto ch = static_cast<Channel>(ci);
@@ -336,6 +331,14 @@ Campaign LoadCampaign(const std::string& dir, const CampaignOptions& opt) {
       auto& v = e.q[ci];
       v.resize(raw.size());
       for (std::size_t i = 0; i < raw.size(); ++i) v[i] = raw[i] * s.factor;
+    }
+    if (t.size() < 3)
+      throw InputError(fmt::format("{}:{}:1: too few samples ({}; at least 3)", csv_path,
+                                   tab.row_line.back() + 1, t.size()));
+    {
+      std::vector<double> d(t.size() - 1);
+      for (std::size_t i = 1; i < t.size(); ++i) d[i - 1] = t[i] - t[i - 1];
+      e.dt = Median(d);
     }
     if (c.model == ModelKind::kHuman && e.Has(Channel::kOmega))
       throw InputError(fmt::format("{}: experiment '{}': an omega channel is for the PMLA; the human "

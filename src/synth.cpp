@@ -143,7 +143,10 @@ std::string SynthCampaignToml(const SynthOptions& o, const std::vector<SynthExpe
                    Num(o.noise_vel < 0 ? DefaultVelNoise(kind) : o.noise_vel),
                    kind == ModelKind::kPmla ? "rad/s" : "m/s", Num(o.noise_disp), o.seed);
   t += "[meta]\ngenerator = \"hrimpact synth\"\n";
-  t += fmt::format("seed = {}\nrate_hz = {}\npre_trigger_s = {}\nduration_s = {}\n", o.seed,
+  // TOML integers are 64-bit signed: larger seeds are written as strings.
+  t += o.seed <= 0x7fffffffffffffffULL ? fmt::format("seed = {}\n", o.seed)
+                                       : fmt::format("seed = \"{}\"\n", o.seed);
+  t += fmt::format("rate_hz = {}\npre_trigger_s = {}\nduration_s = {}\n",
                    Num(o.rate), Num(o.pre_trigger), Num(o.duration));
   t += fmt::format("contact = \"{}\"\nnoise_force = {}\nnoise_vel = {}\nnoise_disp = {}\n",
                    ContactName(o.contact), Num(o.noise_force),
