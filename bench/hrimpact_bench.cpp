@@ -4,7 +4,10 @@
 // ns_per_rhs and ratio = time / (rhs_evals x ns_per_rhs) (1 = nothing but the RHS).
 #include <benchmark/benchmark.h>
 
-#include <chrono>
+#include <time.h>
+
+#include <algorithm>
+#include <vector>
 
 #include "hrimpact/simulate.hpp"
 #include "hrimpact/sweep.hpp"
@@ -15,7 +18,7 @@ namespace {
 
 Scenario DefaultScenario() { return Scenario{.robot = {.depth = 0.02, .decel = 3.0}}; }
 
-// ns per RHS evaluation, measured once per model (chained evaluations, median of 15).
+// ns per RHS evaluation (thread CPU time), once per model (chained evaluations, median of 15).
 double NsPerRhs(ModelKind kind) {
   static double cache[2] = {0, 0};
   double& c = cache[kind == ModelKind::kPmla ? 0 : 1];
@@ -25,11 +28,13 @@ double NsPerRhs(ModelKind kind) {
   std::vector<double> ts;
   for (int r = 0; r < 15; ++r) {
     const long n = 20000;
-    const auto t0 = std::chrono::steady_clock::now();
+    timespec a, b;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &a);
     const double chk = kind == ModelKind::kPmla ? detail::PmlaRhsProbe(p.pmla(), sc, n)
                                                 : detail::HumanRhsProbe(p.human(), sc, n);
     benchmark::DoNotOptimize(chk);
-    ts.push_back(std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() / n);
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &b);
+    ts.push_back(((b.tv_sec - a.tv_sec) * 1e9 + static_cast<double>(b.tv_nsec - a.tv_nsec)) / n);
   }
   std::sort(ts.begin(), ts.end());
   return c = ts[ts.size() / 2];
