@@ -77,7 +77,7 @@ void RegisterReport(CLI::App& app) {
   cmd->add_option("--train", a->trains,
                   "training experiments NAME,NAME (per section; default: those of --fit)");
   cmd->add_option("--section-title", a->titles, "heading of the section (per section)");
-  cmd->add_option("--figures", a->figures, "yes | no: draw the section's figures (per section)");
+  cmd->add_option("--figures", a->figures, "yes | bars | no: the section's figures (yes: the paper's + validation bars; bars: only the validation bar chart) (per section)");
   cmd->add_option("--sweep", a->sweeps,
                   "sweep CSV (hrimpact sweep --output) for a peak-force heat map; repeatable "
                   "(default: a map computed from each model's parameters)");
@@ -105,9 +105,10 @@ void RegisterReport(CLI::App& app) {
       s.title = PerSection(a->titles, i, n, "--section-title");
       s.train = SplitList(PerSection(a->trains, i, n, "--train"));
       const std::string fig = PerSection(a->figures, i, n, "--figures");
-      if (!fig.empty() && fig != "yes" && fig != "no")
-        throw InputError(fmt::format("--figures: expected yes or no (got '{}')", fig));
-      s.figures = fig != "no";
+      if (!fig.empty() && fig != "yes" && fig != "no" && fig != "bars")
+        throw InputError(fmt::format("--figures: expected yes, no or bars (got '{}')", fig));
+      s.figures = fig.empty() || fig == "yes";
+      s.validation_chart = fig != "no";
       in.sections.push_back(std::move(s));
     }
     for (const std::string& s : a->sweeps) in.sweeps.push_back({s, ""});

@@ -57,7 +57,7 @@ std::string Quote(std::string_view text) {
       case '"': out += "\\\""; break;
       case '\\': out += "\\\\"; break;
       case '_': case '@': case '&': case '~': out += "\\\\"; out += c; break;
-      case '\n': out += ' '; break;
+      case '\n': out += "\\n"; break;
       default: out += c;
     }
   }
@@ -144,6 +144,8 @@ Script LineScript(const Figure& f, const LineChart& c) {
   if (c.xrange) gp << "set xrange [" << Num(c.xrange->first) << ":" << Num(c.xrange->second) << "]\n";
   if (c.yrange) gp << "set yrange [" << Num(c.yrange->first) << ":" << Num(c.yrange->second) << "]\n";
   gp << "set xzeroaxis lt 1 lc rgb \"#999999\" lw 1\n";
+  // Headroom above the curves for the key (autoscaled y only).
+  if (!c.yrange && c.key.find("top") != std::string::npos) gp << "set offsets 0, 0, graph 0.32, 0\n";
   for (std::size_t i = 0; i < c.series.size(); ++i) {
     const Series& se = c.series[i];
     std::string title = se.label.empty() ? "notitle" : "title " + Quote(se.label);
@@ -257,7 +259,8 @@ Script HeatScript(const Figure& f, const HeatMap& h) {
      << "set xrange [" << Num(h.x.front() - dx / 2) << ":" << Num(h.x.back() + dx / 2) << "]\n"
      << "set yrange [" << Num(h.y.front() - dy / 2) << ":" << Num(h.y.back() + dy / 2) << "]\n"
      << "set palette defined (0 '#440154', 1 '#3b528b', 2 '#21918c', 3 '#5ec962', 4 '#fde725')\n"
-     << "set key above horizontal box opaque font \",11\"\n"
+     << "set key bmargin center horizontal box opaque font \",11\"\n"
+     << "set bmargin 6\n"
      << "set view map\n";
   std::vector<std::string> plots = {"datafile index 0 using 1:2:3 with image notitle"};
   int series = 1;
@@ -276,12 +279,19 @@ Script HeatScript(const Figure& f, const HeatMap& h) {
                                  : fmt::format("iso-line {}", Num(iso[0]));
     while (!label.empty() && label.back() == ' ') label.pop_back();
     plots.push_back("$iso using 1:2 with lines lw 1.5 lc rgb '#ffffff' dt 2 title " + Quote(label));
-    ++series;
+    // Their values, written on each line (one label per contour segment).
+    plots.push_back("$iso using 1:2:(sprintf('%g', $3)) every ::6::6 with labels font ',10' "
+                    "textcolor rgb '#ffffff' notitle");
+    series += 2;
   }
   for (std::size_t i = 0; i < h.contours.size(); ++i) {
     const ContourLevel& c = h.contours[i];
     if (!(c.level > lo && c.level < hi)) {
       s.contours_out_of_range.push_back(c.level);
+      // Say so on the figure itself, under the title.
+      gp << "set title " << Quote(fmt::format("{}\n{{/*0.8 {}: not reached (range {:.3g} to {:.3g})}}",
+                                              f.title, c.label, lo, hi))
+         << " font \",13\"\n";
       continue;
     }
     const std::string var = fmt::format("$lim{}", i);

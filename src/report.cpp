@@ -266,7 +266,7 @@ std::vector<FigureJob> SectionFigures(const Loaded& L) {
     return s.size() > 1;
   }();
   const std::string model_name = L.campaign.model == ModelKind::kPmla ? "pmla" : "human";
-  for (const PaperFig& pf : PaperFigs(L.campaign.model)) {
+  for (const PaperFig& pf : L.in.figures ? PaperFigs(L.campaign.model) : std::vector<PaperFig>{}) {
     // Experiments of the subject with this channel; the deceleration nearest the paper's.
     std::vector<std::size_t> cand;
     for (std::size_t j = 0; j < L.exps.size(); ++j) {
@@ -354,6 +354,7 @@ std::vector<FigureJob> SectionFigures(const Loaded& L) {
         who, pf.paper, L.campaign.synthetic ? " The measurements are synthetic." : "");
     jobs.push_back(std::move(job));
   }
+  if (!L.in.validation_chart) return jobs;
   // Validation bar chart: peak-force error per experiment, train vs held-out.
   plot::BarChart bars;
   bars.xlabel = "experiment";
@@ -413,7 +414,22 @@ Grid GridFromSweep(const SweepInput& s) {
     throw InputError(fmt::format("{}: a heat map needs at least 2 depths and 2 decelerations "
                                  "(got {} x {})", s.csv, xs.size(), ys.size()));
   Grid g;
-  g.label = s.title.empty() ? fs::path(s.csv).stem().string() : s.title;
+  g.label = s.title;
+  if (g.label.empty()) {
+    // "<model> model (sweep FILE)", the model read from the first row's `model` cell.
+    std::string model;
+    if (const int mc = t.Find("model"); mc >= 0) {
+      std::istringstream in(ReadText(s.csv));
+      std::string line;
+      std::getline(in, line);
+      while (std::getline(in, line) && (line.empty() || line[0] == '#')) {}
+      std::istringstream cells(line);
+      for (int i = 0; std::getline(cells, model, ','); ++i)
+        if (i == mc) break;
+    }
+    g.label = fmt::format("{}{}sweep {}", model == "pmla" ? "PMLA model, " : model == "human" ? "human arm model, " : "",
+                          "", fs::path(s.csv).filename().string());
+  }
   g.decels = ys;
   for (double x : xs) g.depths_mm.push_back(x * 1e3);
   g.peak.assign(xs.size() * ys.size(), kNaN);
@@ -839,7 +855,7 @@ ReportOutput BuildReport(const ReportInput& input) {
     return out.figures.size() - 1;
   };
   for (Loaded& L : secs) {
-    if (!L.in.figures) continue;
+    if (!L.in.figures && !L.in.validation_chart) continue;
     for (FigureJob& job : SectionFigures(L)) sec_figs[L.id].push_back(render(job));
   }
   std::vector<std::size_t> heat;

@@ -35,6 +35,17 @@ std::string Slurp(const fs::path& p) {
   return ss.str();
 }
 
+// Removes a test's folder when the test passed (kept for inspection when it failed).
+struct CleanUp {
+  fs::path dir;
+  ~CleanUp() {
+    if (!::testing::Test::HasFailure()) {
+      std::error_code ec;
+      fs::remove_all(dir, ec);
+    }
+  }
+};
+
 int Count(const std::string& text, const std::string& what) {
   int n = 0;
   for (auto p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
@@ -94,6 +105,7 @@ double MaxPeak(const ModelParams& p, double h_max, double a_max) {
 
 TEST(ReportPlot, LineChartSvgPngAndSeriesCount) {
   const fs::path dir = TempDir("report_plot_lines");
+  CleanUp cleanup{dir};
   plot::Figure f;
   f.name = "lines";
   f.title = "test, a = 3 m/s^2";
@@ -130,6 +142,7 @@ TEST(ReportPlot, LineChartSvgPngAndSeriesCount) {
 
 TEST(ReportPlot, HeatMapDrawsAContourOnlyInRange) {
   const fs::path dir = TempDir("report_plot_heat");
+  CleanUp cleanup{dir};
   plot::Figure f;
   f.name = "heat";
   f.title = "z";
@@ -148,12 +161,13 @@ TEST(ReportPlot, HeatMapDrawsAContourOnlyInRange) {
   ASSERT_EQ(r.contours_drawn.size(), 1u);
   EXPECT_EQ(r.contours_drawn[0], 60);
   ASSERT_EQ(r.contours_out_of_range.size(), 1u);
-  EXPECT_EQ(r.series, 3);  // image, iso-lines, the one limit in range
-  EXPECT_EQ(plot::CountSvgSeries(Slurp(r.svg)), 3);
+  EXPECT_EQ(r.series, 4);  // image, iso-lines, their labels, the one limit in range
+  EXPECT_EQ(plot::CountSvgSeries(Slurp(r.svg)), 4);
 }
 
 TEST(ReportPlot, BarChartSeriesAreGroups) {
   const fs::path dir = TempDir("report_plot_bars");
+  CleanUp cleanup{dir};
   plot::Figure f;
   f.name = "bars";
   f.title = "errors";
@@ -178,6 +192,7 @@ TEST(ReportPlot, BarChartSeriesAreGroups) {
 
 TEST(ReportPlot, MissingGnuplotIsAClearError) {
   const fs::path dir = TempDir("report_plot_missing");
+  CleanUp cleanup{dir};
   plot::Figure f;
   f.name = "x";
   plot::LineChart c;
@@ -197,6 +212,7 @@ TEST(ReportPlot, MissingGnuplotIsAClearError) {
 
 TEST(ReportPlot, InvalidFiguresAreInputErrors) {
   const fs::path dir = TempDir("report_plot_invalid");
+  CleanUp cleanup{dir};
   plot::Figure f;
   f.name = "bad name";
   plot::LineChart c;
@@ -237,6 +253,7 @@ Fixture MakeFixture(const std::string& name) {
 
 TEST(ReportBuild, EveryFigureExistsWithItsSeriesAndIsEmbedded) {
   const Fixture fx = MakeFixture("report_build");
+  CleanUp cleanup{fx.root};
   report::ReportInput in;
   in.sections.push_back({.campaign_dir = fx.pmla.string(),
                          .params_file = fx.pmla_params.string(),
@@ -265,11 +282,11 @@ TEST(ReportBuild, EveryFigureExistsWithItsSeriesAndIsEmbedded) {
     if (f.id.find("validation") != std::string::npos) {
       expected = 2;  // training and held-out bars
     } else if (f.id.find("heatmap") != std::string::npos) {
-      // image + iso-lines, + the ISO/TS 15066 contour (320 N) only if reached.
+      // image + iso-lines + their labels, + the ISO/TS 15066 contour (320 N) only if reached.
       const bool pmla_map = f.caption.find("PMLA") != std::string::npos;
       const ModelParams p = LoadParamFile((pmla_map ? fx.pmla_params : fx.human_params).string()).params;
       const bool reached = MaxPeak(p, 0.030, 5.0) > 320;
-      expected = reached ? 3 : 2;
+      expected = reached ? 4 : 3;
       EXPECT_EQ(f.caption.find("not reached") != std::string::npos, !reached) << f.caption;
     } else {
       expected = 6;  // 3 depths x (measured solid, model dashed)
@@ -311,6 +328,7 @@ TEST(ReportBuild, EveryFigureExistsWithItsSeriesAndIsEmbedded) {
 
 TEST(ReportCli, BuildsAndReportsErrors) {
   const Fixture fx = MakeFixture("report_cli");
+  CleanUp cleanup{fx.root};
   const std::string out = (fx.root / "out").string();
   auto r = RunCli(fmt::format("report --campaign {} --params {} --out {} --no-png", fx.pmla.string(),
                               fx.pmla_params.string(), out));

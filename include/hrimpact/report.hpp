@@ -37,7 +37,8 @@ struct Section {
   /// Optional: the parameters that generated a synthetic campaign, shown beside the
   /// fitted ones (fitted-vs-true column).
   std::string true_params_file;
-  bool figures = true;  ///< draw this section's time-series and validation figures
+  bool figures = true;           ///< draw this section's time-series figures (the paper's)
+  bool validation_chart = true;  ///< draw its validation bar chart
 };
 
 /// A sweep result to draw as a heat map of peak force over depth x deceleration.
