@@ -18,16 +18,42 @@ std::string_view Trim(std::string_view s) {
   return s;
 }
 
-// Parses the leading number of `s`; returns the rest in `rest`. False if no number.
-bool LeadingNumber(std::string_view s, double& v, std::string_view& rest) {
-  if (s.empty()) return false;
+// The text as it may appear in a one-line message: control characters and bytes
+// >= 0x80 escaped (\n, \xNN), long texts cut (the message must stay one short line).
+std::string Shown(std::string_view s) {
+  std::string out;
+  const std::size_t limit = 60;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (out.size() >= limit) {
+      out += "...";
+      break;
+    }
+    const unsigned char c = static_cast<unsigned char>(s[i]);
+    if (c == '\n') out += "\\n";
+    else if (c == '\t') out += "\\t";
+    else if (c == '\r') out += "\\r";
+    else if (c < 0x20 || c >= 0x7f) out += fmt::format("\\x{:02x}", c);
+    else out += static_cast<char>(c);
+  }
+  return out;
+}
+
+enum class NumberResult { kOk, kNone, kOutOfRange };
+
+// Parses the leading number of `s`; returns the rest in `rest`.
+NumberResult LeadingNumber(std::string_view s, double& v, std::string_view& rest) {
+  if (s.empty()) return NumberResult::kNone;
   const char* b = s.data();
   const char* e = s.data() + s.size();
-  if (*b == '+') ++b;  // from_chars rejects a leading '+'
+  if (*b == '+') {  // from_chars rejects a leading '+'
+    ++b;
+    if (b != e && (*b == '+' || *b == '-')) return NumberResult::kNone;  // "+-1", "++1"
+  }
   auto [ptr, ec] = std::from_chars(b, e, v);
-  if (ec != std::errc()) return false;
+  if (ec == std::errc::result_out_of_range) return NumberResult::kOutOfRange;
+  if (ec != std::errc()) return NumberResult::kNone;
   rest = Trim(std::string_view(ptr, static_cast<std::size_t>(e - ptr)));
-  return true;
+  return NumberResult::kOk;
 }
 
 }  // namespace
@@ -38,14 +64,19 @@ double ParseLength(std::string_view text, std::string_view what) {
   std::string_view unit;
   auto fail = [&](std::string_view why) -> double {
     throw InputError(fmt::format("{}: '{}' {} (expected a length like 20mm, 2cm, 0.02m, 0.02)",
-                                 what, text, why));
+                                 what, Shown(text), why));
   };
-  if (!LeadingNumber(s, v, unit)) return fail("is not a length");
+  if (s.empty()) return fail("is empty");
+  switch (LeadingNumber(s, v, unit)) {
+    case NumberResult::kNone: return fail("is not a length");
+    case NumberResult::kOutOfRange: return fail("is out of the range of a double");
+    case NumberResult::kOk: break;
+  }
   double scale = 1.0;
   if (unit.empty() || unit == "m") scale = 1.0;
   else if (unit == "mm") scale = 1e-3;
   else if (unit == "cm") scale = 1e-2;
-  else return fail(fmt::format("has unknown unit '{}'", unit));
+  else return fail(fmt::format("has unknown unit '{}'", Shown(unit)));
   if (!std::isfinite(v)) return fail("is not finite");
   return v * scale;
 }
@@ -54,10 +85,24 @@ double ParseNumber(std::string_view text, std::string_view what, std::string_vie
   const std::string_view s = Trim(text);
   double v = 0;
   std::string_view rest;
-  if (!LeadingNumber(s, v, rest) || (!rest.empty() && rest != unit))
-    throw InputError(fmt::format("{}: '{}' is not a number{}", what, text,
-                                 unit.empty() ? "" : fmt::format(" (in {})", unit)));
-  if (!std::isfinite(v)) throw InputError(fmt::format("{}: '{}' is not finite", what, text));
+  const std::string expected =
+      unit.empty() ? std::string(" (expected a number)")
+                   : fmt::format(" (expected a number, optionally followed by {})", unit);
+  if (s.empty()) throw InputError(fmt::format("{}: is empty{}", what, expected));
+  switch (LeadingNumber(s, v, rest)) {
+    case NumberResult::kNone:
+      throw InputError(fmt::format("{}: '{}' is not a number{}", what, Shown(text), expected));
+    case NumberResult::kOutOfRange:
+      throw InputError(fmt::format("{}: '{}' is out of the range of a double{}", what,
+                                   Shown(text), expected));
+    case NumberResult::kOk: break;
+  }
+  if (!rest.empty() && rest != unit)
+    throw InputError(fmt::format("{}: '{}' has {} '{}'{}", what, Shown(text),
+                                 unit.empty() ? "trailing text" : "unknown unit", Shown(rest),
+                                 expected));
+  if (!std::isfinite(v))
+    throw InputError(fmt::format("{}: '{}' is not finite{}", what, Shown(text), expected));
   return v;
 }
 
