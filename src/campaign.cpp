@@ -248,18 +248,16 @@ Campaign LoadCampaign(const std::string& dir, const CampaignOptions& opt) {
     if (k == "model" || k == "description" || k == "meta" || k == "synthetic_note") continue;
     if (k == "synthetic") {
       auto b = node.value_exact<bool>();
-      if (!b) throw InputError(fmt::format("{}: synthetic must be true or false", Where(path, node.source())));
-      c.synthetic = *b;
+      c.synthetic = b ? *b : true;  // a table or a note: generator information
     } else if (k == "channels") {
       ReadMapping(node, path, common);
     } else if (k == "experiment") {
       exps = node.as_array();
       exps_node = &node;
       if (!exps) throw InputError(fmt::format("{}: experiment must be an array of tables ([[experiment]])", Where(path, node.source())));
-    } else {
-      throw InputError(fmt::format("{}: unknown key '{}' (expected model, synthetic, description, "
-                                   "channels, meta, experiment)", Where(path, key.source()), k));
     }
+    // Other top-level keys and tables (generator settings, notes) are free-form.
+
   }
   if (!exps || exps->empty())
     throw InputError(fmt::format("{}: no [[experiment]] entries", exps_node ? Where(path, exps_node->source()) : path + ":1:1"));
@@ -288,11 +286,14 @@ Campaign LoadCampaign(const std::string& dir, const CampaignOptions& opt) {
           throw InputError(fmt::format("{}: decel must be > 0", Where(path, node.source())));
       } else if (k == "channels") {
         ReadMapping(node, path, map);
-      } else if (k == "meta" || k == "note") {
-        continue;
-      } else {
+      } else if (node.is_table() || node.is_array()) {
+        continue;  // free-form metadata
+      } else if (k != "meta" && k != "note" && k != "comment" && k != "description" &&
+                 k != "date" && k != "operator" && k != "trial") {
+        // A scalar with a misspelt name would silently be ignored: refuse it.
         throw InputError(fmt::format("{}: unknown experiment key '{}' (expected name, file, depth, "
-                                     "decel, subject, channels)", Where(path, key.source()), k));
+                                     "decel, subject, channels; free-form data go in a table "
+                                     "such as meta = {{ ... }})", Where(path, key.source()), k));
       }
     }
     if (e.name.empty()) throw InputError(fmt::format("{}: experiment without a name", here));
@@ -340,9 +341,8 @@ Campaign LoadCampaign(const std::string& dir, const CampaignOptions& opt) {
       for (std::size_t i = 1; i < t.size(); ++i) d[i - 1] = t[i] - t[i - 1];
       e.dt = Median(d);
     }
-    if (c.model == ModelKind::kHuman && e.Has(Channel::kOmega))
-      throw InputError(fmt::format("{}: experiment '{}': an omega channel is for the PMLA; the human "
-                                   "model compares vel [m/s]", here, e.name));
+    // The human model has no single gyroscope channel: it compares vel [m/s].
+    if (c.model == ModelKind::kHuman) e.q[static_cast<int>(Channel::kOmega)].clear();
     // Onset on the raw force, then alignment.
     const int fcol = tab.Find(source_of("force").column);
     const auto fplace = tab.header_place[static_cast<std::size_t>(fcol)];

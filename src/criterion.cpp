@@ -79,6 +79,54 @@ std::vector<double> SavitzkyGolay(const std::vector<double>& x, int half_width) 
   return y;
 }
 
+double RobustPeak(const std::vector<double>& x, int half_width, double noise) {
+  if (x.empty()) return 0;
+  const std::vector<double> sm = SavitzkyGolay(x, half_width);
+  const auto ip = static_cast<std::size_t>(std::max_element(sm.begin(), sm.end()) - sm.begin());
+  const double top = sm[ip];
+  const double band = std::max(4 * noise, 0.02 * std::abs(top));
+  std::size_t a = ip, b = ip;
+  while (a > 0 && sm[a - 1] >= top - band) --a;
+  while (b + 1 < sm.size() && sm[b + 1] >= top - band) ++b;
+  if (b - a < 4) return top;
+  // Least squares a0 + a1 u + a2 u², u centred and scaled to [-1, 1].
+  const double c = 0.5 * (static_cast<double>(a) + static_cast<double>(b));
+  const double h = 0.5 * static_cast<double>(b - a);
+  double S[5] = {0, 0, 0, 0, 0}, T[3] = {0, 0, 0};
+  for (std::size_t i = a; i <= b; ++i) {
+    const double u = (static_cast<double>(i) - c) / h;
+    double p = 1;
+    for (int k = 0; k < 5; ++k) {
+      S[k] += p;
+      if (k < 3) T[k] += p * x[i];
+      p *= u;
+    }
+  }
+  // Solve the 3x3 normal equations by Cramer's rule.
+  const double m[3][3] = {{S[0], S[1], S[2]}, {S[1], S[2], S[3]}, {S[2], S[3], S[4]}};
+  auto det3 = [](const double q[3][3]) {
+    return q[0][0] * (q[1][1] * q[2][2] - q[1][2] * q[2][1]) -
+           q[0][1] * (q[1][0] * q[2][2] - q[1][2] * q[2][0]) +
+           q[0][2] * (q[1][0] * q[2][1] - q[1][1] * q[2][0]);
+  };
+  const double D = det3(m);
+  if (!(std::abs(D) > 0)) return top;
+  double coef[3];
+  for (int k = 0; k < 3; ++k) {
+    double q[3][3];
+    for (int r = 0; r < 3; ++r)
+      for (int j = 0; j < 3; ++j) q[r][j] = j == k ? T[r] : m[r][j];
+    coef[k] = det3(q) / D;
+  }
+  auto f = [&](double u) { return coef[0] + coef[1] * u + coef[2] * u * u; };
+  double best = std::max(f(-1), f(1));
+  if (coef[2] < 0) {
+    const double uv = -coef[1] / (2 * coef[2]);
+    if (uv > -1 && uv < 1) best = std::max(best, f(uv));
+  }
+  return best;
+}
+
 SimOptions Criterion::FitSimOptions() {
   SimOptions o;
   o.rtol = 1e-7;

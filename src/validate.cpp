@@ -70,12 +70,26 @@ ValidationReport Validate(const Campaign& c, const ModelParams& params,
       const auto& full = e.Get(ch);
       return std::vector<double>(full.begin() + static_cast<std::ptrdiff_t>(e.onset), full.end());
     };
-    auto smooth_max = [&](const std::vector<double>& v, bool absolute) {
-      const auto s = SavitzkyGolay(v, hw);
-      double mx = -std::numeric_limits<double>::infinity();
-      for (double x : s) mx = std::max(mx, absolute ? std::abs(x) : x);
-      return mx;
+    // Sensor noise of a channel: the spread of its pre-contact samples.
+    auto noise_of = [&](Channel ch) {
+      const auto& full = e.Get(ch);
+      if (e.onset < 5) return 0.0;
+      double m = 0, s2 = 0;
+      for (std::size_t i = 0; i < e.onset; ++i) m += full[i];
+      m /= static_cast<double>(e.onset);
+      for (std::size_t i = 0; i < e.onset; ++i) s2 += (full[i] - m) * (full[i] - m);
+      return std::sqrt(s2 / static_cast<double>(e.onset - 1));
     };
+    Channel current = Channel::kForce;
+    auto smooth_max = [&](std::vector<double> v, bool absolute) {
+      if (absolute) {
+        const auto [mn, mx] = std::minmax_element(v.begin(), v.end());
+        if (-*mn > *mx)
+          for (double& x : v) x = -x;
+      }
+      return RobustPeak(v, hw, noise_of(current));
+    };
+    current = Channel::kForce;
     const auto f = meas_of(Channel::kForce);
     r.peak_force_meas = smooth_max(f, false);
     r.peak_force_model = m.peak_force;
@@ -83,6 +97,7 @@ ValidationReport Validate(const Campaign& c, const ModelParams& params,
     r.vel_channel = (c.model == ModelKind::kPmla && e.Has(Channel::kOmega)) ? Channel::kOmega : Channel::kVel;
     if (e.Has(r.vel_channel)) {
       r.has_vel = true;
+      current = r.vel_channel;
       r.peak_vel_meas = smooth_max(meas_of(r.vel_channel), true);
       if (r.vel_channel == Channel::kVel) {
         r.peak_vel_model = m.peak_vel;
@@ -95,6 +110,7 @@ ValidationReport Validate(const Campaign& c, const ModelParams& params,
     }
     if (e.Has(Channel::kDisp)) {
       r.has_disp = true;
+      current = Channel::kDisp;
       r.max_disp_meas = smooth_max(meas_of(Channel::kDisp), false);
       r.max_disp_model = m.max_disp;
       r.err_disp_pct = Pct(r.max_disp_model, r.max_disp_meas);

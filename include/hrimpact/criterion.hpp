@@ -115,6 +115,13 @@ class Criterion {
 /// Model value of a channel in a sample.
 double ChannelValue(const Sample& s, Channel c);
 
+/// The peak (maximum) of a noisy measured signal without the upward bias of the raw
+/// maximum: a least-squares quadratic over the contiguous samples around the maximum of a
+/// Savitzky–Golay smoothed copy (±half_width) that lie within max(4 noise, 2 %) of it;
+/// its vertex if it lies inside, else its largest value there. On a plateau this is the
+/// plateau's mean level, on a rounded peak its top. `noise` is the sensor's σ (0: none).
+double RobustPeak(const std::vector<double>& x, int half_width, double noise);
+
 /// Savitzky–Golay (quadratic, 2k+1 points) smoothed copy, edges by shrinking windows.
 std::vector<double> SavitzkyGolay(const std::vector<double>& x, int half_width);
 
