@@ -64,6 +64,10 @@ void RegisterValidate(CLI::App& app) {
       j["params"] = a->params;
       nlohmann::json rows = nlohmann::json::array();
       for (const auto& r : rep.rows) {
+        if (!r.failure.empty()) {
+          rows.push_back({{"name", r.name}, {"train", r.train}, {"failure", r.failure}});
+          continue;
+        }
         nlohmann::json o{{"name", r.name},
                          {"train", r.train},
                          {"depth", r.depth},
@@ -91,7 +95,9 @@ void RegisterValidate(CLI::App& app) {
       j["experiments"] = rows;
       j["summary"] = {{"held_out", StatsJson(rep.held_out)}, {"train", StatsJson(rep.train)},
                       {"all", StatsJson(rep.all)}};
+      j["failed"] = rep.failed;
       std::puts(j.dump(2).c_str());
+      if (rep.failed) throw CliExit(3, fmt::format("{} simulation(s) failed (see the FAILED rows)", rep.failed));
       return;
     }
     std::string t = fmt::format("validate {} on {} ({} experiments)\n", a->params, a->campaign,
@@ -102,6 +108,10 @@ void RegisterValidate(CLI::App& app) {
     t += fmt::format("  {:<10} {:<8} {:>9} {:>9} {:>8}  {:>9} {:>9} {:>8}  {:>8} {:>8} {:>8}  {:>8} {:>9} {:>8}\n",
                      "", "", "[N]", "[N]", "", "", "", "", "[mm]", "[mm]", "", "[N]", "", "[mm]");
     for (const auto& r : rep.rows) {
+      if (!r.failure.empty()) {
+        t += fmt::format("  {:<10} {:<8} FAILED: {}\n", r.name, r.train ? "train" : "held-out", r.failure);
+        continue;
+      }
       const int vi = static_cast<int>(r.vel_channel);
       t += fmt::format(
           "  {:<10} {:<8} {:>9.4g} {:>9.4g} {:>+8.2f}  {:>9.4g} {:>9.4g} {:>+8.2f}  {:>8.4g} {:>8.4g} {:>+8.2f}  "
@@ -121,6 +131,7 @@ void RegisterValidate(CLI::App& app) {
     stats("train", rep.train);
     stats("all", rep.all);
     std::fputs(t.c_str(), stdout);
+    if (rep.failed) throw CliExit(3, fmt::format("{} simulation(s) failed (see the FAILED rows)", rep.failed));
   });
 }
 

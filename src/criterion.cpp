@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 
 #include <fmt/format.h>
 
@@ -180,17 +181,25 @@ Criterion::Criterion(const Campaign& campaign, std::vector<std::size_t> experime
 
 bool Criterion::Simulate(std::size_t k, const ModelParams& p, CriterionScratch& s) const {
   const Data& d = data_[k];
-  ++s.simulations;
-  if (d.shift == 0) {
-    const SimResult& res = SimulateAt(p, d.scenario, options_, s.ws, d.times, s.samples);
-    return res.status == SimStatus::kOk && s.samples.size() == d.times.size();
-  }
-  s.times.resize(d.times.size());
-  for (std::size_t i = 0; i < d.times.size(); ++i) s.times[i] = d.times[i] - d.shift;
   Scenario sc = d.scenario;
-  sc.t_end = std::max(s.times.back(), 1e-6);
-  const SimResult& res = SimulateAt(p, sc, options_, s.ws, s.times, s.samples);
-  return res.status == SimStatus::kOk && s.samples.size() == d.times.size();
+  std::span<const double> times = d.times;
+  if (d.shift != 0) {
+    s.times.resize(d.times.size());
+    for (std::size_t i = 0; i < d.times.size(); ++i) s.times[i] = d.times[i] - d.shift;
+    sc.t_end = std::max(s.times.back(), 1e-6);
+    times = s.times;
+  }
+  SimOptions o = options_;
+  // A numerical failure (e.g. the chattering guard at a marginal stick/slip switch) is
+  // retried once at a 100x tighter tolerance before the candidate is rejected.
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    ++s.simulations;
+    const SimResult& res = SimulateAt(p, sc, o, s.ws, times, s.samples);
+    if (res.status == SimStatus::kOk) return s.samples.size() == d.times.size();
+    if (res.status == SimStatus::kInvalidInput) return false;
+    o.rtol = std::max(o.rtol * 1e-2, 1e-12);
+  }
+  return false;
 }
 
 double Criterion::EvaluateOne(std::size_t k, const ModelParams& p, CriterionScratch& s) const {

@@ -246,7 +246,8 @@ FitResult Fit(const Campaign& campaign, const std::vector<std::size_t>& train,
       NloptOptions o;
       o.lower = pb.zlo;
       o.upper = pb.zhi;
-      o.max_evals = opt.max_evals > 0 ? opt.max_evals : 20000;
+      o.max_evals = opt.max_evals > 0 ? opt.max_evals
+                    : opt.method == FitMethod::kSbplx ? 20000 : 500L * static_cast<long>(n);
       o.seed = opt.seed;
       o.xtol_rel = 1e-7;
       o.ftol_rel = 1e-10;

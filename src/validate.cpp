@@ -32,7 +32,7 @@ void Accumulate(ValidationStats& s, const ValidationRow& r) {
 void Finish(ValidationStats& s, const std::vector<ValidationRow>& rows, int which) {
   int nv = 0, nd = 0;
   for (const auto& r : rows)
-    if (which < 0 || r.train == (which == 1)) {
+    if (r.failure.empty() && (which < 0 || r.train == (which == 1))) {
       nv += r.has_vel;
       nd += r.has_disp;
     }
@@ -61,10 +61,20 @@ ValidationReport Validate(const Campaign& c, const ModelParams& params,
     sc.robot = e.robot;
     sc.contact = contact;
     sc.t_end = std::max(times.back(), 1e-6);
-    const SimResult& res = SimulateAt(params, sc, opt, ws, times, samples);
-    if (res.status != SimStatus::kOk)
-      throw std::runtime_error(fmt::format("validate: simulation of {} failed: {}", e.name, res.message));
-    const Metrics m = res.metrics;
+    const SimResult* res = &SimulateAt(params, sc, opt, ws, times, samples);
+    if (res->status != SimStatus::kOk && res->status != SimStatus::kInvalidInput) {
+      SimOptions tight = opt;  // retry a numerical failure at a tighter tolerance
+      tight.rtol = 1e-10;
+      res = &SimulateAt(params, sc, tight, ws, times, samples);
+    }
+    if (res->status != SimStatus::kOk) {
+      r.failure = fmt::format("simulation failed ({}): {}", SimStatusName(res->status), res->message);
+      for (double& v : r.rmse) v = std::numeric_limits<double>::quiet_NaN();
+      rep.rows.push_back(std::move(r));
+      ++rep.failed;
+      continue;
+    }
+    const Metrics m = res->metrics;
     const int hw = std::clamp(static_cast<int>(std::lround(0.005 / e.dt)), 2, 25);
     auto meas_of = [&](Channel ch) {
       const auto& full = e.Get(ch);

@@ -27,6 +27,7 @@ struct ValidationRow {
   bool has_disp = false;
   double max_disp_meas = 0, max_disp_model = 0, err_disp_pct = 0;        ///< [m], [%]
   std::array<double, kNumChannels> rmse{};  ///< per channel (SI), NaN when absent
+  std::string failure;  ///< non-empty: the simulation failed (row excluded from the stats)
 };
 
 /// Summary over a group of rows (mean and max of |error| in %).
@@ -38,10 +39,12 @@ struct ValidationStats {
 struct ValidationReport {
   std::vector<ValidationRow> rows;
   ValidationStats held_out, train, all;
+  int failed = 0;  ///< rows whose simulation failed
 };
 
 /// Simulates every experiment with `params` and compares. Experiments named in `train`
-/// are marked as training ones. Throws std::runtime_error when a simulation fails.
+/// are marked as training ones. A failed simulation (after a retry at rtol 1e-10) marks its
+/// row (`failure`) and is left out of the statistics.
 ValidationReport Validate(const Campaign& campaign, const ModelParams& params,
                           const std::vector<std::string>& train,
                           Contact contact = Contact::kBilateral);
