@@ -1,15 +1,14 @@
 // The hybrid integrator: adaptive dopri5 with dense output between mode switches, and
 // event location by root finding on the dense output (private header).
 //
-// The stepper is a dopri5 written out here for 2–5 states on std::array. It reproduces
-// Boost.Odeint's `make_dense_output(atol, rtol, max_dt, runge_kutta_dopri5)` exactly
-// (same tableau, error norm, step-size controller and dense-output formula, so the
-// step sequence is the same as odeint's), but exposes what odeint keeps private: the
-// FSAL derivative at the step's end (observables at a step end cost no extra right-hand
-// side evaluation) and a failure status instead of an exception. For such tiny systems
-// the whole cost is the right-hand side (≈ 10–20 ns here) and the bookkeeping around
-// it; everything stays on the stack (no allocation) and is inlined. SUNDIALS CVODE costs
-// ≈ 1 µs per step for such tiny systems (its N_Vector machinery dominates); not used.
+// The stepper is Boost.Odeint's runge_kutta_dopri5 over std::array (array_algebra) under
+// its controlled_runge_kutta, with its dense-output interpolant: for 2–5 states the whole
+// cost is the right-hand side (≈ 10–20 ns here) and the bookkeeping around it; odeint
+// over std::array keeps everything on the stack (no allocation) and inlines it. We drive
+// the controlled stepper ourselves (as odeint's dense_output_runge_kutta does) so that
+// the FSAL derivative at each step's end is ours to read. SUNDIALS CVODE costs ≈ 1 µs
+// per step for such tiny systems (its N_Vector machinery dominates) and its Debian
+// package pulls ~140 packages; it is not used.
 //
 // The System (a model in one hybrid mode) provides:
 //   using State = std::array<double, N>;  static constexpr int kNumWitness;
@@ -34,6 +33,7 @@
 #include <cstddef>
 #include <limits>
 
+#include <boost/numeric/odeint.hpp>
 #include <fmt/format.h>
 
 #include "hrimpact/simulate.hpp"
@@ -92,14 +92,18 @@ struct ExtremumTracker {
   }
 };
 
-/// Dormand–Prince 5(4) with FSAL, odeint's step-size control and 4th-order dense output.
+/// Boost.Odeint's Dormand–Prince 5(4) (FSAL, controlled, 4th-order dense output), driven
+/// step by step the way odeint's dense_output_runge_kutta drives it, but keeping the
+/// state/derivative pairs here so that the FSAL derivative at a step's end is visible
+/// (observables there cost no extra right-hand side) and a failed step-size adjustment
+/// is a status instead of an exception.
 template <std::size_t N>
 class Dopri5 {
  public:
   using State = std::array<double, N>;
 
   Dopri5(double eps_abs, double eps_rel, double max_dt)
-      : eps_abs_(eps_abs), eps_rel_(eps_rel), max_dt_(max_dt) {}
+      : controlled_(ErrorChecker(eps_abs, eps_rel), StepAdjuster(max_dt), Stepper()) {}
 
   /// Starts at (t, x) whose derivative is dxdt, with a first trial step dt.
   void Initialize(const State& x, const State& dxdt, double t, double dt) {
@@ -110,59 +114,27 @@ class Dopri5 {
   }
 
   /// One accepted step (retrying rejected ones). Returns false when the step size
-  /// could not be adjusted within 500 tries (odeint's step_adjustment_error).
+  /// could not be adjusted within 500 tries (where odeint would throw
+  /// step_adjustment_error).
   template <class Sys>
   bool DoStep(Sys& sys) {
+    namespace odeint = boost::numeric::odeint;
     x0_ = x1_;
     k0_ = k1_;
     t0_ = t1_;
+    double t = t0_;
     for (int tries = 0; tries < 500; ++tries) {
-      if (dt_ - max_dt_ > std::numeric_limits<double>::epsilon()) {
-        // odeint: clip to max_dt, count as a failed try
-        dt_ = max_dt_;
-        continue;
+      if (controlled_.try_step(std::ref(sys), x0_, k0_, t, x1_, k1_, dt_) == odeint::success) {
+        t1_ = t;
+        return true;
       }
-      const double dt = dt_;
-      const double err = Attempt(sys, dt);
-      if (err > 1.0) {
-        dt_ = dt * std::max(0.9 * std::pow(err, -1.0 / 3.0), 0.2);
-        dt_ = std::min(dt_, max_dt_);
-        continue;
-      }
-      t1_ = t0_ + dt;
-      if (err < 0.5) {
-        const double e = std::max(std::pow(5.0, -5.0), err);
-        dt_ = std::min(dt * 0.9 * std::pow(e, -1.0 / 5.0), max_dt_);
-      }
-      return true;
     }
     return false;
   }
 
-  /// Dense output at t in [t_old, t_new] (odeint's formula, Hairer–Nørsett–Wanner p. 191).
+  /// Dense output at t in [t_old, t_new] (odeint's dopri5 interpolant).
   void CalcState(double t, State& x) const {
-    constexpr double b1 = 35.0 / 384, b3 = 500.0 / 1113, b4 = 125.0 / 192,
-                     b5 = -2187.0 / 6784, b6 = 11.0 / 84;
-    const double dt = t1_ - t0_;
-    const double theta = (t - t0_) / dt;
-    const double X1 = 5.0 * (2558722523.0 - 31403016.0 * theta) / 11282082432.0;
-    const double X3 = 100.0 * (882725551.0 - 15701508.0 * theta) / 32700410799.0;
-    const double X4 = 25.0 * (443332067.0 - 31403016.0 * theta) / 1880347072.0;
-    const double X5 = 32805.0 * (23143187.0 - 3489224.0 * theta) / 199316789632.0;
-    const double X6 = 55.0 * (29972135.0 - 7076736.0 * theta) / 822651844.0;
-    const double X7 = 10.0 * (7414447.0 - 829305.0 * theta) / 29380423.0;
-    const double tm1 = theta - 1.0;
-    const double th2 = theta * theta;
-    const double A = th2 * (3.0 - 2.0 * theta);
-    const double B = th2 * tm1;
-    const double C = th2 * tm1 * tm1;
-    const double D = theta * tm1 * tm1;
-    const double w1 = dt * (A * b1 - C * X1 + D), w3 = dt * (A * b3 + C * X3),
-                 w4 = dt * (A * b4 - C * X4), w5 = dt * (A * b5 + C * X5),
-                 w6 = dt * (A * b6 - C * X6), w7 = dt * (B + C * X7);
-    for (std::size_t i = 0; i < N; ++i)
-      x[i] = x0_[i] + w1 * k0_[i] + w3 * k3_[i] + w4 * k4_[i] + w5 * k5_[i] + w6 * k6_[i] +
-             w7 * k1_[i];
+    controlled_.stepper().calc_state(t, x, x0_, k0_, t0_, x1_, k1_, t1_);
   }
 
   const State& state() const { return x1_; }       ///< at the step's end
@@ -171,63 +143,30 @@ class Dopri5 {
   double previous_time() const { return t0_; }      ///< the step's start
   double next_step() const { return dt_; }          ///< proposed next step size
   void limit_next_step(double dt) { dt_ = std::min(dt_, dt); }
-
- private:
-  // One trial step of size dt from (t0_, x0_, k0_) into (x1_, k1_); returns the error
-  // norm (odeint's default_error_checker with a_x = a_dxdt = 1, max norm).
-  template <class Sys>
-  double Attempt(Sys& sys, double dt) {
-    constexpr double a2 = 1.0 / 5, a3 = 3.0 / 10, a4 = 4.0 / 5, a5 = 8.0 / 9;
-    constexpr double b21 = 1.0 / 5;
-    constexpr double b31 = 3.0 / 40, b32 = 9.0 / 40;
-    constexpr double b41 = 44.0 / 45, b42 = -56.0 / 15, b43 = 32.0 / 9;
-    constexpr double b51 = 19372.0 / 6561, b52 = -25360.0 / 2187, b53 = 64448.0 / 6561,
-                     b54 = -212.0 / 729;
-    constexpr double b61 = 9017.0 / 3168, b62 = -355.0 / 33, b63 = 46732.0 / 5247,
-                     b64 = 49.0 / 176, b65 = -5103.0 / 18656;
-    constexpr double c1 = 35.0 / 384, c3 = 500.0 / 1113, c4 = 125.0 / 192,
-                     c5 = -2187.0 / 6784, c6 = 11.0 / 84;
-    constexpr double dc1 = c1 - 5179.0 / 57600, dc3 = c3 - 7571.0 / 16695,
-                     dc4 = c4 - 393.0 / 640, dc5 = c5 - -92097.0 / 339200,
-                     dc6 = c6 - 187.0 / 2100, dc7 = -1.0 / 40;
-    const double t = t0_;
-    State xt;
-    for (std::size_t i = 0; i < N; ++i) xt[i] = x0_[i] + dt * b21 * k0_[i];
-    sys(xt, k2_, t + dt * a2);
-    for (std::size_t i = 0; i < N; ++i) xt[i] = x0_[i] + dt * b31 * k0_[i] + dt * b32 * k2_[i];
-    sys(xt, k3_, t + dt * a3);
-    for (std::size_t i = 0; i < N; ++i)
-      xt[i] = x0_[i] + dt * b41 * k0_[i] + dt * b42 * k2_[i] + dt * b43 * k3_[i];
-    sys(xt, k4_, t + dt * a4);
-    for (std::size_t i = 0; i < N; ++i)
-      xt[i] = x0_[i] + dt * b51 * k0_[i] + dt * b52 * k2_[i] + dt * b53 * k3_[i] +
-              dt * b54 * k4_[i];
-    sys(xt, k5_, t + dt * a5);
-    for (std::size_t i = 0; i < N; ++i)
-      xt[i] = x0_[i] + dt * b61 * k0_[i] + dt * b62 * k2_[i] + dt * b63 * k3_[i] +
-              dt * b64 * k4_[i] + dt * b65 * k5_[i];
-    sys(xt, k6_, t + dt);
-    for (std::size_t i = 0; i < N; ++i)
-      x1_[i] = x0_[i] + dt * c1 * k0_[i] + dt * c3 * k3_[i] + dt * c4 * k4_[i] +
-               dt * c5 * k5_[i] + dt * c6 * k6_[i];
-    sys(x1_, k1_, t + dt);
-    double err = 0;
-    const double adt = std::abs(dt);
-    for (std::size_t i = 0; i < N; ++i) {
-      const double e = dt * dc1 * k0_[i] + dt * dc3 * k3_[i] + dt * dc4 * k4_[i] +
-                       dt * dc5 * k5_[i] + dt * dc6 * k6_[i] + dt * dc7 * k1_[i];
-      const double r =
-          std::abs(e) / (eps_abs_ + eps_rel_ * (std::abs(x0_[i]) + adt * std::abs(k0_[i])));
-      err = std::max(err, r);
-    }
-    return err;
+  /// Discards the last step: back to its start, next trial step dt.
+  void Retry(double dt) {
+    x1_ = x0_;
+    k1_ = k0_;
+    t1_ = t0_;
+    dt_ = dt;
   }
 
-  double eps_abs_, eps_rel_, max_dt_;
-  State x0_{}, k0_{}, x1_{}, k1_{}, k2_{}, k3_{}, k4_{}, k5_{}, k6_{};
+ private:
+  using Stepper = boost::numeric::odeint::runge_kutta_dopri5<
+      State, double, State, double, boost::numeric::odeint::array_algebra>;
+  using ErrorChecker =
+      boost::numeric::odeint::default_error_checker<double, boost::numeric::odeint::array_algebra,
+                                                    boost::numeric::odeint::default_operations>;
+  using StepAdjuster = boost::numeric::odeint::default_step_adjuster<double, double>;
+  using Controlled =
+      boost::numeric::odeint::controlled_runge_kutta<Stepper, ErrorChecker, StepAdjuster>;
+
+  mutable Controlled controlled_;  // calc_state reads the last step's stages (const in use)
+  State x0_{}, k0_{}, x1_{}, k1_{};
   double t0_ = 0, t1_ = 0, dt_ = 0;
 };
 
+inline constexpr double kRetryMinStep = 1e-12;  // [s] shortest step retried for a witness
 inline constexpr double kEventAim = 1.25;       // next step <= 1.25 x predicted crossing
 inline constexpr double kEventAimFloor = 1e-3;  // ... but >= 1e-3 max_step
 
@@ -386,6 +325,7 @@ void RunHybrid(System& sys, const Scenario& sc, const SimOptions& opt, SimResult
       }
 
       // Earliest event in (ta, tb].
+      bool retry = false;
       int k_ev = -1;
       double t_ev = tb;
       for (int k = 0; k < K; ++k) {
@@ -407,10 +347,24 @@ void RunHybrid(System& sys, const Scenario& sc, const SimOptions& opt, SimResult
           }
         } else if (g1[k] > 0) {
           armed[k] = true;
-        } else if (g1[k] < 0 && steps > 0) {
-          // Started on the switching surface and moved the wrong way: switch at once.
-          if (ta <= t_ev || k_ev < 0) { t_ev = ta; k_ev = k; }
+        } else if (g1[k] < 0) {
+          // Started on its switching surface (e.g. ω = 0 at the start of a slip) and ends
+          // beyond it without having been seen on the positive side. Either it left the
+          // surface and came back within this step (the step is too long to tell), or it
+          // moved the wrong way at once. Retry with a shorter step until the witness is
+          // seen positive; only a step of ~1e-12 s that still ends negative is a
+          // wrong-way start, switched at once (tangency).
+          if (tb - ta > kRetryMinStep) {
+            retry = true;
+          } else if (ta <= t_ev || k_ev < 0) {
+            t_ev = ta;
+            k_ev = k;
+          }
         }
+      }
+      if (retry) {
+        stepper.Retry((tb - ta) / 8);
+        continue;
       }
 
       const double t_stop = (k_ev >= 0) ? t_ev : tb;

@@ -367,3 +367,33 @@ TEST(Reference, WholeGridAgrees) {
 
 }  // namespace
 }  // namespace hrimpact
+
+namespace hrimpact {
+namespace {
+
+// Regression: a reversal whose excess torque vanishes within ~0.1 µs (ω leaves 0 and
+// returns within one step) once tripped the chattering guard. Fitted PMLA parameters
+// (fminsearch on a synthetic campaign), h = 30 mm, a = 5 m/s².
+TEST(Events, ShortReversalExcursionDoesNotChatter) {
+  PmlaParams p;
+  p.Kr = 6442.06; p.br = 19.4621; p.b = 0.234012; p.PL = 0.0197221;
+  p.Kcoul = 79.9761; p.Kvisc = 5.15783; p.Kstat = 0.490115; p.Kstri = 9.08523;
+  double peak_ref = 0;
+  for (double rtol : {1e-10, 1e-8, 1e-7, 1e-6}) {
+    SimOptions opt;
+    opt.rtol = rtol;
+    Workspace ws;
+    const auto& r = Simulate(ModelParams(p), MakeScenario(0.03, 5.0), opt, ws);
+    ASSERT_EQ(r.status, SimStatus::kOk) << "rtol " << rtol << ": " << r.message;
+    EXPECT_LE(r.metrics.switches, 6) << "rtol " << rtol;
+    bool reversal = false;
+    for (const auto& e : r.events) reversal |= e.kind == Event::Kind::kReversal;
+    // The excess over the static limit is ~1e-4 relative: at rtol 1e-6 it may go unseen.
+    if (rtol <= 1e-7) EXPECT_TRUE(reversal) << "rtol " << rtol;
+    if (peak_ref == 0) peak_ref = r.metrics.peak_force;
+    EXPECT_NEAR(r.metrics.peak_force, peak_ref, 10 * rtol * peak_ref);
+  }
+}
+
+}  // namespace
+}  // namespace hrimpact
