@@ -15,6 +15,7 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "hrimpact/error.hpp"
+#include "hrimpact/iso.hpp"
 #include "hrimpact/sweep.hpp"
 
 namespace hrimpact::cli {
@@ -28,6 +29,9 @@ struct SweepArgs {
   std::uint64_t seed = 1;
   double t_end = 0.5, rtol = 1e-6;
   bool quiet = false;
+  // Safety column (ISO/TS 15066): --region R [--area CM2] [--site S] [--iso-data FILE].
+  std::string region, site, iso_data;
+  double area = 0;
 };
 
 // Streams the CSV to a temporary file beside the target and renames it at the end, so
@@ -123,9 +127,38 @@ void RunSweepCommand(const SweepArgs& a) {
   if (threads < 0) throw InputError(fmt::format("--threads: must be >= 1 (got {})", threads));
   if (threads == 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 
+  // Optional pass/fail column for a body region (data loaded once; judged per row
+  // without allocation).
+  std::vector<SweepColumn> extra;
+  std::optional<IsoData> iso;
+  const BodyRegion* region = nullptr;
+  const SpecificArea* site = nullptr;
+  std::optional<double> area;
+  if (!a.region.empty()) {
+    iso = LoadIsoData(a.iso_data.empty() ? DefaultIsoDataPath() : a.iso_data);
+    region = &iso->Region(a.region);
+    site = &region->Site(a.site);
+    if (a.area != 0) area = RequirePositive(a.area, "--area");
+    extra.push_back({"iso_pass", [=](const SweepPlan&, const SweepRow& row, std::string& o) {
+                       o += row.status != SimStatus::kOk                                ? "nan"
+                            : JudgeSummary(*region, *site, row.metrics, area).pass ? "1"
+                                                                                    : "0";
+                     }});
+    extra.push_back({"iso_margin", [=](const SweepPlan&, const SweepRow& row, std::string& o) {
+                       if (row.status != SimStatus::kOk) {
+                         o += "nan";
+                         return;
+                       }
+                       fmt::format_to(std::back_inserter(o), "{:.6g}",
+                                      JudgeSummary(*region, *site, row.metrics, area).margin);
+                     }});
+  } else if (!a.site.empty() || a.area != 0) {
+    throw InputError("--site/--area: need --region");
+  }
+
   const std::size_t total = plan.size();
   AtomicStream out(a.output);
-  out.Write(SweepCsvHeader(plan));
+  out.Write(SweepCsvHeader(plan, extra));
   std::string buf;
   std::size_t failed = 0;
   const auto t0 = std::chrono::steady_clock::now();
@@ -149,7 +182,7 @@ void RunSweepCommand(const SweepArgs& a) {
   }
   RunSweep(plan, ro, [&](std::span<const SweepRow> rows) {
     buf.clear();
-    AppendSweepCsv(plan, rows, buf);
+    AppendSweepCsv(plan, rows, buf, extra);
     for (const auto& r : rows) failed += r.status != SimStatus::kOk;
     out.Write(buf);
   });
@@ -187,6 +220,12 @@ void RegisterSweep(CLI::App& app) {
   cmd->add_option("--rtol", a->rtol, "relative tolerance (default 1e-6)");
   cmd->add_option("--output", a->output, "CSV file (written atomically), or - for stdout (default)");
   cmd->add_flag("--quiet", a->quiet, "no progress on stderr");
+  cmd->add_option("--region", a->region,
+                  "add iso_pass (1/0) and iso_margin [%] columns: ISO/TS 15066 body region "
+                  "(e.g. lower-arm; see `hrimpact iso regions`)");
+  cmd->add_option("--area", a->area, "contact area [cm^2] for the pressure limit (with --region)");
+  cmd->add_option("--site", a->site, "specific area of the region (default: lowest pressure)");
+  cmd->add_option("--iso-data", a->iso_data, "ISO body-model data file (default: bundled)");
   cmd->callback([a] { RunSweepCommand(*a); });
 }
 
