@@ -268,7 +268,7 @@ std::vector<BadCase> Cases() {
        {"campaign.toml:6:9: decel"}},
       {"CampaignTextDecel", Campaign(Replace(kCampaign, "decel = 3.0", "decel = \"fast\"")), kFit,
        {"campaign.toml:6:9: decel: 'fast' is not a number"}},
-      {"CampaignAbsurdDepth", Campaign(Replace(kCampaign, "depth = 0.02", "depth = 1e300")), kFit,
+      {"CampaignAbsurdDepth", Campaign(Replace(kCampaign, "depth = 0.02", "depth = 1e300")), kFit1,
        {"campaign.toml:5:9: depth"},
        "src/campaign.cpp accepts depth = 1e300 m (no absurd-magnitude check; fit then runs)"},
       {"CampaignUnknownKey", Campaign(std::string(kCampaign) + "colour = \"red\"\n"), kFit,
