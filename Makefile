@@ -21,7 +21,9 @@ build: deps configure
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
-demo: build
+# The demo needs only the command-line tool (not the tests, benchmarks, examples).
+demo: deps configure
+	cmake --build $(BUILD) -j $(JOBS) --target hrimpact_cli
 	./scripts/demo.sh $(BUILD)/bin/hrimpact
 
 bench: build
@@ -34,8 +36,8 @@ clean:
 # ASan + UBSan build of the whole test suite (library, CLI, tests, examples).
 SAN_BUILD ?= build-asan
 test-sanitize: deps
-	cmake -S . -B $(SAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHRIMPACT_SANITIZE=ON \
-	  -DHRIMPACT_BUILD_BENCH=OFF $(CMAKE_FLAGS)
+	cmake -S . -B $(SAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g1" \
+	  -DHRIMPACT_SANITIZE=ON -DHRIMPACT_BUILD_BENCH=OFF $(CMAKE_FLAGS)
 	cmake --build $(SAN_BUILD) -j $(JOBS)
 	cd $(SAN_BUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1 \
 	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j $(JOBS)

@@ -90,7 +90,7 @@ meta() {  # meta FILE KEY: a value of the fit's [meta] table
   sed -n "/^\[meta\]/,\$p" "$1" | sed -n "s/^$2 *= *//p" | head -1
 }
 value() { sed -n "s/^$2 *= *\([^ #]*\).*/\1/p" "$1" | head -1; }
-heldout() { grep -E '^ *held-out' "$1" | sed 's/^ *held-out *//'; }
+heldout() { grep -E '^ *held-out' "$1" | sed 's/^ *held-out *//; s/|err| mean\/max: //'; }
 fitline() {  # NAME TOML
   printf '  %-26s %-10s %6s it %6s sims  criterion %-10s\n' "$1" "$(meta "$2" method | tr -d '"')" \
     "$(meta "$2" iterations)" "$(meta "$2" simulations)" "$(meta "$2" criterion_value | cut -c1-9)"

@@ -140,7 +140,7 @@ Script LineScript(const Figure& f, const LineChart& c) {
   Preamble(gp, f);
   gp << "set xlabel " << Quote(c.xlabel) << "\n"
      << "set ylabel " << Quote(c.ylabel) << "\n"
-     << "set key " << c.key << " box opaque samplen 3.5 spacing 1.1 font \",11\"\n";
+     << "set key " << c.key << " box samplen 3.5 spacing 1.1 font \",11\"\n";
   if (c.xrange) gp << "set xrange [" << Num(c.xrange->first) << ":" << Num(c.xrange->second) << "]\n";
   if (c.yrange) gp << "set yrange [" << Num(c.yrange->first) << ":" << Num(c.yrange->second) << "]\n";
   gp << "set xzeroaxis lt 1 lc rgb \"#999999\" lw 1\n";
@@ -201,7 +201,7 @@ Script BarScript(const Figure& f, const BarChart& c) {
   Preamble(gp, f);
   gp << "set xlabel " << Quote(c.xlabel) << "\n"
      << "set ylabel " << Quote(c.ylabel) << "\n"
-     << "set key top right box opaque font \",11\"\n"
+     << "set key top right box font \",11\"\n"
      << "set style fill solid 0.85 border lc rgb \"#333333\"\n"
      << "set boxwidth " << Num(width * 0.95) << "\n"
      << "set xrange [-0.7:" << Num(static_cast<double>(n) - 0.3) << "]\n"
@@ -259,7 +259,7 @@ Script HeatScript(const Figure& f, const HeatMap& h) {
      << "set xrange [" << Num(h.x.front() - dx / 2) << ":" << Num(h.x.back() + dx / 2) << "]\n"
      << "set yrange [" << Num(h.y.front() - dy / 2) << ":" << Num(h.y.back() + dy / 2) << "]\n"
      << "set palette defined (0 '#440154', 1 '#3b528b', 2 '#21918c', 3 '#5ec962', 4 '#fde725')\n"
-     << "set key bmargin center horizontal box opaque font \",11\"\n"
+     << "set key bmargin center horizontal box font \",11\"\n"
      << "set bmargin 6\n"
      << "set view map\n";
   std::vector<std::string> plots = {"datafile index 0 using 1:2:3 with image notitle"};

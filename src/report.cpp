@@ -81,9 +81,7 @@ Traces Evaluate(const ModelParams& params, const Experiment& e, Workspace& ws) {
   std::vector<Sample> out;
   SimOptions opt;
   const SimResult& res = SimulateAt(params, sc, opt, ws, tr.t, out);
-  if (res.status != SimStatus::kOk)
-    throw std::runtime_error(fmt::format("simulation of experiment '{}' failed: {} ({})", e.name,
-                                         SimStatusName(res.status), res.message));
+  if (res.status != SimStatus::kOk) return tr;  // no model traces (the table says why)
   for (int c = 0; c < kNumChannels; ++c) {
     if (!e.Has(static_cast<Channel>(c))) continue;
     tr.model[c].reserve(out.size());
@@ -200,6 +198,7 @@ void Validate(Loaded& L) {
     r.peak_vel_model = v.has_vel ? v.peak_vel_model : kNaN;
     r.peak_vel_err = v.has_vel ? v.err_vel_pct : kNaN;
     r.rmse_force = v.rmse[static_cast<int>(Channel::kForce)];
+    r.failure = v.failure;
     L.out.rows.push_back(r);
   }
   const bool held = rep.held_out.count > 0;
@@ -320,14 +319,14 @@ std::vector<FigureJob> SectionFigures(const Loaded& L) {
       // The model at rest before contact (every channel is 0 there), then its samples.
       model.x = {-10.0, 0.0};
       model.y = {0.0, 0.0};
-      for (std::size_t i = 0; i < tr.t.size(); ++i) {
+      for (std::size_t i = 0; i < tr.model[ch].size(); ++i) {
         const double tms = tr.t[i] * 1e3;
         if (tms > pf.t_max_ms) break;
         model.x.push_back(tms);
         model.y.push_back(tr.model[ch][i] * pf.scale);
       }
       chart.series.push_back(std::move(meas));
-      chart.series.push_back(std::move(model));
+      if (!tr.model[ch].empty()) chart.series.push_back(std::move(model));
       ++color;
     }
     FigureJob job;
@@ -766,8 +765,13 @@ std::string ValidationTable(const SectionOut& s) {
   for (const ValidationRow& r : s.rows) {
     h << "<tr" << (r.train ? " class=train" : "") << "><td class=l>" << HtmlEscape(r.name)
       << "</td><td class=l>" << HtmlEscape(r.subject) << "</td><td>" << Fmt(r.depth * 1e3)
-      << "</td><td>" << Fmt(r.decel) << "</td><td class=l>" << (r.train ? "train" : "held-out")
-      << "</td><td>" << Fmt(r.peak_force_meas) << "</td><td>" << Fmt(r.peak_force_model)
+      << "</td><td>" << Fmt(r.decel) << "</td><td class=l>" << (r.train ? "train" : "held-out");
+    if (!r.failure.empty()) {
+      h << "</td><td class=\"l bad\" colspan=9>simulation FAILED: " << HtmlEscape(r.failure)
+        << "</td></tr>\n";
+      continue;
+    }
+    h << "</td><td>" << Fmt(r.peak_force_meas) << "</td><td>" << Fmt(r.peak_force_model)
       << "</td><td" << cls(r.peak_force_err) << ">" << Pct(r.peak_force_err) << "</td><td>"
       << Fmt(r.max_disp_meas * 1e3) << "</td><td>" << Fmt(r.max_disp_model * 1e3) << "</td><td"
       << cls(r.max_disp_err) << ">" << Pct(r.max_disp_err) << "</td><td>" << Fmt(r.peak_vel_meas)
@@ -891,18 +895,29 @@ ReportOutput BuildReport(const ReportInput& input) {
   h << "<a href=\"#heatmaps\">Peak-force maps</a><a href=\"#reproduce\">Reproduce</a></nav>\n";
 
   h << "<h2 id=summary>Summary</h2>\n<table><tr><th class=l>section</th><th class=l>model</th>"
-       "<th class=l>campaign</th><th>experiments</th><th>training</th>"
-       "<th>held-out max |peak F err| [%]</th><th>held-out max |max disp err| [%]</th></tr>\n";
+       "<th class=l>campaign</th><th>experiments</th><th>training</th><th class=l>fit method</th>"
+       "<th>iterations / simulations</th><th>held-out mean / max |peak F err| [%]</th>"
+       "<th>held-out mean / max |max disp err| [%]</th></tr>\n";
   for (const Loaded& L : secs) {
     const int ntrain = static_cast<int>(std::count_if(L.out.rows.begin(), L.out.rows.end(),
                                                       [](const ValidationRow& r) { return r.train; }));
     h << "<tr><td class=l><a href=\"#" << L.id << "\">" << HtmlEscape(L.title) << "</a></td><td class=l>"
       << ModelName(L.campaign.model) << "</td><td class=l><code>" << HtmlEscape(L.in.campaign_dir)
       << "</code>" << (L.campaign.synthetic ? " (synthetic)" : "") << "</td><td>" << L.out.rows.size()
-      << "</td><td>" << ntrain << "</td><td>" << Fmt(L.out.held_out_max_abs_force_err, 3)
-      << "</td><td>" << Fmt(L.out.held_out_max_abs_disp_err, 3) << "</td></tr>\n";
+      << "</td><td>" << ntrain << "</td><td class=l>"
+      << (L.fit.is_object() && L.fit.contains("method") ? JsonScalar(L.fit["method"]) : "–")
+      << "</td><td>"
+      << (L.fit.is_object() && L.fit.contains("iterations") && L.fit.contains("simulations")
+              ? JsonScalar(L.fit["iterations"]) + " / " + JsonScalar(L.fit["simulations"])
+              : "–")
+      << "</td><td>" << Fmt(L.out.held_out_mean_abs_force_err, 3) << " / "
+      << Fmt(L.out.held_out_max_abs_force_err, 3) << "</td><td>"
+      << Fmt(L.out.held_out_mean_abs_disp_err, 3) << " / " << Fmt(L.out.held_out_max_abs_disp_err, 3)
+      << "</td></tr>\n";
   }
-  h << "</table>\n";
+  h << "</table>\n<p class=small>The paper's fminsearch fits took 669 iterations / 1097 "
+       "simulations (PMLA, 8 parameters) and 547 / 966 (human arm, 6 parameters), each on one "
+       "experiment.</p>\n";
 
   auto svg_of = [&](std::size_t i) {
     std::ifstream in(out.figures[i].svg, std::ios::binary);

@@ -84,6 +84,7 @@ struct ValidationRow {
   double max_disp_meas = 0, max_disp_model = 0, max_disp_err = 0;        ///< [m], [m], [%]
   double peak_vel_meas = 0, peak_vel_model = 0, peak_vel_err = 0;        ///< [m/s] (NaN: absent)
   double rmse_force = 0;  ///< [N]
+  std::string failure;    ///< non-empty: the simulation failed (excluded from the stats)
 };
 
 /// Summary of one section.
