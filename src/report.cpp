@@ -41,6 +41,11 @@ std::string Fmt(double v, int digits = 4) {
   return fmt::format("{:.{}g}", v, digits);
 }
 
+std::string Fixed2(double v) {
+  if (!std::isfinite(v)) return "–";
+  return fmt::format("{:.2f}", v);
+}
+
 std::string Pct(double v) {
   if (!std::isfinite(v)) return "–";
   return fmt::format("{:+.2f}", v);
@@ -910,9 +915,9 @@ ReportOutput BuildReport(const ReportInput& input) {
       << (L.fit.is_object() && L.fit.contains("iterations") && L.fit.contains("simulations")
               ? JsonScalar(L.fit["iterations"]) + " / " + JsonScalar(L.fit["simulations"])
               : "–")
-      << "</td><td>" << Fmt(L.out.held_out_mean_abs_force_err, 3) << " / "
-      << Fmt(L.out.held_out_max_abs_force_err, 3) << "</td><td>"
-      << Fmt(L.out.held_out_mean_abs_disp_err, 3) << " / " << Fmt(L.out.held_out_max_abs_disp_err, 3)
+      << "</td><td>" << Fixed2(L.out.held_out_mean_abs_force_err) << " / "
+      << Fixed2(L.out.held_out_max_abs_force_err) << "</td><td>"
+      << Fixed2(L.out.held_out_mean_abs_disp_err) << " / " << Fixed2(L.out.held_out_max_abs_disp_err)
       << "</td></tr>\n";
   }
   h << "</table>\n<p class=small>The paper's fminsearch fits took 669 iterations / 1097 "
