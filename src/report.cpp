@@ -728,12 +728,57 @@ std::string IdentifiabilityNotes(const Loaded& L) {
          "the generating ones even when every prediction does; compare the combinations "
          "below.";
   else
-    h << "The human model's six fitted parameters act on different features of the signals "
-         "(<code>Kr</code>, <code>br</code>: the force pulse; <code>b1</code>, <code>K1</code>: "
-         "the shoulder's motion; <code>b2</code>, <code>K2</code>: the elbow's), but one "
-         "training experiment hardly excites the muscle torques <code>K1</code>, <code>K2</code> "
-         "beyond break-away: they are the least determined.";
+    h << "In the human model the tissue damping <code>br</code> enters only through "
+         "<code>br·ẋ</code>, tiny next to <code>Kr·x</code> at these speeds (about "
+         "0.5 N s/m × 0.3 m/s ≈ 0.2 N against peaks of 30–80 N): it is practically not "
+         "determined by the data and may end at a bound. The shoulder's Coulomb torque "
+         "<code>K1</code> matters only around break-away (the shoulder slips almost at once), "
+         "so it is weakly determined too. Neither affects the predictions much: judge the fit "
+         "by the validation below, not by these two values.";
   h << "</div>\n";
+  // Data-driven notes: parameters at a bound, far from the generating values, flagged.
+  std::vector<std::string> notes;
+  if (L.fit.is_object() && L.fit.contains("parameters") && L.fit["parameters"].is_array()) {
+    std::string at;
+    for (const json& p : L.fit["parameters"])
+      if (p.value("at_bound", false)) at += (at.empty() ? "" : ", ") + p.value("name", std::string("?"));
+    if (!at.empty()) notes.push_back("At a fit bound: <b>" + HtmlEscape(at) + "</b>.");
+  }
+  if (L.fit.is_object() && L.fit.contains("identifiability") &&
+      L.fit["identifiability"].contains("sensitivity") && L.fit["identifiability"].contains("names")) {
+    const json& id = L.fit["identifiability"];
+    double smax = 0;
+    for (const json& v : id["sensitivity"]) smax = std::max(smax, v.is_number() ? v.get<double>() : 0.0);
+    std::string weak;
+    for (std::size_t i = 0; i < id["sensitivity"].size() && i < id["names"].size(); ++i) {
+      const double v = id["sensitivity"][i].is_number() ? id["sensitivity"][i].get<double>() : 0.0;
+      if (smax > 0 && v < 0.03 * smax)
+        weak += (weak.empty() ? "" : ", ") + fmt::format("{} ({:.1g} of the largest)",
+                                                         id["names"][i].get<std::string>(), v / smax);
+    }
+    if (!weak.empty())
+      notes.push_back("Weak sensitivity of the residuals (&lt; 3 % of the largest): <b>" +
+                      HtmlEscape(weak) + "</b>.");
+  }
+  if (L.truth) {
+    std::string far;
+    const auto info = L.params.Info();
+    for (std::size_t i = 0; i < info.size(); ++i) {
+      if (!info[i].fitted) continue;
+      const double t = L.truth->Get(i), v = L.params.Get(i);
+      if (t != 0 && std::abs(v - t) / std::abs(t) > 0.2)
+        far += (far.empty() ? "" : ", ") + fmt::format("{} ({:+.0f} %)", info[i].name, (v - t) / std::abs(t) * 100);
+    }
+    if (!far.empty())
+      notes.push_back("More than 20 % from the generating value: <b>" + HtmlEscape(far) + "</b>.");
+    else
+      notes.push_back("Every fitted value is within 20 % of the generating one.");
+  }
+  if (!notes.empty()) {
+    h << "<ul>";
+    for (const std::string& n : notes) h << "<li>" << n << "</li>";
+    h << "</ul>\n";
+  }
   if (L.campaign.model == ModelKind::kPmla) {
     const PmlaParams& p = L.params.pmla();
     h << "<table><tr><th class=l>combination</th><th>value</th>";
