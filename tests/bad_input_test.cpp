@@ -121,6 +121,9 @@ struct BadCase {
   std::string known_defect;                        ///< non-empty: skip while it misbehaves
 };
 
+// Test names in ctest's listing: the case name, not the struct's bytes.
+void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
+
 // Command lines that write an output file.
 const std::string kSim = "simulate --model pmla --depth 20mm --decel 3 --t-end 0.05 --output {o} ";
 const std::string kSimP = kSim + "--params {d}/p.toml";

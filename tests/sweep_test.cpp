@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <unistd.h>
 
 #include <gtest/gtest.h>
 
@@ -233,7 +234,7 @@ TEST(SweepAxisParse, RangesUnitsAndErrors) {
 // --- The command-line tool -------------------------------------------------------
 
 int RunCli(const std::string& args, std::string* err = nullptr) {
-  const std::string errf = ::testing::TempDir() + "sweep_cli_err.txt";
+  const std::string errf = ::testing::TempDir() + "sweep_cli_err_" + std::to_string(::getpid()) + ".txt";  // ctest -j: one per process
   const int rc = std::system((std::string(HRIMPACT_CLI) + " " + args + " 2>" + errf).c_str());
   if (err) {
     std::ifstream in(errf);
