@@ -228,7 +228,11 @@ Campaign LoadCampaign(const std::string& dir, const CampaignOptions& opt) {
   try {
     tbl = toml::parse(text, path);
   } catch (const toml::parse_error& e) {
-    throw InputError(fmt::format("{}: malformed TOML: {}", Where(path, e.source()), e.description()));
+    throw InputError(fmt::format("{}: malformed TOML: {}", Where(path, e.source()), [&] {  // one-line message: toml++ may quote a raw newline ("saw 'f\n'")
+      std::string s(e.description());
+      std::replace_if(s.begin(), s.end(), [](unsigned char c) { return c < 0x20; }, ' ');
+      return s;
+    }()));
   }
   Campaign c;
   c.dir = dir;

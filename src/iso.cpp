@@ -186,7 +186,11 @@ IsoData ParseIsoText(std::string_view text, std::string_view src) {
     tbl = toml::parse(text, src);
   } catch (const toml::parse_error& e) {
     throw InputError(fmt::format("{}: malformed TOML: {}", Where(src, e.source()),
-                                 e.description()));
+                                 [&] {  // one-line message: toml++ may quote a raw newline ("saw 'f\n'")
+      std::string s(e.description());
+      std::replace_if(s.begin(), s.end(), [](unsigned char c) { return c < 0x20; }, ' ');
+      return s;
+    }()));
   }
   IsoData d;
   d.source = std::string(src);

@@ -343,6 +343,11 @@ std::vector<BadCase> Cases() {
        {"iso.toml:6:13: stiffness"},
        "src/iso.cpp accepts stiffness = 1e300 N/mm (no absurd-magnitude check)"},
       {"IsoUtf16", Iso(Utf16(kIso, true)), kSweepIso, {"iso.toml:"}},
+      // Found by fuzz_iso: toml++ quotes the offending character, here a raw newline.
+      {"IsoRawNewlineInTomlError", Iso(Replace(kIso, "mass = 2.0", "mass = f")), kSweepIso,
+       {"iso.toml:7:", "malformed TOML"}},
+      {"CampaignRawNewlineInTomlError", Campaign(Replace(kCampaign, "decel = 3.0", "decel = f")), kFit,
+       {"campaign.toml:6:", "malformed TOML"}},
   };
   return v;
 }
