@@ -421,8 +421,8 @@ TEST(BadInputBattery, BaseFilesAreAccepted) {
   fs::remove_all(dir);
 }
 
-// A campaign whose log ends soon after contact must be answered (exit 0, 2 or 3), not
-// crash. Found while building the battery: `hrimpact validate` segfaults on it.
+// A campaign whose log ends soon after contact (27 ms, before the robot stops) must be
+// answered (exit 0, 2 or 3), never crash.
 TEST(BadInputBattery, ValidateOnAShortLogDoesNotCrash) {
   const fs::path dir = testing::TempDir("bad_short");
   auto r = RunCli("synth --model pmla --out " + (dir / "c").string() +
@@ -430,10 +430,7 @@ TEST(BadInputBattery, ValidateOnAShortLogDoesNotCrash) {
   ASSERT_EQ(r.code, 0) << r.err;
   WriteText(dir / "p.toml", kParams);
   r = RunCli("validate --campaign " + (dir / "c").string() + " --params " + (dir / "p.toml").string());
-  if (r.code != 0 && r.code != 2 && r.code != 3)
-    GTEST_SKIP() << "known defect (apps/cmd_validate.cpp / src/validate.cpp): validate crashes "
-                    "(exit " << r.code << ") on a log ending 27 ms after contact";
-  EXPECT_TRUE(r.code == 0 || r.code == 2 || r.code == 3) << r.err;
+  EXPECT_TRUE(r.code == 0 || r.code == 2 || r.code == 3) << "exit " << r.code << ": " << r.err;
   fs::remove_all(dir);
 }
 
