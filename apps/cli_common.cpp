@@ -104,9 +104,34 @@ double ResolveDepth(const std::string& depth, const std::string& speed, double d
         "--depth and --speed are mutually exclusive (--speed V gives the depth h = V^2/(2a))");
   if (depth.empty() && speed.empty())
     throw InputError("give exactly one of --depth LEN (stop depth) or --speed V (contact speed, m/s)");
-  if (!depth.empty()) return RequirePositive(ParseLength(depth, "--depth"), "--depth");
-  const double v = RequirePositive(ParseNumber(speed, "--speed", "m/s"), "--speed");
-  return v * v / (2 * RequirePositive(decel, "--decel"));
+  const std::string flag = depth.empty() ? "--speed" : "--depth";
+  double h;
+  if (!depth.empty()) {
+    h = RequirePositive(ParseLength(depth, "--depth"), "--depth");
+  } else {
+    const double v = RequirePositive(ParseNumber(speed, "--speed", "m/s"), "--speed");
+    h = v * v / (2 * RequirePositive(decel, "--decel"));
+  }
+  if (h > kMaxStopDepth)
+    throw InputError(fmt::format("{}: stop depth {:g} m is implausible for a forearm impact "
+                                 "(at most {:g} m; lengths take units, e.g. 20mm)",
+                                 flag, h, kMaxStopDepth));
+  return h;
+}
+
+double ParseDecel(const std::string& text, const std::string& flag) {
+  const double a = RequirePositive(ParseNumber(text, flag, "m/s^2"), flag);
+  if (a > kMaxDeceleration)
+    throw InputError(fmt::format("{}: {:g} m/s^2 is implausible (at most {:g} m/s^2)", flag, a,
+                                 kMaxDeceleration));
+  return a;
+}
+
+double ParseEndTime(double t_end, const std::string& flag) {
+  RequirePositive(t_end, flag);
+  if (t_end > kMaxEndTime)
+    throw InputError(fmt::format("{}: {:g} s is longer than {:g} s", flag, t_end, kMaxEndTime));
+  return t_end;
 }
 
 void WarnOutsideDomain(const Scenario& sc, const Metrics* metrics) {

@@ -31,6 +31,11 @@ nlohmann::json MetricsJson(ModelKind kind, const Scenario& sc, const SimResult& 
 /// Writes text to a file atomically, or to stdout for "-".
 void WriteOutput(const std::string& path, const std::string& content);
 
+/// --decel: finite, > 0 and at most kMaxDeceleration [m/s^2] (unit suffix allowed).
+double ParseDecel(const std::string& text, const std::string& flag);
+/// --t-end: finite, > 0 and at most kMaxEndTime [s].
+double ParseEndTime(double t_end, const std::string& flag);
+
 /// Throws InputError "FLAG: must be > 0 (got X)" unless finite and > 0.
 double RequirePositive(double v, const std::string& flag);
 

@@ -179,9 +179,9 @@ struct AssessArgs : ModelArgs {
 void RunAssess(const AssessArgs& a) {
   const ModelKind kind = ParseModelFlag(a.model);
   Scenario sc;
-  sc.robot.decel = RequirePositive(ParseNumber(a.decel, "--decel", "m/s^2"), "--decel");
+  sc.robot.decel = ParseDecel(a.decel, "--decel");
   sc.robot.depth = ResolveDepth(a.depth, a.speed, sc.robot.decel);
-  sc.t_end = RequirePositive(a.t_end, "--t-end");
+  sc.t_end = ParseEndTime(a.t_end, "--t-end");
   const std::optional<double> area = ParseArea(a.area);
   const IsoData iso = LoadIso(a.iso_data);
   const BodyRegion& region = iso.Region(a.region);
@@ -277,8 +277,8 @@ struct LimitArgs : ModelArgs {
 void RunLimit(const LimitArgs& a) {
   const ModelKind kind = ParseModelFlag(a.model);
   Scenario sc;
-  sc.robot.decel = RequirePositive(ParseNumber(a.decel, "--decel", "m/s^2"), "--decel");
-  sc.t_end = RequirePositive(a.t_end, "--t-end");
+  sc.robot.decel = ParseDecel(a.decel, "--decel");
+  sc.t_end = ParseEndTime(a.t_end, "--t-end");
   if (!a.max_depth.empty() && !a.max_speed.empty())
     throw InputError("--max-depth and --max-speed are mutually exclusive");
   double max_depth = 0.050;

@@ -52,10 +52,10 @@ void RegisterSimulate(CLI::App& app) {
   cmd->callback([a] {
     const ModelKind kind = ParseModelFlag(a->model);
     Scenario sc;
-    sc.robot.decel = RequirePositive(ParseNumber(a->decel, "--decel", "m/s^2"), "--decel");
+    sc.robot.decel = ParseDecel(a->decel, "--decel");
     sc.robot.depth = ResolveDepth(a->depth, a->speed, sc.robot.decel);
     sc.contact = ParseContactFlag(a->contact);
-    sc.t_end = RequirePositive(a->t_end, "--t-end");
+    sc.t_end = ParseEndTime(a->t_end, "--t-end");
     SimOptions opt;
     opt.output_dt = RequirePositive(a->dt, "--dt");
     if (!(a->rtol > 0 && a->rtol < 1))

@@ -1,6 +1,7 @@
 // hrimpact: simulate robot–forearm impacts, fit the models to experiments, judge safety.
 #include <cstdio>
 #include <exception>
+#include <string_view>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -18,6 +19,17 @@ int main(int argc, char** argv) {
   hrimpact::cli::RegisterSimulate(app);
   hrimpact::cli::RegisterExtra(app);
   try {
+    // An option given an empty value (--params '') is a mistake, never "not given".
+    for (int i = 1; i + 1 < argc; ++i) {
+      const std::string_view flag = argv[i], value = argv[i + 1];
+      if (flag.size() > 2 && flag.substr(0, 2) == "--" && value.empty())
+        throw hrimpact::InputError(fmt::format("{}: empty value", flag));
+    }
+    for (int i = 1; i < argc; ++i) {
+      const std::string_view arg = argv[i];
+      if (arg.size() > 3 && arg.substr(0, 2) == "--" && arg.back() == '=')
+        throw hrimpact::InputError(fmt::format("{}: empty value", arg.substr(0, arg.size() - 1)));
+    }
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);

@@ -283,11 +283,18 @@ Campaign LoadCampaign(const std::string& dir, const CampaignOptions& opt) {
         have_depth = true;
         if (!(e.robot.depth > 0 && std::isfinite(e.robot.depth)))
           throw InputError(fmt::format("{}: depth must be > 0", Where(path, node.source())));
+        if (e.robot.depth > kMaxStopDepth)
+          throw InputError(fmt::format("{}: depth {:g} m is implausible (at most {:g} m)",
+                                       Where(path, node.source()), e.robot.depth, kMaxStopDepth));
       } else if (k == "decel") {
         e.robot.decel = TomlNumber(node, path, "decel", "m/s^2");
         have_decel = true;
         if (!(e.robot.decel > 0 && std::isfinite(e.robot.decel)))
           throw InputError(fmt::format("{}: decel must be > 0", Where(path, node.source())));
+        if (e.robot.decel > kMaxDeceleration)
+          throw InputError(fmt::format("{}: decel {:g} m/s^2 is implausible (at most {:g})",
+                                       Where(path, node.source()), e.robot.decel,
+                                       kMaxDeceleration));
       } else if (k == "channels") {
         ReadMapping(node, path, map);
       } else if (node.is_table() || node.is_array()) {

@@ -124,12 +124,26 @@ class Dopri5 {
     t0_ = t1_;
     double t = t0_;
     for (int tries = 0; tries < 500; ++tries) {
-      if (controlled_.try_step(std::ref(sys), x0_, k0_, t, x1_, k1_, dt_) == odeint::success) {
-        t1_ = t;
-        return true;
+      if (controlled_.try_step(std::ref(sys), x0_, k0_, t, x1_, k1_, dt_) != odeint::success)
+        continue;
+      // odeint accepts a step whose error estimate is NaN (NaN > 1 is false): a trial step
+      // so long that the right-hand side overflowed (e.g. exp of a Stribeck term). Reject
+      // it and try a quarter of it.
+      if (!AllFinite(x1_) || !AllFinite(k1_)) {
+        dt_ = (t - t0_) / 4;
+        t = t0_;
+        continue;
       }
+      t1_ = t;
+      return true;
     }
     return false;
+  }
+
+  static bool AllFinite(const State& s) {
+    for (double v : s)
+      if (!std::isfinite(v)) return false;
+    return true;
   }
 
   /// Dense output at t in [t_old, t_new] (odeint's dopri5 interpolant).

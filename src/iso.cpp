@@ -90,6 +90,10 @@ double PositiveNumber(const toml::node& n, std::string_view src, std::string_vie
   if (!std::isfinite(v) || v <= 0)
     throw InputError(fmt::format("{}: {} must be a finite number > 0 (got {})",
                                  Where(src, n.source()), key, v));
+  // Annex A figures are O(1)–O(1e3) in their units (N, N/cm^2, N/mm, kg, factor).
+  if (v > 1e6)
+    throw InputError(fmt::format("{}: {} = {:g} is implausibly large (at most 1e6)",
+                                 Where(src, n.source()), key, v));
   return v;
 }
 

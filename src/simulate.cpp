@@ -51,9 +51,17 @@ std::string ValidateScenario(const Scenario& sc) {
   auto bad = [](double v) { return !std::isfinite(v) || v <= 0; };
   if (bad(sc.robot.depth))
     return fmt::format("depth must be a finite length > 0 (got {})", sc.robot.depth);
+  if (sc.robot.depth > kMaxStopDepth)
+    return fmt::format("depth {:g} m is implausible for a forearm impact (at most {:g} m)",
+                       sc.robot.depth, kMaxStopDepth);
   if (bad(sc.robot.decel))
     return fmt::format("deceleration must be finite and > 0 m/s^2 (got {})", sc.robot.decel);
+  if (sc.robot.decel > kMaxDeceleration)
+    return fmt::format("deceleration {:g} m/s^2 is implausible (at most {:g} m/s^2)",
+                       sc.robot.decel, kMaxDeceleration);
   if (bad(sc.t_end)) return fmt::format("t_end must be finite and > 0 s (got {})", sc.t_end);
+  if (sc.t_end > kMaxEndTime)
+    return fmt::format("t_end {:g} s is longer than {:g} s", sc.t_end, kMaxEndTime);
   return {};
 }
 

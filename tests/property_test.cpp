@@ -312,9 +312,9 @@ TEST(SimFailure, EveryGuardGivesAStatusAndAMessageWithTheTime) {
     EXPECT_NE(r.message.find("underflow"), std::string::npos) << r.message;
   }
   {
-    Scenario wild;
-    wild.robot.decel = 1e12;  // contact speed 2e5 m/s: the state overflows
-    const SimResult& r = Simulate(p, wild, {}, ws);
+    ModelParams stiff = p;
+    stiff.pmla().Kr = 1e11;  // a stiffness no step budget can resolve
+    const SimResult& r = Simulate(stiff, sc, {}, ws);
     EXPECT_NE(r.status, SimStatus::kOk);
     EXPECT_NE(r.message.find("t = "), std::string::npos) << r.message;
   }
@@ -341,8 +341,8 @@ TEST(SimFailure, CliExitsThreeAndWritesNothing) {
   const std::string kept = (dir / "kept.csv").string();
   testing::WriteText(kept, "previous content\n");
   for (const std::string& target : {out, kept}) {
-    const auto r = testing::RunCli("simulate --model pmla --depth 20mm --decel 1e12 --output " +
-                                   target);
+    const auto r = testing::RunCli(
+        "simulate --model pmla --depth 20mm --decel 3 --set Kr=1e11 --output " + target);
     EXPECT_EQ(r.code, 3) << r.err;
     EXPECT_EQ(r.err.rfind("hrimpact: simulation failed (", 0), 0u) << r.err;
     EXPECT_NE(r.err.find("t = "), std::string::npos) << r.err;

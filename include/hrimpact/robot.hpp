@@ -5,6 +5,12 @@
 
 namespace hrimpact {
 
+/// Plausibility limits of a scenario: beyond them an input is a mistake (a unit slip),
+/// not an impact on a forearm. The models are validated only to 30 mm and 5 m/s².
+inline constexpr double kMaxStopDepth = 1.0;         ///< [m]
+inline constexpr double kMaxDeceleration = 1.0e4;    ///< [m/s^2] (1000 g)
+inline constexpr double kMaxEndTime = 100.0;         ///< [s]
+
 /// The robot's motion after contact (t = 0): it decelerates at `decel` and stops at
 /// `depth` below the undisturbed arm surface, where it stays. The arm never changes it.
 struct RobotMotion {
