@@ -171,7 +171,21 @@ class Dopri5 {
   using ErrorChecker =
       boost::numeric::odeint::default_error_checker<double, boost::numeric::odeint::array_algebra,
                                                     boost::numeric::odeint::default_operations>;
-  using StepAdjuster = boost::numeric::odeint::default_step_adjuster<double, double>;
+  /// odeint's default step-size rule, with its lower error clamp 5^-order computed once
+  /// instead of by pow() on every accepted step (same steps, one pow fewer per step).
+  struct StepAdjuster : boost::numeric::odeint::default_step_adjuster<double, double> {
+    using Base = boost::numeric::odeint::default_step_adjuster<double, double>;
+    using Base::Base;
+    double increase_step(double dt, double error, const int stepper_order) const {
+      if (error < 0.5) {
+        const double clamp = stepper_order == 5 ? 3.2e-4 : std::pow(5.0, -stepper_order);
+        error = std::max(clamp, error);
+        dt *= 0.9 * std::pow(error, -1.0 / stepper_order);
+        if (m_max_dt != 0) dt = std::min(dt, m_max_dt);
+      }
+      return dt;
+    }
+  };
   using Controlled =
       boost::numeric::odeint::controlled_runge_kutta<Stepper, ErrorChecker, StepAdjuster>;
 
