@@ -18,29 +18,16 @@
 
 #include "hrimpact/error.hpp"
 #include "hrimpact/units.hpp"
+#include "message_text.hpp"
 
 namespace hrimpact {
 namespace {
 
 constexpr std::size_t kMaxParamFileBytes = 1u << 20;  // 1 MiB: a parameter file is < 2 KiB
 
-// Text as it may appear in a one-line message: control characters and non-ASCII bytes
-// escaped, long texts cut.
+// Text as it may appear in a one-line message (UTF-8 passes: the text was validated).
 std::string Shown(std::string_view s, std::size_t limit = 60) {
-  std::string out;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    if (out.size() >= limit) {
-      out += "...";
-      break;
-    }
-    const unsigned char c = static_cast<unsigned char>(s[i]);
-    if (c == '\n') out += "\\n";
-    else if (c == '\t') out += "\\t";
-    else if (c == '\r') out += "\\r";
-    else if (c < 0x20 || c == 0x7f) out += fmt::format("\\x{:02x}", c);
-    else out += static_cast<char>(c);  // UTF-8 passes (the text was validated)
-  }
-  return out;
+  return detail::ShownInMessage(s, limit, /*keep_utf8=*/true);
 }
 
 // A message is one line, whatever toml++ or the file's keys put in it.

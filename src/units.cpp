@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "hrimpact/error.hpp"
+#include "message_text.hpp"
 
 namespace hrimpact {
 namespace {
@@ -18,25 +19,8 @@ std::string_view Trim(std::string_view s) {
   return s;
 }
 
-// The text as it may appear in a one-line message: control characters and bytes
-// >= 0x80 escaped (\n, \xNN), long texts cut (the message must stay one short line).
-std::string Shown(std::string_view s) {
-  std::string out;
-  const std::size_t limit = 60;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    if (out.size() >= limit) {
-      out += "...";
-      break;
-    }
-    const unsigned char c = static_cast<unsigned char>(s[i]);
-    if (c == '\n') out += "\\n";
-    else if (c == '\t') out += "\\t";
-    else if (c == '\r') out += "\\r";
-    else if (c < 0x20 || c >= 0x7f) out += fmt::format("\\x{:02x}", c);
-    else out += static_cast<char>(c);
-  }
-  return out;
-}
+// The text as it may appear in a one-line message (bytes >= 0x80 escaped too).
+std::string Shown(std::string_view s) { return detail::ShownInMessage(s); }
 
 enum class NumberResult { kOk, kNone, kOutOfRange };
 
