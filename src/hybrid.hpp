@@ -123,9 +123,13 @@ class Dopri5 {
     k0_ = k1_;
     t0_ = t1_;
     double t = t0_;
+    bool rejected = false;
     for (int tries = 0; tries < 500; ++tries) {
-      if (controlled_.try_step(std::ref(sys), x0_, k0_, t, x1_, k1_, dt_) != odeint::success)
+      const double dt_try = dt_;
+      if (controlled_.try_step(std::ref(sys), x0_, k0_, t, x1_, k1_, dt_) != odeint::success) {
+        rejected = true;
         continue;
+      }
       // odeint accepts a step whose error estimate is NaN (NaN > 1 is false): a trial step
       // so long that the right-hand side overflowed (e.g. exp of a Stribeck term). Reject
       // it and try a quarter of it.
@@ -135,6 +139,9 @@ class Dopri5 {
         continue;
       }
       t1_ = t;
+      // As in Hairer & Wanner's DOPRI5: no step increase right after a rejection, which
+      // otherwise alternates rejected and accepted steps (e.g. approaching slip -> stick).
+      if (rejected) dt_ = std::min(dt_, dt_try);
       return true;
     }
     return false;
