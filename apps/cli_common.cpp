@@ -83,6 +83,13 @@ nlohmann::json MetricsJson(ModelKind kind, const Scenario& sc, const SimResult& 
   return j;
 }
 
+Campaign LoadCampaignFlag(const std::string& dir, double filter_hz) {
+  if (filter_hz < 0) throw InputError("--filter-hz: must be > 0");
+  CampaignOptions co;
+  co.filter_hz = filter_hz;
+  return LoadCampaign(dir, co);
+}
+
 void WriteOutput(const std::string& path, const std::string& content) {
   if (path == "-") {
     std::fwrite(content.data(), 1, content.size(), stdout);

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "hrimpact/campaign.hpp"
 #include "hrimpact/params.hpp"
 #include "hrimpact/params_io.hpp"
 #include "hrimpact/simulate.hpp"
@@ -27,6 +28,9 @@ std::string SamplesCsv(ModelKind kind, const std::vector<Sample>& samples);
 
 /// The metrics JSON object of the `simulate --metrics-json` contract.
 nlohmann::json MetricsJson(ModelKind kind, const Scenario& sc, const SimResult& res);
+
+/// Loads --campaign DIR with the optional zero-phase low-pass --filter-hz (0: none).
+Campaign LoadCampaignFlag(const std::string& dir, double filter_hz);
 
 /// Writes text to a file atomically, or to stdout for "-".
 void WriteOutput(const std::string& path, const std::string& content);

@@ -103,10 +103,7 @@ void RegisterFit(CLI::App& app) {
   cmd->add_flag("--json", a->json, "print the result as one JSON object");
   cmd->add_flag("--quiet", a->quiet, "no progress on stderr");
   cmd->callback([a] {
-    CampaignOptions co;
-    if (a->filter_hz < 0) throw InputError("--filter-hz: must be > 0");
-    co.filter_hz = a->filter_hz;
-    const Campaign c = LoadCampaign(a->campaign, co);
+    const Campaign c = LoadCampaignFlag(a->campaign, a->filter_hz);
     FitOptions o;
     o.method = ParseFitMethod(a->method, "--method");
     o.criterion = PresetCriterion(ParseCriterionKind(a->criterion, "--criterion"));

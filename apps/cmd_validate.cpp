@@ -37,10 +37,7 @@ void RegisterValidate(CLI::App& app) {
   cmd->add_option("--filter-hz", a->filter_hz, "zero-phase low-pass of the measurements [Hz]");
   cmd->add_flag("--json", a->json, "print the report as one JSON object");
   cmd->callback([a] {
-    CampaignOptions co;
-    if (a->filter_hz < 0) throw InputError("--filter-hz: must be > 0");
-    co.filter_hz = a->filter_hz;
-    const Campaign c = LoadCampaign(a->campaign, co);
+    const Campaign c = LoadCampaignFlag(a->campaign, a->filter_hz);
     const ModelParams p = LoadParamFile(a->params, c.model).params;
     std::vector<std::string> train;
     if (!a->train.empty()) {
