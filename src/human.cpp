@@ -9,6 +9,7 @@
 #include "hybrid.hpp"
 #include "models.hpp"
 #include "rhs_probe.hpp"
+#include "sincos.hpp"
 
 namespace hrimpact::detail {
 namespace {
@@ -75,8 +76,9 @@ struct HumanSystem {
     Kin k;
     Robot(t, k.s, k.sd, k.sdd);
     const double s = k.s, sd = k.sd;
-    const double c1 = std::cos(q[0]), s1 = std::sin(q[0]);
-    const double c2 = std::cos(q[2]), s2 = std::sin(q[2]);
+    double c1, s1, c2, s2;
+    SinCos(q[0], s1, c1);
+    SinCos(q[2], s2, c2);
     k.c2 = c2;
     k.s2 = s2;
     const double ax = Rx + p.r * c2, ay = Ry - p.r * s2;

@@ -50,14 +50,22 @@ struct Observables {
 
 /// Illinois (modified regula falsi) root of f on [a, b] with f(a) > 0 >= f(b).
 /// Returns the bracket end b' with f(b') <= 0 and b' - a' <= tol.
+///
+/// As in SUNDIALS CVODE's root finder, every trial point is kept at least tol/2 inside
+/// the bracket: once the secant has converged onto the root from one side, the next
+/// trial lands tol/2 beyond it and closes the bracket. Without this a nearly linear
+/// witness (the robot's stop, t_imp - t) took ~15 evaluations to shrink the bracket
+/// from the far side; with it, 2–4.
 template <class F>
 double RootIllinois(F&& f, double a, double fa, double b, double fb, double tol) {
+  const double half = 0.5 * tol;
   int side = 0;
   for (int it = 0; it < 200 && (b - a) > tol; ++it) {
     double c = (a * fb - b * fa) / (fb - fa);
-    // Keep c strictly inside; fall back to bisection when the secant stalls.
-    if (!(c > a && c < b)) c = 0.5 * (a + b);
+    if (std::isnan(c)) c = 0.5 * (a + b);
+    c = std::clamp(c, a + half, b - half);  // b - a > tol: a non-empty range
     const double fc = f(c);
+    if (fc == 0) return c;  // exact root
     if (fc > 0) {
       a = c;
       fa = fc;
@@ -70,7 +78,7 @@ double RootIllinois(F&& f, double a, double fa, double b, double fb, double tol)
       side = 1;
     }
     // Guarantee progress: if the bracket shrinks slowly, bisect once.
-    if (it % 8 == 7) {
+    if (it % 8 == 7 && (b - a) > tol) {
       const double m = 0.5 * (a + b);
       const double fm = f(m);
       if (fm > 0) { a = m; fa = fm; } else { b = m; fb = fm; }
@@ -178,18 +186,19 @@ class Dopri5 {
   using ErrorChecker =
       boost::numeric::odeint::default_error_checker<double, boost::numeric::odeint::array_algebra,
                                                     boost::numeric::odeint::default_operations>;
-  /// odeint's default step-size rule, with its lower error clamp 5^-order computed once
-  /// instead of by pow() on every accepted step (same steps, one pow fewer per step).
+  /// The step-size rule after an accepted step: Hairer & Wanner's (DOPRI5), dt *= 0.9
+  /// err^(-1/5) on every accepted step, growth at most x4.5. odeint's default keeps dt
+  /// unchanged for 0.5 <= err <= 1, so the error creeps up to a rejection, every few
+  /// steps (default human scenario: 4 rejections); shrinking the step as soon as err
+  /// exceeds 0.59 avoids them. The clamp 5^-5 is a constant instead of a pow().
   struct StepAdjuster : boost::numeric::odeint::default_step_adjuster<double, double> {
     using Base = boost::numeric::odeint::default_step_adjuster<double, double>;
     using Base::Base;
     double increase_step(double dt, double error, const int stepper_order) const {
-      if (error < 0.5) {
-        const double clamp = stepper_order == 5 ? 3.2e-4 : std::pow(5.0, -stepper_order);
-        error = std::max(clamp, error);
-        dt *= 0.9 * std::pow(error, -1.0 / stepper_order);
-        if (m_max_dt != 0) dt = std::min(dt, m_max_dt);
-      }
+      const double clamp = stepper_order == 5 ? 3.2e-4 : std::pow(5.0, -stepper_order);
+      error = std::max(clamp, error);
+      dt *= 0.9 * std::pow(error, -1.0 / stepper_order);
+      if (m_max_dt != 0) dt = std::min(dt, m_max_dt);
       return dt;
     }
   };

@@ -4,6 +4,7 @@
 #include "hybrid.hpp"
 #include "models.hpp"
 #include "rhs_probe.hpp"
+#include "sincos.hpp"
 
 namespace hrimpact::detail {
 namespace {
@@ -47,8 +48,7 @@ struct PmlaSystem {
   Kin KinAt(double t, double phi, double omega) const {
     Kin k;
     Robot(t, k.s, k.sd, k.sdd);
-    k.sn = std::sin(phi);
-    k.c = std::cos(phi);
+    SinCos(phi, k.sn, k.c);
     k.x = k.s - p.r * k.sn;
     k.xd = k.sd - p.r * k.c * omega;
     k.f_raw = p.Kr * k.x + p.br * k.xd;
