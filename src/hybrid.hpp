@@ -190,14 +190,17 @@ class Dopri5 {
   /// err^(-1/5) on every accepted step, growth at most x4.5. odeint's default keeps dt
   /// unchanged for 0.5 <= err <= 1, so the error creeps up to a rejection, every few
   /// steps (default human scenario: 4 rejections); shrinking the step as soon as err
-  /// exceeds 0.59 avoids them. The clamp 5^-5 is a constant instead of a pow().
+  /// exceeds 0.59 avoids them.
   struct StepAdjuster : boost::numeric::odeint::default_step_adjuster<double, double> {
     using Base = boost::numeric::odeint::default_step_adjuster<double, double>;
     using Base::Base;
     double increase_step(double dt, double error, const int stepper_order) const {
       const double clamp = stepper_order == 5 ? 3.2e-4 : std::pow(5.0, -stepper_order);
-      error = std::max(clamp, error);
-      dt *= 0.9 * std::pow(error, -1.0 / stepper_order);
+      // A step-size factor needs no more than float precision: powf is a third of
+      // pow's cost (which was 5-8 % of a simulation); the clamp needs no pow at all.
+      dt *= error <= clamp ? 4.5
+                           : 0.9 * static_cast<double>(std::pow(
+                                       static_cast<float>(error), -1.0f / stepper_order));
       if (m_max_dt != 0) dt = std::min(dt, m_max_dt);
       return dt;
     }
