@@ -72,7 +72,7 @@ struct HumanSystem {
     double c2, s2;            // cos/sin φ2
     double s, sd, sdd;        // robot position, speed, acceleration
   };
-  Kin KinAt(double t, const State& q) const {
+  [[gnu::always_inline]] Kin KinAt(double t, const State& q) const {
     Kin k;
     Robot(t, k.s, k.sd, k.sdd);
     const double s = k.s, sd = k.sd;
