@@ -20,7 +20,7 @@
 namespace hrimpact::detail {
 
 /// sin x and cos x for |x| <= π/4 (no range reduction).
-inline void SinCosKernel(double x, double& s, double& c) {
+[[gnu::always_inline]] inline void SinCosKernel(double x, double& s, double& c) {
   const double z = x * x;
   // sin x = x (1 - z/3! + z²/5! - ... - z⁷/15!), Horner in z.
   constexpr double s3 = -1.0 / 6, s5 = 1.0 / 120, s7 = -1.0 / 5040, s9 = 1.0 / 362880,
@@ -41,13 +41,8 @@ inline void SinCosKernel(double x, double& s, double& c) {
   c = w + (((1.0 - w) + z * c2) + z2 * pc);
 }
 
-/// s = sin x, c = cos x.
-inline void SinCos(double x, double& s, double& c) {
-  constexpr double kPiOver4 = 0.78539816339744830962;
-  if (std::fabs(x) <= kPiOver4) {
-    SinCosKernel(x, s, c);
-    return;
-  }
+/// sin/cos beyond |x| <= π/4 (out of line: the joint angles rarely get there).
+[[gnu::noinline]] inline void SinCosReduced(double x, double& s, double& c) {
   if (std::fabs(x) <= 1e5) {
     // x = k π/2 + r, |r| <= π/4 (slightly more when k rounds), π/2 split in three parts
     // whose first two have trailing zero bits so that k * part is exact for |k| < 2^20.
@@ -69,6 +64,16 @@ inline void SinCos(double x, double& s, double& c) {
   }
   s = std::sin(x);  // huge, NaN or inf
   c = std::cos(x);
+}
+
+/// s = sin x, c = cos x.
+[[gnu::always_inline]] inline void SinCos(double x, double& s, double& c) {
+  constexpr double kPiOver4 = 0.78539816339744830962;
+  if (std::fabs(x) <= kPiOver4) [[likely]] {
+    SinCosKernel(x, s, c);
+    return;
+  }
+  SinCosReduced(x, s, c);
 }
 
 }  // namespace hrimpact::detail
