@@ -26,6 +26,7 @@ struct HumanSystem {
   double Rx, Ry;      // elbow at rest [m]
   double J_const;     // posture-independent part of J(φ2) [kg m^2]
   double J_elbow;     // Ĵ [kg m^2]
+  double inv_J_elbow; // 1/Ĵ (a multiply in the RHS instead of a divide)
   double J_coupling;  // m2 l1 l2 [kg m^2]
   double cos_phi0, sin_phi0;
   bool stopped = false;
@@ -44,6 +45,7 @@ struct HumanSystem {
     J_const = 0.25 * (p.m1 * p.r1 * p.r1 + p.m2 * p.r2 * p.r2) + p.m1 * p.l1 * p.l1 / 3 +
               p.m2 * p.l2 * p.l2 / 12 + p.m2 * (p.l1 * p.l1 + 0.25 * p.l2 * p.l2);
     J_elbow = 0.25 * p.m2 * p.r2 * p.r2 + p.m2 * p.l2 * p.l2 / 3;
+    inv_J_elbow = 1.0 / J_elbow;
     J_coupling = p.m2 * p.l1 * p.l2;
     cos_phi0 = std::cos(p.phi0);
     sin_phi0 = std::sin(p.phi0);
@@ -106,7 +108,7 @@ struct HumanSystem {
     dq[0] = joint[0] != 0 ? q[1] : 0.0;
     dq[1] = joint[0] != 0 ? (k.Q1 - p.b1 * q[1] - p.K1 * joint[0]) / JShoulder(k.c2, k.s2) : 0.0;
     dq[2] = joint[1] != 0 ? q[3] : 0.0;
-    dq[3] = joint[1] != 0 ? (k.Q2 - p.b2 * q[3] - p.K2 * joint[1]) / J_elbow : 0.0;
+    dq[3] = joint[1] != 0 ? (k.Q2 - p.b2 * q[3] - p.K2 * joint[1]) * inv_J_elbow : 0.0;
   }
 
   void Witnesses(double t, const State& q, std::array<double, kNumWitness>& g) const {

@@ -20,6 +20,7 @@ struct PmlaSystem {
   RobotMotion robot;
   bool unilateral;
   double v0, t_imp, Ns;
+  double inv_J;  // 1/J (a multiply in the RHS instead of a divide)
   // Modes.
   bool stopped = false;  // robot at rest at depth h
   int elbow = 0;         // 0 stick, ±1 slip direction
@@ -32,7 +33,8 @@ struct PmlaSystem {
         unilateral(sc.contact == hrimpact::Contact::kUnilateral),
         v0(sc.robot.ContactSpeed()),
         t_imp(sc.robot.StopTime()),
-        Ns(params.PL * params.Kcoul * (1 + params.Kstat)) {}
+        Ns(params.PL * params.Kcoul * (1 + params.Kstat)),
+        inv_J(1.0 / params.J) {}
 
   // Robot position/speed/acceleration in the current phase (smooth within the phase).
   void Robot(double t, double& s, double& sd, double& sdd) const {
@@ -56,10 +58,20 @@ struct PmlaSystem {
     return k;
   }
   double ForceAt(double t, double phi, double omega) const { return KinAt(t, phi, omega).f; }
-  // Friction torque N in slip direction d (eq. 11-12), with |ω| = d ω.
+  // Friction torque N in slip direction d (eq. 11-12), with |ω| = d ω:
+  //   N = PL (d Kcoul (1 + Kstat exp(-Kstri d ω)) + Kvisc ω),
+  // expanded with the mode's constants (SetElbow) so that after the exp only a
+  // multiply-add remains on the RHS's critical path.
+  double fr_coul = 0, fr_stat = 0, fr_rate = 0, fr_visc = 0;
+  void SetElbow(int d) {
+    elbow = d;
+    fr_coul = p.PL * p.Kcoul * d;
+    fr_stat = p.PL * p.Kcoul * p.Kstat * d;
+    fr_rate = -p.Kstri * d;
+    fr_visc = p.PL * p.Kvisc;
+  }
   double Friction(double omega) const {
-    const double d = elbow;
-    return p.PL * (d * p.Kcoul * (1 + p.Kstat * std::exp(-p.Kstri * d * omega)) + p.Kvisc * omega);
+    return fr_stat * std::exp(fr_rate * omega) + (fr_coul + fr_visc * omega);
   }
 
   void operator()(const State& x, State& dxdt, double t) const {
@@ -79,7 +91,7 @@ struct PmlaSystem {
     const double f = ForceAt(t, phi, omega);
     const double n_fr = Friction(omega);
     dxdt[0] = omega;
-    dxdt[1] = (p.r * f - p.b * omega - n_fr) / p.J;
+    dxdt[1] = (p.r * f - p.b * omega - n_fr) * inv_J;
     if constexpr (kEnergy) {
       dxdt[2] = p.r * f * omega;
       dxdt[3] = p.b * omega * omega;
@@ -125,16 +137,16 @@ struct PmlaSystem {
     } else if (k == 1) {
       if (elbow == 0) {
         const double f = ForceAt(t, x[0], x[1]);
-        elbow = (p.r * f >= 0) ? 1 : -1;
+        SetElbow((p.r * f >= 0) ? 1 : -1);
         res.events.push_back({t, Event::Kind::kStickToSlip, 0});
       } else {
         x[1] = 0.0;
         const double rf = p.r * ForceAt(t, x[0], 0.0);
         if (std::abs(rf) <= Ns) {
-          elbow = 0;
+          SetElbow(0);
           res.events.push_back({t, Event::Kind::kSlipToStick, 0});
         } else {
-          elbow = rf > 0 ? 1 : -1;
+          SetElbow(rf > 0 ? 1 : -1);
           res.events.push_back({t, Event::Kind::kReversal, 0});
         }
       }
@@ -148,13 +160,13 @@ struct PmlaSystem {
   void InitModes(double t, State& x) {
     if (t == 0 && !stopped) {
       pushing = true;
-      elbow = 0;
+      SetElbow(0);
     }
     // Stuck but the torque already exceeds the static limit: break away now
     // (at t = 0: r br v_init >= Ns).
     if (elbow == 0) {
       const double rf = p.r * ForceAt(t, x[0], x[1]);
-      if (std::abs(rf) >= Ns && rf != 0) elbow = rf > 0 ? 1 : -1;
+      if (std::abs(rf) >= Ns && rf != 0) SetElbow(rf > 0 ? 1 : -1);
     }
     (void)x;
   }
@@ -195,7 +207,7 @@ void SimulatePmla(const PmlaParams& p, const Scenario& sc, const SimOptions& opt
 
 double PmlaRhsProbe(const PmlaParams& p, const Scenario& sc, long n) {
   PmlaSystem<2> sys(p, sc);
-  sys.elbow = 1;  // slipping: the full right-hand side (contact, Stribeck friction)
+  sys.SetElbow(1);  // slipping: the full right-hand side (contact, Stribeck friction)
   PmlaSystem<2>::State x{0.01, 0.3}, dx{};
   double t = 0.01, acc = 0;
   for (long i = 0; i < n; ++i) {
