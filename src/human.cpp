@@ -88,13 +88,16 @@ struct HumanSystem {
     k.Py = -s1 * ax + c1 * ay;
     k.c12 = c1 * c2 - s1 * s2;
     k.s12 = s1 * c2 + c1 * s2;
-    k.vel = k.Px * q[1] + p.r * k.c12 * q[3];
-    k.x = k.Py - Ry + s;
+    // Terms that do not depend on the angles are grouped so that they are ready
+    // before sin/cos are: the RHS's latency is the chain angle -> force -> torque.
+    const double lever2 = p.r * k.c12;
+    k.vel = k.Px * q[1] + lever2 * q[3];
+    k.x = k.Py + (s - Ry);
     k.xd = sd - k.vel;
     k.f_raw = p.Kr * k.x + p.br * k.xd;
     k.f = (!unilateral || pushing) ? k.f_raw : 0.0;
     k.Q1 = k.f * k.Px;
-    k.Q2 = k.f * p.r * k.c12;
+    k.Q2 = k.f * lever2;
     return k;
   }
 
@@ -106,9 +109,11 @@ struct HumanSystem {
     }
     const Kin k = KinAt(t, q);
     dq[0] = joint[0] != 0 ? q[1] : 0.0;
-    dq[1] = joint[0] != 0 ? (k.Q1 - p.b1 * q[1] - p.K1 * joint[0]) / JShoulder(k.c2, k.s2) : 0.0;
+    // 1/J(φ2) depends on φ2 alone: computed while the force is, then a multiply.
+    const double inv_J = 1.0 / JShoulder(k.c2, k.s2);
+    dq[1] = joint[0] != 0 ? (k.Q1 - (p.b1 * q[1] + p.K1 * joint[0])) * inv_J : 0.0;
     dq[2] = joint[1] != 0 ? q[3] : 0.0;
-    dq[3] = joint[1] != 0 ? (k.Q2 - p.b2 * q[3] - p.K2 * joint[1]) * inv_J_elbow : 0.0;
+    dq[3] = joint[1] != 0 ? (k.Q2 - (p.b2 * q[3] + p.K2 * joint[1])) * inv_J_elbow : 0.0;
   }
 
   void Witnesses(double t, const State& q, std::array<double, kNumWitness>& g) const {
