@@ -162,7 +162,7 @@ class Dopri5 {
   }
 
   /// Dense output at t in [t_old, t_new] (odeint's dopri5 interpolant).
-  void CalcState(double t, State& x) const {
+  [[gnu::flatten]] void CalcState(double t, State& x) const {
     controlled_.stepper().calc_state(t, x, x0_, k0_, t0_, x1_, k1_, t1_);
   }
 
@@ -281,8 +281,9 @@ void RunHybrid(System& sys, const Scenario& sc, const SimOptions& opt, SimResult
     while (n_out < n_total) {
       const double ts = sample_time(n_out);
       if (!(ts <= tb)) break;
-      stepper.CalcState(ts, xi);
-      res.samples.push_back(sys.MakeSample(ts, xi));
+      State xd;
+      stepper.CalcState(ts, xd);
+      res.samples.push_back(sys.MakeSample(ts, xd));
       ++n_out;
     }
   };
