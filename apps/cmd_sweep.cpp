@@ -159,7 +159,6 @@ void RunSweepCommand(const SweepArgs& a) {
   const std::size_t total = plan.size();
   AtomicStream out(a.output);
   out.Write(SweepCsvHeader(plan, extra));
-  std::string buf;
   std::size_t failed = 0;
   const auto t0 = std::chrono::steady_clock::now();
   auto last = t0;
@@ -180,12 +179,15 @@ void RunSweepCommand(const SweepArgs& a) {
       std::fflush(stderr);
     };
   }
-  RunSweep(plan, ro, [&](std::span<const SweepRow> rows) {
-    buf.clear();
-    AppendSweepCsv(plan, rows, buf, extra);
-    for (const auto& r : rows) failed += r.status != SimStatus::kOk;
-    out.Write(buf);
-  });
+  RunSweepFormatted(
+      plan, ro,
+      [&](std::span<const SweepRow> rows, std::string& text) {
+        AppendSweepCsv(plan, rows, text, extra);
+      },
+      [&](std::span<const SweepRow> rows, std::string_view text) {
+        for (const auto& r : rows) failed += r.status != SimStatus::kOk;
+        out.Write(text);
+      });
   out.Commit();
   if (!a.quiet) {
     const double el =

@@ -180,8 +180,9 @@ void AppendSweepCsv(const SweepPlan& plan, std::span<const SweepRow> rows, std::
   }
 }
 
-void RunSweep(const SweepPlan& plan, const SweepRunOptions& options,
-              const std::function<void(std::span<const SweepRow>)>& sink) {
+void RunSweepFormatted(const SweepPlan& plan, const SweepRunOptions& options,
+                       const std::function<void(std::span<const SweepRow>, std::string&)>& format,
+                       const std::function<void(std::span<const SweepRow>, std::string_view)>& write) {
   const std::size_t total = plan.size();
   const std::size_t chunk = std::max<std::size_t>(1, options.chunk);
   const std::size_t n_chunks = (total + chunk - 1) / chunk;
@@ -189,20 +190,26 @@ void RunSweep(const SweepPlan& plan, const SweepRunOptions& options,
       static_cast<int>(std::clamp<std::size_t>(static_cast<std::size_t>(std::max(1, options.threads)),
                                                1, std::max<std::size_t>(1, n_chunks)));
   // Work units are handed out in order; finished ones wait in `pending` until all
-  // earlier ones have gone to the sink. A worker never runs more than `window` units
-  // ahead of the emission point (bounded memory).
+  // earlier ones have been written. A worker never runs more than `window` units ahead
+  // of the emission point (bounded memory). Simulating and formatting happen outside
+  // the lock; only the in-order writes are serialized.
+  struct Block {
+    std::vector<SweepRow> rows;
+    std::string text;
+  };
   const std::size_t window = 4 * static_cast<std::size_t>(threads);
   std::atomic<std::size_t> next{0};
   std::mutex mu;
   std::condition_variable cv;
   std::size_t next_emit = 0, done = 0;
-  std::map<std::size_t, std::vector<SweepRow>> pending;
+  std::map<std::size_t, Block> pending;
+  std::vector<Block> spare;  // emitted blocks whose buffers are reused
   std::exception_ptr error;
   std::atomic<bool> stop{false};
 
   auto worker = [&] {
     Workspace ws;
-    std::vector<SweepRow> rows;
+    Block b;
     while (!stop.load()) {
       const std::size_t c = next.fetch_add(1);
       if (c >= n_chunks) break;
@@ -210,12 +217,18 @@ void RunSweep(const SweepPlan& plan, const SweepRunOptions& options,
         std::unique_lock lock(mu);
         cv.wait(lock, [&] { return stop.load() || c < next_emit + window; });
         if (stop.load()) break;
+        if (b.rows.capacity() == 0 && !spare.empty()) {
+          b = std::move(spare.back());
+          spare.pop_back();
+        }
       }
-      rows.clear();
-      rows.reserve(chunk);
+      b.rows.clear();
+      b.rows.reserve(chunk);
+      b.text.clear();
       const IndexRange r{c * chunk, std::min(total, (c + 1) * chunk)};
       try {
-        RunChunk(plan, r, ws, rows);
+        RunChunk(plan, r, ws, b.rows);
+        if (format) format(b.rows, b.text);
       } catch (...) {
         std::lock_guard lock(mu);
         if (!error) error = std::current_exception();
@@ -224,14 +237,15 @@ void RunSweep(const SweepPlan& plan, const SweepRunOptions& options,
         break;
       }
       std::lock_guard lock(mu);
-      pending.emplace(c, std::move(rows));
-      rows = {};
+      pending.emplace(c, std::move(b));
+      b = {};
       try {
-        for (auto it = pending.find(next_emit); it != pending.end();
+        // After a failure (stop) nothing more is written.
+        for (auto it = pending.find(next_emit); !stop.load() && it != pending.end();
              it = pending.find(next_emit)) {
-          sink(it->second);
-          done += it->second.size();
-          if (rows.capacity() == 0) rows = std::move(it->second);  // reuse a buffer
+          write(it->second.rows, it->second.text);
+          done += it->second.rows.size();
+          spare.push_back(std::move(it->second));
           pending.erase(it);
           ++next_emit;
           if (options.progress) options.progress(done, total);
@@ -250,6 +264,12 @@ void RunSweep(const SweepPlan& plan, const SweepRunOptions& options,
   worker();
   for (auto& t : pool) t.join();
   if (error) std::rethrow_exception(error);
+}
+
+void RunSweep(const SweepPlan& plan, const SweepRunOptions& options,
+              const std::function<void(std::span<const SweepRow>)>& sink) {
+  RunSweepFormatted(plan, options, nullptr,
+                    [&](std::span<const SweepRow> rows, std::string_view) { sink(rows); });
 }
 
 SweepAxis ParseSweepAxis(std::string_view name, std::string_view text, ModelKind kind,

@@ -132,6 +132,45 @@ TEST(SweepRun, IdenticalRowsForOneAndTwoThreads) {
   EXPECT_EQ(a, b);
 }
 
+// Formatting on the worker threads: the concatenated text is the single-threaded CSV,
+// each block's text matches its rows, and a formatter's exception propagates.
+TEST(SweepRun, FormattedTextInIndexOrderForAnyThreadCount) {
+  SweepPlan plan = SmallGrid();
+  plan.axes.push_back(ParseSweepAxis("br", "10:30:10", ModelKind::kPmla, false, "--set br"));
+  std::string expected;
+  AppendSweepCsv(plan, RunThreaded(plan, 1, plan.size()), expected);
+  for (int threads : {1, 2, 3}) {
+    SweepRunOptions o;
+    o.threads = threads;
+    o.chunk = 2;
+    std::string text;
+    std::size_t next_index = 0;
+    RunSweepFormatted(
+        plan, o,
+        [&](std::span<const SweepRow> rows, std::string& t) { AppendSweepCsv(plan, rows, t); },
+        [&](std::span<const SweepRow> rows, std::string_view t) {
+          EXPECT_EQ(rows.front().index, next_index);
+          next_index += rows.size();
+          std::string mine;
+          AppendSweepCsv(plan, rows, mine);
+          EXPECT_EQ(mine, t);
+          text += t;
+        });
+    EXPECT_EQ(next_index, plan.size()) << threads;
+    EXPECT_EQ(text, expected) << threads;
+  }
+  SweepRunOptions o;
+  o.threads = 2;
+  o.chunk = 1;
+  EXPECT_THROW(RunSweepFormatted(
+                   plan, o,
+                   [](std::span<const SweepRow> rows, std::string&) {
+                     if (rows.front().index == 4) throw InputError("bad column");
+                   },
+                   [](std::span<const SweepRow>, std::string_view) {}),
+               InputError);
+}
+
 TEST(SweepRun, SinkExceptionStopsAndPropagates) {
   const SweepPlan plan = SmallGrid();
   SweepRunOptions o;

@@ -129,6 +129,14 @@ struct SweepRunOptions {
 void RunSweep(const SweepPlan& plan, const SweepRunOptions& options,
               const std::function<void(std::span<const SweepRow>)>& sink);
 
+/// As RunSweep, with each block first turned into text by `format` on the thread that
+/// simulated it (concurrently, outside the driver's lock; e.g. AppendSweepCsv), then
+/// handed with its text to `write` in index order, one call at a time. Formatting a row
+/// costs a fifth of simulating it: done under the lock it capped 2 threads at 1.7x.
+void RunSweepFormatted(const SweepPlan& plan, const SweepRunOptions& options,
+                       const std::function<void(std::span<const SweepRow>, std::string&)>& format,
+                       const std::function<void(std::span<const SweepRow>, std::string_view)>& write);
+
 /// Parses a sweep range for axis `name` of `kind`'s model: "A:B:STEP" (grid), "A:B"
 /// (random only) or "A" (a single value); values may carry the unit suffix (depth and
 /// lengths: 5mm, 2cm, 0.02m). Throws InputError naming `flag`.
