@@ -19,7 +19,7 @@ struct HumanSystem {
   using State = std::array<double, 4>;
   static constexpr int kNumWitness = 4;  // robot stop, shoulder, elbow, contact
 
-  const HumanParams& p;
+  const HumanParams p;  // a copy: next to the stepper on the stack (see performance.md)
   RobotMotion robot;
   bool unilateral;
   double v0, t_imp;

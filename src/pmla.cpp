@@ -16,7 +16,7 @@ struct PmlaSystem {
   static constexpr int kNumWitness = 3;  // robot stop, elbow stick/slip, contact
   static constexpr bool kEnergy = N == 5;
 
-  const PmlaParams& p;
+  const PmlaParams p;  // a copy: next to the stepper on the stack (see performance.md)
   RobotMotion robot;
   bool unilateral;
   double v0, t_imp, Ns;
