@@ -3,8 +3,9 @@
 // Why not libm: the joint angles enter every right-hand side, witness and sample through
 // sin φ and cos φ, and glibc's sincos (an out-of-line call, general range reduction,
 // errno handling) was 29 % (PMLA) and 33 % (human arm) of a whole simulation. The angles
-// here are small (|φ| < π/4 in every experiment of the paper), so an inline polynomial
-// that the compiler can schedule between the other arithmetic is several times cheaper.
+// here are small (|φ| <= 0.22 rad in the validated domain, h <= 30 mm), so an inline
+// polynomial that the compiler schedules between the other arithmetic halves the latency
+// (≈ 8 ns vs 17 ns on the development VM, generic x86-64 without FMA).
 //
 // Accuracy (tests/sincos_test.cpp, against std::sin/std::cos): within 2 ulp for
 // |x| <= π/4; absolute error <= 4e-16 for |x| <= 1e5 (Cody–Waite reduction by π/2 in
@@ -22,7 +23,7 @@ namespace hrimpact::detail {
 /// sin x and cos x for |x| <= π/4 (no range reduction).
 [[gnu::always_inline]] inline void SinCosKernel(double x, double& s, double& c) {
   const double z = x * x;
-  // sin x = x (1 - z/3! + z²/5! - ... - z⁷/15!), Horner in z.
+  // sin x = x (1 - z/3! + z²/5! - ... - z⁷/15!), a polynomial in z.
   constexpr double s3 = -1.0 / 6, s5 = 1.0 / 120, s7 = -1.0 / 5040, s9 = 1.0 / 362880,
                    s11 = -1.0 / 39916800, s13 = 1.0 / 6227020800.0,
                    s15 = -1.0 / 1307674368000.0;
