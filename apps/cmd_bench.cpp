@@ -56,6 +56,8 @@ struct ModelFigures {
   std::string model;
   Timing samples, metrics, rhs_ns;
   long steps, rhs_evals, n_samples;
+  Timing floor;          // the same number of bare dopri5 steps (no events, no output)
+  long floor_rhs_evals;  // RHS evaluations of one such run
 };
 
 ModelFigures MeasureModel(ModelKind kind, int reps) {
@@ -84,6 +86,17 @@ ModelFigures MeasureModel(ModelKind kind, int reps) {
                                             : detail::HumanRhsProbe(params.human(), sc, n));
   });
   f.rhs_ns = {t.wall_us * 1e3 / n, t.cpu_us * 1e3 / n};
+  // The integrator's floor: as many bare odeint dopri5 steps as the simulation takes.
+  const int steps = static_cast<int>(f.steps);
+  auto bare = [&](long& evals) {
+    return kind == ModelKind::kPmla
+               ? detail::PmlaStepperProbe(params.pmla(), sc, steps, opt.rtol, evals)
+               : detail::HumanStepperProbe(params.human(), sc, steps, opt.rtol, evals);
+  };
+  f.floor_rhs_evals = 0;
+  sink = sink + bare(f.floor_rhs_evals);
+  long ignored = 0;
+  f.floor = Measure(reps, 200, [&] { sink = sink + bare(ignored); });
   return f;
 }
 
@@ -119,16 +132,27 @@ void RegisterBench(CLI::App& app) {
                                   {"steps", f.steps},
                                   {"rhs_evals", f.rhs_evals},
                                   {"ns_per_rhs", f.rhs_ns.cpu_us},
-                                  {"ns_per_rhs_wall", f.rhs_ns.wall_us}};
+                                  {"ns_per_rhs_wall", f.rhs_ns.wall_us},
+                                  {"stepper_floor",
+                                   {{"steps", f.steps},
+                                    {"rhs_evals", f.floor_rhs_evals},
+                                    {"cpu_us", f.floor.cpu_us},
+                                    {"ratio", f.floor.cpu_us * 1e3 /
+                                                  (f.floor_rhs_evals * f.rhs_ns.cpu_us)}}}};
       } else {
         for (const auto& [mode, t] : {std::pair{"samples", f.samples}, std::pair{"metrics", f.metrics}})
           std::printf("%-6s %-8s %10.2f %10.2f %6ld %9ld %8.2f %7.2f\n", f.model.c_str(), mode,
                       t.cpu_us, t.wall_us, f.steps, f.rhs_evals, f.rhs_ns.cpu_us, ratio(t));
+        std::printf("%-6s %-8s %10.2f %10.2f %6ld %9ld %8.2f %7.2f\n", f.model.c_str(), "floor",
+                    f.floor.cpu_us, f.floor.wall_us, f.steps, f.floor_rhs_evals, f.rhs_ns.cpu_us,
+                    f.floor.cpu_us * 1e3 / (f.floor_rhs_evals * f.rhs_ns.cpu_us));
       }
     }
     if (*json) std::puts(out.dump(2).c_str());
     else
-      std::printf("ratio = cpu time / (rhs_evals x ns/rhs); samples: 1 kHz (501 per run)\n");
+      std::printf(
+          "ratio = cpu time / (rhs_evals x ns/rhs); samples: 1 kHz (501 per run); floor: the\n"
+          "same number of bare odeint dopri5 steps of the slipping model (no events, no output)\n");
   });
 }
 

@@ -1,6 +1,6 @@
 // Benchmarks (issue 4): one simulation of each model in the default scenario (h = 20 mm,
 // a = 3 m/s^2, t_end 0.5 s, rtol 1e-6), with 1 kHz samples and metrics only; the raw
-// right-hand side (ns per evaluation); the sweep driver. Counters: steps, rhs_evals,
+// right-hand side (ns per evaluation); the bare stepper's floor; the sweep driver. Counters: steps, rhs_evals,
 // ns_per_rhs and ratio = time / (rhs_evals x ns_per_rhs) (1 = nothing but the RHS).
 #include <benchmark/benchmark.h>
 
@@ -86,6 +86,33 @@ void BM_Rhs(benchmark::State& state, ModelKind kind) {
 }
 BENCHMARK_CAPTURE(BM_Rhs, pmla, ModelKind::kPmla);
 BENCHMARK_CAPTURE(BM_Rhs, human, ModelKind::kHuman);
+
+// The integrator's floor: as many bare odeint dopri5 steps of the slipping model as the
+// default simulation takes (no events, extrema or output); ratio as for BM_Simulate.
+void BM_StepperFloor(benchmark::State& state, ModelKind kind) {
+  const ModelParams p(kind);
+  const Scenario sc = DefaultScenario();
+  SimOptions opt;
+  opt.rtol = 1e-6;
+  opt.store_samples = false;
+  Workspace ws;
+  const int steps = static_cast<int>(Simulate(p, sc, opt, ws).metrics.steps);
+  long evals = 0;
+  for (auto _ : state) {
+    evals = 0;
+    const double chk =
+        kind == ModelKind::kPmla ? detail::PmlaStepperProbe(p.pmla(), sc, steps, opt.rtol, evals)
+                                 : detail::HumanStepperProbe(p.human(), sc, steps, opt.rtol, evals);
+    benchmark::DoNotOptimize(chk);
+  }
+  state.counters["steps"] = steps;
+  state.counters["rhs_evals"] = static_cast<double>(evals);
+  state.counters["ratio"] = benchmark::Counter(
+      static_cast<double>(evals) * NsPerRhs(kind) * 1e-9,
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK_CAPTURE(BM_StepperFloor, pmla, ModelKind::kPmla)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_StepperFloor, human, ModelKind::kHuman)->Unit(benchmark::kMicrosecond);
 
 // The sweep driver over a PMLA grid of 2000 scenarios (depth x decel x Kr), metrics
 // only, with arg = threads. Reports scenarios per second.

@@ -221,4 +221,23 @@ double PmlaRhsProbe(const PmlaParams& p, const Scenario& sc, long n) {
   return acc + x[0];
 }
 
+double PmlaStepperProbe(const PmlaParams& p, const Scenario& sc, int steps, double rtol,
+                        long& rhs_evals) {
+  // Without friction (PL = 0; the exp is still evaluated, so the RHS costs the same):
+  // a slipping elbow whose friction never reverses stays smooth, where the real model
+  // would stick (past ω = 0 the slip mode's Stribeck term grows without bound).
+  PmlaParams q = p;
+  q.PL = 0;
+  PmlaSystem<2> sys(q, sc);
+  sys.SetElbow(1);
+  PmlaSystem<2>::State x{0.01, 0.3}, dx{};
+  sys(x, dx, 0.01);
+  Dopri5<2> st(rtol * 1e-2, rtol, 5e-3);
+  st.Initialize(x, dx, 0.01, 1e-3);
+  for (int i = 0; i < steps; ++i)
+    if (!st.DoStep(sys)) break;
+  rhs_evals += sys.rhs_evals;
+  return st.state()[0] + st.time();
+}
+
 }  // namespace hrimpact::detail
