@@ -35,6 +35,7 @@ double WallMicros() {
 
 struct Timing {
   double wall_us, cpu_us;  // medians per call
+  double best_cpu_us;      // fastest batch: the cost without interference (for A/B runs)
 };
 
 // Median over `reps` batches of `batch` calls of fn.
@@ -49,7 +50,7 @@ Timing Measure(int reps, int batch, F&& fn) {
   }
   std::sort(wall.begin(), wall.end());
   std::sort(cpu.begin(), cpu.end());
-  return {wall[wall.size() / 2], cpu[cpu.size() / 2]};
+  return {wall[wall.size() / 2], cpu[cpu.size() / 2], cpu.front()};
 }
 
 struct ModelFigures {
@@ -85,7 +86,7 @@ ModelFigures MeasureModel(ModelKind kind, int reps) {
     sink = sink + (kind == ModelKind::kPmla ? detail::PmlaRhsProbe(params.pmla(), sc, n)
                                             : detail::HumanRhsProbe(params.human(), sc, n));
   });
-  f.rhs_ns = {t.wall_us * 1e3 / n, t.cpu_us * 1e3 / n};
+  f.rhs_ns = {t.wall_us * 1e3 / n, t.cpu_us * 1e3 / n, t.best_cpu_us * 1e3 / n};
   // The integrator's floor: as many bare odeint dopri5 steps as the simulation takes.
   const int steps = static_cast<int>(f.steps);
   auto bare = [&](long& evals) {
@@ -117,14 +118,17 @@ void RegisterBench(CLI::App& app) {
                        {"output_dt", 1e-3}};
     out["timer"] = "median per simulation; cpu = thread CPU time, wall = steady clock";
     if (!*json)
-      std::printf("%-6s %-8s %10s %10s %6s %9s %8s %7s\n", "model", "mode", "cpu_us", "wall_us",
-                  "steps", "rhs_evals", "ns/rhs", "ratio");
+      std::printf("%-6s %-8s %10s %10s %8s %6s %9s %8s %7s\n", "model", "mode", "cpu_us",
+                  "wall_us", "best_us", "steps", "rhs_evals", "ns/rhs", "ratio");
     for (ModelKind kind : {ModelKind::kPmla, ModelKind::kHuman}) {
       const ModelFigures f = MeasureModel(kind, *reps);
       auto ratio = [&](const Timing& t) { return t.cpu_us * 1e3 / (f.rhs_evals * f.rhs_ns.cpu_us); };
       if (*json) {
         auto one = [&](const Timing& t) {
-          return nlohmann::json{{"cpu_us", t.cpu_us}, {"wall_us", t.wall_us}, {"ratio", ratio(t)}};
+          return nlohmann::json{{"cpu_us", t.cpu_us},
+                                {"wall_us", t.wall_us},
+                                {"best_cpu_us", t.best_cpu_us},
+                                {"ratio", ratio(t)}};
         };
         out["models"][f.model] = {{"samples", one(f.samples)},
                                   {"metrics_only", one(f.metrics)},
@@ -141,17 +145,20 @@ void RegisterBench(CLI::App& app) {
                                                   (f.floor_rhs_evals * f.rhs_ns.cpu_us)}}}};
       } else {
         for (const auto& [mode, t] : {std::pair{"samples", f.samples}, std::pair{"metrics", f.metrics}})
-          std::printf("%-6s %-8s %10.2f %10.2f %6ld %9ld %8.2f %7.2f\n", f.model.c_str(), mode,
-                      t.cpu_us, t.wall_us, f.steps, f.rhs_evals, f.rhs_ns.cpu_us, ratio(t));
-        std::printf("%-6s %-8s %10.2f %10.2f %6ld %9ld %8.2f %7.2f\n", f.model.c_str(), "floor",
-                    f.floor.cpu_us, f.floor.wall_us, f.steps, f.floor_rhs_evals, f.rhs_ns.cpu_us,
+          std::printf("%-6s %-8s %10.2f %10.2f %8.2f %6ld %9ld %8.2f %7.2f\n", f.model.c_str(),
+                      mode, t.cpu_us, t.wall_us, t.best_cpu_us, f.steps, f.rhs_evals,
+                      f.rhs_ns.cpu_us, ratio(t));
+        std::printf("%-6s %-8s %10.2f %10.2f %8.2f %6ld %9ld %8.2f %7.2f\n", f.model.c_str(),
+                    "floor", f.floor.cpu_us, f.floor.wall_us, f.floor.best_cpu_us, f.steps,
+                    f.floor_rhs_evals, f.rhs_ns.cpu_us,
                     f.floor.cpu_us * 1e3 / (f.floor_rhs_evals * f.rhs_ns.cpu_us));
       }
     }
     if (*json) std::puts(out.dump(2).c_str());
     else
       std::printf(
-          "ratio = cpu time / (rhs_evals x ns/rhs); samples: 1 kHz (501 per run); floor: the\n"
+          "cpu_us: median batch, best_us: fastest batch (thread CPU time per simulation);\n"
+          "ratio = cpu_us / (rhs_evals x ns/rhs); samples: 1 kHz (501 per run); floor: the\n"
           "same number of bare odeint dopri5 steps of the slipping model (no events, no output)\n");
   });
 }
