@@ -230,14 +230,9 @@ double HumanStepperProbe(const HumanParams& p, const Scenario& sc, int steps, do
                          long& rhs_evals) {
   HumanSystem sys(p, sc);
   sys.joint = {1, 1};
-  HumanSystem::State q{0.01, 0.2, 0.02, 0.5}, dq{};
-  sys(q, dq, 0.01);
-  Dopri5<4> st(rtol * 1e-2, rtol, 5e-3);
-  st.Initialize(q, dq, 0.01, 1e-3);
-  for (int i = 0; i < steps; ++i)
-    if (!st.DoStep(sys)) break;
+  const double chk = BareSteps(sys, {0.01, 0.2, 0.02, 0.5}, 0.01, steps, rtol);
   rhs_evals += sys.rhs_evals;
-  return st.state()[0] + st.time();
+  return chk;
 }
 
 }  // namespace hrimpact::detail

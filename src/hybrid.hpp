@@ -213,6 +213,22 @@ class Dopri5 {
   double t0_ = 0, t1_ = 0, dt_ = 0;
 };
 
+/// `steps` bare steps of the controlled dopri5 on `sys` from (t, x), with Simulate's
+/// default absolute-tolerance scale and largest step: the integrator's floor for the
+/// benchmarks (no witnesses, events, extrema or samples). Returns a checksum.
+template <class System>
+double BareSteps(System& sys, typename System::State x, double t, int steps, double rtol) {
+  const SimOptions defaults;
+  typename System::State dx{};
+  sys(x, dx, t);
+  Dopri5<std::tuple_size_v<typename System::State>> st(rtol * defaults.atol_scale, rtol,
+                                                        defaults.max_step);
+  st.Initialize(x, dx, t, 1e-3);
+  for (int i = 0; i < steps; ++i)
+    if (!st.DoStep(sys)) break;
+  return st.state()[0] + st.time();
+}
+
 inline constexpr double kRetryMinStep = 1e-12;  // [s] shortest step retried for a witness
 inline constexpr double kEventAim = 1.25;       // next step <= 1.25 x predicted crossing
 inline constexpr double kEventAimFloor = 1e-3;  // ... but >= 1e-3 max_step

@@ -230,14 +230,9 @@ double PmlaStepperProbe(const PmlaParams& p, const Scenario& sc, int steps, doub
   q.PL = 0;
   PmlaSystem<2> sys(q, sc);
   sys.SetElbow(1);
-  PmlaSystem<2>::State x{0.01, 0.3}, dx{};
-  sys(x, dx, 0.01);
-  Dopri5<2> st(rtol * 1e-2, rtol, 5e-3);
-  st.Initialize(x, dx, 0.01, 1e-3);
-  for (int i = 0; i < steps; ++i)
-    if (!st.DoStep(sys)) break;
+  const double chk = BareSteps(sys, {0.01, 0.3}, 0.01, steps, rtol);
   rhs_evals += sys.rhs_evals;
-  return st.state()[0] + st.time();
+  return chk;
 }
 
 }  // namespace hrimpact::detail
