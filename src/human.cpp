@@ -200,6 +200,8 @@ struct HumanSystem {
   }
 
   bool Stationary() const { return stopped && joint[0] == 0 && joint[1] == 0; }
+  // The witness equal to the observable force in this mode (unilateral, pushing), or -1.
+  int ForceWitness() const { return unilateral && pushing ? 3 : -1; }
   void Finish(double, const State&, Metrics&) const {}
 };
 

@@ -329,21 +329,41 @@ void RunHybrid(System& sys, const Scenario& sc, const SimOptions& opt, SimResult
 
   // Phases: integrate from t with the current modes until an event or t_end.
   while (t < t_end) {
+    // Phase start: the derivative serves the stepper (FSAL) and the observables.
+    sys(x, dxdt, t);
+    Witness g0{}, g1{};
+    Observables o0{}, o1{};
+    sys.Probe(t, x, dxdt, g0, o0);
+    // A witness already strictly beyond its surface makes the new modes inconsistent: it
+    // switches now, at t. E.g. a joint that sticks while the arm moves back towards the
+    // robot: the reset ω := 0 removes the damper's br·ẋ > 0 and leaves Kr·x < 0, so a
+    // unilateral contact is lost at that same instant. (A witness exactly on its surface,
+    // like d·ω = 0 at the start of a slip, is handled by arming, below.)
+    int k_now = -1;
+    for (int k = 0; k < K && k_now < 0; ++k)
+      if (g0[k] < 0) k_now = k;
+    if (k_now >= 0) {
+      sys.Apply(k_now, t, x, res);
+      sys.InitModes(t, x);
+      o_last_valid = false;
+      if (++switches > opt.max_switches) {
+        fail(SimStatus::kTooManySwitches,
+             fmt::format("more than {} mode switches by t = {:.9g} s (chattering)",
+                         opt.max_switches, t));
+        return;
+      }
+      continue;
+    }
     if (sys.Stationary()) {
       // Robot stopped and every joint stuck: the state is constant for all later time.
-      o_last = observe(t, x);
+      o_last = o0;
       o_last_valid = true;
       offer(t, o_last);
       emit_constant(t_end);
       t = t_end;
       break;
     }
-    // Phase start: the derivative serves the stepper (FSAL) and the observables.
-    sys(x, dxdt, t);
     stepper.Initialize(x, dxdt, t, dt_guess);
-    Witness g0{}, g1{};
-    Observables o0{}, o1{};
-    sys.Probe(t, x, dxdt, g0, o0);
     std::array<bool, K> armed{};
     for (int k = 0; k < K; ++k) armed[k] = g0[k] > 0;
     offer(t, o0);
@@ -388,6 +408,16 @@ void RunHybrid(System& sys, const Scenario& sc, const SimOptions& opt, SimResult
         o1_valid = true;
       }
 
+      // The root of witness k on [a, b] (g > 0 at a, <= 0 at b) on the dense output.
+      auto witness_root = [&](int k, double a, double ga, double b, double gb) {
+        auto gk = [&](double tt) {
+          Witness gg{};
+          stepper.CalcState(tt, xi);
+          sys.Witnesses(tt, xi, gg);
+          return gg[k];
+        };
+        return RootIllinois(gk, a, ga, b, gb, opt.event_tol);
+      };
       // Earliest event in (ta, tb].
       bool retry = false;
       int k_ev = -1;
@@ -400,13 +430,7 @@ void RunHybrid(System& sys, const Scenario& sc, const SimOptions& opt, SimResult
               if (ta <= t_ev) { t_ev = ta; k_ev = k; }
               continue;
             }
-            auto gk = [&](double tt) {
-              Witness gg{};
-              stepper.CalcState(tt, xi);
-              sys.Witnesses(tt, xi, gg);
-              return gg[k];
-            };
-            const double tr = RootIllinois(gk, ta, ga, tb, g1[k], opt.event_tol);
+            const double tr = witness_root(k, ta, ga, tb, g1[k]);
             if (tr < t_ev || k_ev < 0) { t_ev = tr; k_ev = k; }
           }
         } else if (g1[k] > 0) {
@@ -429,6 +453,46 @@ void RunHybrid(System& sys, const Scenario& sc, const SimOptions& opt, SimResult
       if (retry) {
         stepper.Retry((tb - ta) / 8);
         continue;
+      }
+      // A witness that dips below zero and comes back within one step is invisible at
+      // the step's ends. For the unilateral contact while pushing the witness is the
+      // force itself, whose derivative is known: an interior minimum (F' < 0 at ta,
+      // F' > 0 at tb) with F <= 0 there is a loss of contact before it.
+      if (const int kf = sys.ForceWitness(); kf >= 0 && armed[kf] && g_prev[kf] > 0 && g1[kf] > 0) {
+        const Observables ob = o1_valid ? o1 : observe(tb, xb);
+        const double da = -o0.dforce, db = -ob.dforce;
+        if (da > 0 && db < 0) {
+          auto h = [&](double tt) {
+            stepper.CalcState(tt, xi);
+            return -observe(tt, xi).dforce;
+          };
+          const double tm = RootIllinois(h, ta, da, tb, db, 1e-13 * std::max(1.0, tb));
+          Witness gm{};
+          stepper.CalcState(tm, xi);
+          sys.Witnesses(tm, xi, gm);
+          if (gm[kf] <= 0) {
+            const double tr = witness_root(kf, ta, g_prev[kf], tm, gm[kf]);
+            if (tr < t_ev || k_ev < 0) { t_ev = tr; k_ev = kf; }
+          }
+        }
+      }
+      // Any other armed witness already <= 0 at the event's time crossed before it (and
+      // may be positive again by tb, unseen at the step's end): locate it; repeat until
+      // no witness precedes the event.
+      for (int pass = 0; k_ev >= 0 && t_ev > ta && pass < K; ++pass) {
+        Witness ge{};
+        stepper.CalcState(t_ev, xi);
+        sys.Witnesses(t_ev, xi, ge);
+        int k2 = -1;
+        double t2 = t_ev;
+        for (int k = 0; k < K; ++k) {
+          if (k == k_ev || !armed[k] || !(g_prev[k] > 0) || ge[k] > 0) continue;
+          const double tr = witness_root(k, ta, g_prev[k], t_ev, ge[k]);
+          if (tr < t2) { t2 = tr; k2 = k; }
+        }
+        if (k2 < 0) break;
+        t_ev = t2;
+        k_ev = k2;
       }
 
       const double t_stop = (k_ev >= 0) ? t_ev : tb;

@@ -181,6 +181,8 @@ struct PmlaSystem {
   }
 
   bool Stationary() const { return stopped && elbow == 0; }
+  // The witness equal to the observable force in this mode (unilateral, pushing), or -1.
+  int ForceWitness() const { return unilateral && pushing ? 2 : -1; }
 
   void Finish(double, const State& x, Metrics& m) const {
     if constexpr (kEnergy) {

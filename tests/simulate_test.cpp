@@ -296,6 +296,47 @@ TEST(Contact, UnilateralNeverPulls) {
   EXPECT_LT(fmin, 0.0);
 }
 
+// Found by a 20 000-scenario random sweep: after the robot stops, the arm moves back
+// towards it and the contact force dips below zero for 2 ms — inside one 4.6 ms step
+// whose ends both have F > 0, so the sign test at the step's ends missed the loss of
+// contact; the run reported F < 0 in 12 samples and F(t_end) = -0.066 N. The contact
+// (unilateral: it never pulls) must be lost right after the stop.
+TEST(Contact, UnilateralContactLossInsideOneStepIsFound) {
+  HumanParams h;
+  h.Kr = 11283.907295724975;
+  h.K1 = 0.4963615101490837;
+  h.K2 = 0.7410216098179543;
+  h.b1 = 52.011989917840076;
+  Workspace ws;
+  SimOptions opt;
+  opt.rtol = 1e-6;
+  opt.output_dt = 1e-4;
+  const auto& r = Simulate(ModelParams(h),
+                           MakeScenario(0.02005243071153772, 4.152004400149067,
+                                        Contact::kUnilateral),
+                           opt, ws);
+  ASSERT_EQ(r.status, SimStatus::kOk) << r.message;
+  EXPECT_GE(r.metrics.final_force, 0.0);
+  for (const auto& smp : r.samples) EXPECT_GE(smp.force, 0.0) << smp.t;
+  double t_stop = -1, t_lost = -1;
+  for (const auto& e : r.events) {
+    if (e.kind == Event::Kind::kRobotStop) t_stop = e.t;
+    if (e.kind == Event::Kind::kContactLost && t_lost < 0) t_lost = e.t;
+  }
+  ASSERT_GT(t_stop, 0);
+  ASSERT_GT(t_lost, t_stop);
+  EXPECT_LT(t_lost, t_stop + 1e-3);
+  // The force is zero at the located time (to the event tolerance's effect on F).
+  std::vector<Sample> at;
+  const double times[] = {t_lost - 1e-6, t_lost + 1e-6};
+  SimulateAt(ModelParams(h),
+             MakeScenario(0.02005243071153772, 4.152004400149067, Contact::kUnilateral), opt,
+             ws, times, at);
+  ASSERT_EQ(at.size(), 2u);
+  EXPECT_GT(at[0].force, 0.0);
+  EXPECT_EQ(at[1].force, 0.0);
+}
+
 TEST(Status, InvalidInputIsReportedNotThrown) {
   Workspace ws;
   Scenario sc = MakeScenario(-0.01, 3.0);
