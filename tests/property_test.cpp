@@ -122,6 +122,8 @@ TEST(PropertySimulate, FiniteOutputsAndBoundedSwitches) {
         ASSERT_TRUE(SampleFinite(s)) << where << " sample " << i << " t=" << s.t;
         if (i > 0) ASSERT_GT(s.t, r.samples[i - 1].t) << where;
         EXPECT_TRUE(s.mode1 >= -1 && s.mode1 <= 1 && s.mode2 >= -1 && s.mode2 <= 1) << where;
+        // A unilateral contact never pulls (also right after a dip inside one step).
+        if (sc.contact == Contact::kUnilateral) EXPECT_GE(s.force, 0.0) << where << " t=" << s.t;
         f_max = std::max(f_max, s.force);
         d_max = std::max(d_max, s.disp);
         v_max = std::max(v_max, std::abs(s.vel));
@@ -132,6 +134,7 @@ TEST(PropertySimulate, FiniteOutputsAndBoundedSwitches) {
       EXPECT_GE(m.peak_force, f_max - tol * (1 + std::abs(f_max))) << where;
       EXPECT_GE(m.max_disp, d_max - tol * (1 + std::abs(d_max))) << where;
       EXPECT_GE(m.peak_vel, v_max - tol * (1 + v_max)) << where;
+      if (sc.contact == Contact::kUnilateral) EXPECT_GE(m.final_force, 0.0) << where;
       EXPECT_GE(m.t_peak_force, 0.0);
       EXPECT_LE(m.t_peak_force, sc.t_end) << where;
       // Switches: counted once per located event, and a single impact has a handful
