@@ -334,11 +334,10 @@ void RunHybrid(System& sys, const Scenario& sc, const SimOptions& opt, SimResult
     Witness g0{}, g1{};
     Observables o0{}, o1{};
     sys.Probe(t, x, dxdt, g0, o0);
-    // A witness already strictly beyond its surface makes the new modes inconsistent: it
-    // switches now, at t. E.g. a joint that sticks while the arm moves back towards the
-    // robot: the reset ω := 0 removes the damper's br·ẋ > 0 and leaves Kr·x < 0, so a
-    // unilateral contact is lost at that same instant. (A witness exactly on its surface,
-    // like d·ω = 0 at the start of a slip, is handled by arming, below.)
+    // A witness already strictly beyond its surface makes the new modes inconsistent
+    // (two switches within the event tolerance of each other, or a reset that moves
+    // another witness across its surface): it switches now, at t. A witness exactly on
+    // its surface, like d·ω = 0 at the start of a slip, is handled by arming, below.
     int k_now = -1;
     for (int k = 0; k < K && k_now < 0; ++k)
       if (g0[k] < 0) k_now = k;
