@@ -337,6 +337,54 @@ TEST(Contact, UnilateralContactLossInsideOneStepIsFound) {
   EXPECT_EQ(at[1].force, 0.0);
 }
 
+// The five runs (of 80 000 random ones) in which the session-start driver missed an
+// event that a fine reference (max_step 0.1 ms, rtol 1e-8) sees: four unilateral losses
+// of contact inside one step, one shoulder breakaway inside a step that also held a
+// reversal. The default settings must find the same sequence of events.
+TEST(Events, SameSequenceAsAFineReferenceOnFoundCases) {
+  struct Case {
+    Contact contact;
+    double depth, decel, Kr, K1, K2, b1;
+  };
+  const Case cases[] = {
+      {Contact::kBilateral, 0.021672045512178523, 6.977222179319273, 11675.94680340961,
+       1.757826447229775, 0.7878882811447592, 30.93488771796938},
+      {Contact::kUnilateral, 0.02005243071153772, 4.152004400149067, 11283.907295724975,
+       0.4963615101490837, 0.7410216098179543, 52.011989917840076},
+      {Contact::kUnilateral, 0.027928202258990453, 5.878390483137157, 10764.933862959391,
+       1.2574961482653981, 1.3214416536546698, 61.476490655593985},
+      {Contact::kUnilateral, 0.026412122415297265, 6.1676447752728505, 10658.854549762715,
+       0.4043913902011851, 1.6245718597504937, 36.393127957621374},
+      {Contact::kUnilateral, 0.026345286052842573, 6.034073399014256, 10625.464408217367,
+       1.2701748696364077, 1.7138085888326833, 73.05252361680553},
+  };
+  for (const Case& c : cases) {
+    HumanParams h;
+    h.Kr = c.Kr;
+    h.K1 = c.K1;
+    h.K2 = c.K2;
+    h.b1 = c.b1;
+    const Scenario sc = MakeScenario(c.depth, c.decel, c.contact);
+    SimOptions def;
+    def.rtol = 1e-6;
+    def.store_samples = false;
+    SimOptions fine = def;
+    fine.rtol = 1e-8;
+    fine.max_step = 1e-4;
+    Workspace ws;
+    ASSERT_EQ(Simulate(ModelParams(h), sc, fine, ws).status, SimStatus::kOk);
+    const std::vector<Event> want = ws.result.events;
+    ASSERT_EQ(Simulate(ModelParams(h), sc, def, ws).status, SimStatus::kOk);
+    const std::vector<Event>& got = ws.result.events;
+    ASSERT_EQ(got.size(), want.size()) << "Kr " << c.Kr;
+    for (std::size_t i = 0; i < got.size(); ++i) {
+      EXPECT_EQ(got[i].kind, want[i].kind) << "Kr " << c.Kr << " event " << i;
+      EXPECT_EQ(got[i].joint, want[i].joint) << "Kr " << c.Kr << " event " << i;
+      EXPECT_NEAR(got[i].t, want[i].t, 1e-5) << "Kr " << c.Kr << " event " << i;
+    }
+  }
+}
+
 TEST(Status, InvalidInputIsReportedNotThrown) {
   Workspace ws;
   Scenario sc = MakeScenario(-0.01, 3.0);
