@@ -327,6 +327,21 @@ void RunHybrid(System& sys, const Scenario& sc, const SimOptions& opt, SimResult
   Observables o_last{};
   bool o_last_valid = false;
 
+  // Event k at (t, x): reset map, then consistent modes. False when the chattering
+  // guard trips (the result says so).
+  auto switch_modes = [&](int k) {
+    sys.Apply(k, t, x, res);
+    sys.InitModes(t, x);
+    o_last_valid = false;
+    if (++switches > opt.max_switches) {
+      fail(SimStatus::kTooManySwitches,
+           fmt::format("more than {} mode switches by t = {:.9g} s (chattering)",
+                       opt.max_switches, t));
+      return false;
+    }
+    return true;
+  };
+
   // Phases: integrate from t with the current modes until an event or t_end.
   while (t < t_end) {
     // Phase start: the derivative serves the stepper (FSAL) and the observables.
@@ -342,15 +357,7 @@ void RunHybrid(System& sys, const Scenario& sc, const SimOptions& opt, SimResult
     for (int k = 0; k < K && k_now < 0; ++k)
       if (g0[k] < 0) k_now = k;
     if (k_now >= 0) {
-      sys.Apply(k_now, t, x, res);
-      sys.InitModes(t, x);
-      o_last_valid = false;
-      if (++switches > opt.max_switches) {
-        fail(SimStatus::kTooManySwitches,
-             fmt::format("more than {} mode switches by t = {:.9g} s (chattering)",
-                         opt.max_switches, t));
-        return;
-      }
+      if (!switch_modes(k_now)) return;
       continue;
     }
     if (sys.Stationary()) {
@@ -550,16 +557,7 @@ void RunHybrid(System& sys, const Scenario& sc, const SimOptions& opt, SimResult
       o_last_valid = true;
 
       if (k_ev >= 0) {
-        // Reset map, then consistent modes; a new phase starts at t.
-        sys.Apply(k_ev, t, x, res);
-        sys.InitModes(t, x);
-        o_last_valid = false;
-        if (++switches > opt.max_switches) {
-          fail(SimStatus::kTooManySwitches,
-               fmt::format("more than {} mode switches by t = {:.9g} s (chattering)",
-                           opt.max_switches, t));
-          return;
-        }
+        if (!switch_modes(k_ev)) return;  // a new phase starts at t
         phase_done = true;
       } else if (last) {
         phase_done = true;
