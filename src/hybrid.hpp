@@ -284,6 +284,16 @@ void RunHybrid(System& sys, const Scenario& sc, const SimOptions& opt, SimResult
     sys(xs, dxdt, tt);
     return sys.Observe(tt, xs, dxdt);
   };
+  // Time of an interior maximum of sign·q on the current step's [a, b]: the root of
+  // sign·dq/dt (da > 0 at a, db < 0 at b) on the dense output.
+  State xi{};
+  auto extremum_time = [&](auto get_dq, double sign, double a, double da, double b, double db) {
+    auto h = [&](double tt) {
+      stepper.CalcState(tt, xi);
+      return sign * get_dq(observe(tt, xi));
+    };
+    return RootIllinois(h, a, da, b, db, 1e-13 * std::max(1.0, b));
+  };
   auto offer = [&](double tt, const Observables& o) {
     f_max.Offer(tt, o.force);
     d_max.Offer(tt, o.disp);
@@ -292,7 +302,6 @@ void RunHybrid(System& sys, const Scenario& sc, const SimOptions& opt, SimResult
     max_rot = std::max(max_rot, o.rotation);
   };
   // Emit the samples with times in (.., tb] from the current step's dense output.
-  State xi{};
   auto emit_dense = [&](double tb) {
     while (n_out < n_total) {
       const double ts = sample_time(n_out);
@@ -468,11 +477,8 @@ void RunHybrid(System& sys, const Scenario& sc, const SimOptions& opt, SimResult
         const Observables ob = o1_valid ? o1 : observe(tb, xb);
         const double da = -o0.dforce, db = -ob.dforce;
         if (da > 0 && db < 0) {
-          auto h = [&](double tt) {
-            stepper.CalcState(tt, xi);
-            return -observe(tt, xi).dforce;
-          };
-          const double tm = RootIllinois(h, ta, da, tb, db, 1e-13 * std::max(1.0, tb));
+          const double tm =
+              extremum_time([](const Observables& o) { return o.dforce; }, -1.0, ta, da, tb, db);
           Witness gm{};
           stepper.CalcState(tm, xi);
           sys.Witnesses(tm, xi, gm);
@@ -515,11 +521,7 @@ void RunHybrid(System& sys, const Scenario& sc, const SimOptions& opt, SimResult
       auto interior_max = [&](auto get_q, auto get_dq, ExtremumTracker& tr, double sign) {
         const double da = sign * get_dq(o0), db = sign * get_dq(o1);
         if (da > 0 && db < 0) {
-          auto h = [&](double tt) {
-            stepper.CalcState(tt, xi);
-            return sign * get_dq(observe(tt, xi));
-          };
-          const double tm = RootIllinois(h, ta, da, t_stop, db, 1e-13 * std::max(1.0, t_stop));
+          const double tm = extremum_time(get_dq, sign, ta, da, t_stop, db);
           stepper.CalcState(tm, xi);
           tr.Offer(tm, sign * get_q(observe(tm, xi)));
         }
