@@ -122,7 +122,10 @@ void RegisterBench(CLI::App& app) {
                   "wall_us", "best_us", "steps", "rhs_evals", "ns/rhs", "ratio");
     for (ModelKind kind : {ModelKind::kPmla, ModelKind::kHuman}) {
       const ModelFigures f = MeasureModel(kind, *reps);
-      auto ratio = [&](const Timing& t) { return t.cpu_us * 1e3 / (f.rhs_evals * f.rhs_ns.cpu_us); };
+      auto ratio_of = [&](const Timing& t, long evals) {
+        return t.cpu_us * 1e3 / (evals * f.rhs_ns.cpu_us);
+      };
+      auto ratio = [&](const Timing& t) { return ratio_of(t, f.rhs_evals); };
       if (*json) {
         auto one = [&](const Timing& t) {
           return nlohmann::json{{"cpu_us", t.cpu_us},
@@ -141,8 +144,7 @@ void RegisterBench(CLI::App& app) {
                                    {{"steps", f.steps},
                                     {"rhs_evals", f.floor_rhs_evals},
                                     {"cpu_us", f.floor.cpu_us},
-                                    {"ratio", f.floor.cpu_us * 1e3 /
-                                                  (f.floor_rhs_evals * f.rhs_ns.cpu_us)}}}};
+                                    {"ratio", ratio_of(f.floor, f.floor_rhs_evals)}}}};
       } else {
         for (const auto& [mode, t] : {std::pair{"samples", f.samples}, std::pair{"metrics", f.metrics}})
           std::printf("%-6s %-8s %10.2f %10.2f %8.2f %6ld %9ld %8.2f %7.2f\n", f.model.c_str(),
@@ -150,8 +152,7 @@ void RegisterBench(CLI::App& app) {
                       f.rhs_ns.cpu_us, ratio(t));
         std::printf("%-6s %-8s %10.2f %10.2f %8.2f %6ld %9ld %8.2f %7.2f\n", f.model.c_str(),
                     "floor", f.floor.cpu_us, f.floor.wall_us, f.floor.best_cpu_us, f.steps,
-                    f.floor_rhs_evals, f.rhs_ns.cpu_us,
-                    f.floor.cpu_us * 1e3 / (f.floor_rhs_evals * f.rhs_ns.cpu_us));
+                    f.floor_rhs_evals, f.rhs_ns.cpu_us, ratio_of(f.floor, f.floor_rhs_evals));
       }
     }
     if (*json) std::puts(out.dump(2).c_str());

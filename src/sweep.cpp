@@ -217,7 +217,7 @@ void RunSweepFormatted(const SweepPlan& plan, const SweepRunOptions& options,
         std::unique_lock lock(mu);
         cv.wait(lock, [&] { return stop.load() || c < next_emit + window; });
         if (stop.load()) break;
-        if (b.rows.capacity() == 0 && !spare.empty()) {
+        if (!spare.empty()) {  // b is empty here: reuse an emitted block's buffers
           b = std::move(spare.back());
           spare.pop_back();
         }
