@@ -4,11 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <numbers>
 #include <optional>
-#include <sstream>
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
@@ -16,6 +14,7 @@
 #include "hrimpact/csv.hpp"
 #include "hrimpact/error.hpp"
 #include "hrimpact/units.hpp"
+#include "file_text.hpp"
 
 namespace hrimpact {
 namespace {
@@ -218,10 +217,8 @@ Campaign LoadCampaign(const std::string& dir, const CampaignOptions& opt) {
   const std::string path = (fs::path(dir) / "campaign.toml").string();
   if (!fs::exists(path, ec))
     throw InputError(fmt::format("{}: no such file (a campaign folder holds campaign.toml)", path));
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string text = ss.str();
+  // Unreadable reads as empty (reported as an empty file).
+  const std::string text = detail::ReadWholeFile(path).value_or("");
   if (text.find_first_not_of(" \t\r\n") == std::string::npos)
     throw InputError(fmt::format("{}:1:1: empty file", path));
   toml::table tbl;

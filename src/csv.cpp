@@ -3,12 +3,11 @@
 
 #include <charconv>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include <fmt/format.h>
 
 #include "hrimpact/error.hpp"
+#include "file_text.hpp"
 
 namespace hrimpact {
 namespace {
@@ -155,12 +154,10 @@ CsvTable ParseCsv(std::string_view text, std::string_view source) {
 }
 
 CsvTable LoadCsv(const std::string& path, std::string_view display_name) {
-  std::ifstream in(path, std::ios::binary);
   const std::string name = display_name.empty() ? path : std::string(display_name);
-  if (!in) throw InputError(fmt::format("{}: cannot be read (no such file?)", name));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string text = ss.str();
+  const std::optional<std::string> read = detail::ReadWholeFile(path);
+  if (!read) throw InputError(fmt::format("{}: cannot be read (no such file?)", name));
+  const std::string& text = *read;
   if (text.find('\0') != std::string::npos)
     throw InputError(fmt::format("{}:1:1: is a binary file, not CSV", name));
   return ParseCsv(text, name);

@@ -5,9 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <numbers>
-#include <sstream>
 
 #include <unistd.h>
 
@@ -15,6 +13,7 @@
 #include <toml++/toml.h>
 
 #include "hrimpact/error.hpp"
+#include "file_text.hpp"
 
 #ifndef HRIMPACT_DATA_DIR
 #define HRIMPACT_DATA_DIR "data"
@@ -235,11 +234,9 @@ IsoData LoadIsoData(const std::string& path) {
   const auto size = std::filesystem::file_size(path, ec);
   if (!ec && size > (1u << 20))
     throw InputError(fmt::format("{}: {} bytes is too large for a data file (max 1 MiB)", path, size));
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: cannot be read", path));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string text = ss.str();
+  const std::optional<std::string> read = detail::ReadWholeFile(path);
+  if (!read) throw InputError(fmt::format("{}: cannot be read", path));
+  const std::string& text = *read;
   if (text.find('\0') != std::string::npos)
     throw InputError(fmt::format("{}: is a binary file, not TOML", path));
   return ParseIsoText(text, path);

@@ -13,7 +13,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <sstream>
 
@@ -21,6 +20,7 @@
 
 #include "hrimpact/error.hpp"
 #include "hrimpact/params_io.hpp"
+#include "file_text.hpp"
 
 extern char** environ;
 
@@ -308,12 +308,7 @@ Script HeatScript(const Figure& f, const HeatMap& h) {
   return s;
 }
 
-std::string ReadFile(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string ReadFile(const fs::path& p) { return detail::ReadWholeFile(p).value_or(""); }
 
 std::string GnuplotPath(const RenderOptions& o) {
   if (!o.gnuplot.empty()) return o.gnuplot;

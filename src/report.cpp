@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <set>
@@ -20,6 +19,7 @@
 #include "hrimpact/params_io.hpp"
 #include "hrimpact/simulate.hpp"
 #include "hrimpact/validate.hpp"
+#include "file_text.hpp"
 
 namespace hrimpact::report {
 namespace {
@@ -29,11 +29,9 @@ using nlohmann::json;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::string ReadText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: cannot read", path));
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  std::optional<std::string> text = detail::ReadWholeFile(path);
+  if (!text) throw InputError(fmt::format("{}: cannot read", path));
+  return std::move(*text);
 }
 
 std::string Fmt(double v, int digits = 4) {
@@ -970,10 +968,7 @@ ReportOutput BuildReport(const ReportInput& input) {
        "experiment.</p>\n";
 
   auto svg_of = [&](std::size_t i) {
-    std::ifstream in(out.figures[i].svg, std::ios::binary);
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
+    return detail::ReadWholeFile(out.figures[i].svg).value_or("");
   };
   for (const Loaded& L : secs) {
     h << "<h2 id=" << L.id << ">" << HtmlEscape(L.title) << "</h2>\n<p>Campaign <code>"
