@@ -84,7 +84,48 @@ try {
     }
     const worst = Math.max(...['peak_force', 'max_disp', 'final_force'].map((k) => relDiff(page[k], ref[k])));
     check(`simulate = CLI: ${name}`, worst <= 1e-9, `largest relative difference ${worst}`);
+    // Without t_end both take the motion's settled window (the robot's stop + 0.5 s).
+    check(`same window as the CLI: ${name}`, page.t_end === ref.t_end, `page ${page.t_end} s, CLI ${ref.t_end} s`);
   }
+
+  // 3b. The binary path (numbers in the module's memory, typed arrays back) gives the
+  // same object as the JSON path (request and metrics as JSON text, MetricsJson()):
+  // every metric key and value, every sample; and the same refusals.
+  const EXTRA = [
+    { model: 'pmla', motion: 'reactive', speed: 0.3, detect_force: 25, latency: 0.01, brake: 4, after: 'retract', retract_speed: 0.1 },
+    { model: 'human', contact: 'unilateral', depth: 0.02, decel: 3, t_end: 0.3, dt: 5e-4, rtol: 1e-7, params: { Kr: 9000, r: 0.15 } },
+    { model: 'pmla', depth: 0.02, decel: 3, params: { Kr: 7000, br: 40, J: 0.02 } },
+    { model: 'pmla', depth: 0.002, decel: 3, t_end: NaN },
+  ];
+  const REFUSED = [
+    { model: 'pmla', depth: -0.02, decel: 3 },
+    { model: 'pmla', depth: 0.02, decel: 3, rtol: 2 },
+    { model: 'pmla', depth: 0.02, decel: 3, t_end: 1e9 },
+    { model: 'pmla', depth: 0.02, decel: 3, params: { Kr: -5 } },
+    { model: 'human', motion: 'reactive', speed: 0.2, brake: 3 },
+    { depth: 0.02, decel: 3 },
+    { model: 'pmla', depth: 0.02, decel: 3, contact: 'bilateral', speed: 0.4 },
+  ];
+  const paths = await tab.evaluate((cases, refused) => {
+    const h = window.hrimpact;
+    const b0 = h.paths.binary;
+    const same = cases.map((r) => {
+      const a = h.simulate(r); const j = h.simulateJson(r);
+      const samples = Object.keys(j.samples).every((c) => a.samples[c].length === j.samples[c].length &&
+        a.samples[c].every((x, i) => Object.is(x, j.samples[c][i])));
+      return { metrics: JSON.stringify(a.metrics) === JSON.stringify(j.metrics), samples,
+        keys: Object.keys(a.metrics).join(), text: JSON.stringify(a.metrics) };
+    });
+    const reason = (f) => { try { f(); return null; } catch (e) { return e.message; } };
+    const refusals = refused.map((r) => ({ binary: reason(() => h.simulate(r)), json: reason(() => h.simulateJson(r)) }));
+    return { same, refusals, binary: h.paths.binary - b0 };
+  }, [...SCENARIOS, ...EXTRA], REFUSED);
+  check('binary path taken for numeric requests', paths.binary === SCENARIOS.length + EXTRA.length + REFUSED.length,
+    `${paths.binary} binary calls`);
+  paths.same.forEach((x, i) => check(`binary = JSON path: case ${i + 1}`, x.metrics && x.samples,
+    `metrics equal ${x.metrics}, samples equal ${x.samples}: ${x.text}`));
+  paths.refusals.forEach((x, i) => check(`binary = JSON refusal: case ${i + 1}`, x.binary !== null && x.binary === x.json,
+    `binary "${x.binary}", JSON "${x.json}"`));
 
   // 4. A control change re-simulates and redraws the plot.
   const change = await tab.evaluate(() => {

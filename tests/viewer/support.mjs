@@ -9,8 +9,9 @@ export function launchBrowser() {
     executablePath: CHROMIUM,
     headless: true,
     // --no-sandbox: Chromium refuses to start its sandbox as root (CI containers);
-    // SwiftShader: WebGL without a GPU.
-    args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
+    // SwiftShader for WebGL only (no GPU): with --use-angle=swiftshader the compositor
+    // also runs on SwiftShader and every frame of the page costs ~3x more.
+    args: ['--no-sandbox', '--use-gl=angle', '--use-angle=swiftshader-webgl', '--enable-unsafe-swiftshader',
       '--window-size=1500,900', '--allow-file-access-from-files'],
     defaultViewport: { width: 1500, height: 900 },
   });

@@ -16,21 +16,124 @@ function call(name, request) {
   return out;
 }
 
-// The last simulation's samples as named Float64Arrays (copies).
-function lastSamples() {
-  const n = mod.sampleCount();
-  const flat = mod.samples();
-  const cols = JSON.parse(mod.sampleColumns());
+let columns = null;   // the sample columns, in the module's order
+let layout = null;    // the binary request/answer layout (binary.hpp)
+let codes = null;     // request field -> Map(name -> index)
+let paramIndex = null; // model -> Map(parameter -> index)
+const decoder = new TextDecoder();
+
+function init(m) {
+  mod = m;
+  columns = JSON.parse(mod.sampleColumns());
+  layout = call('binaryLayout', '{}');
+  codes = {};
+  for (const [field, names] of Object.entries(layout.names)) codes[field] = new Map(names.map((n, i) => [n, i]));
+  paramIndex = {};
+  for (const [model, names] of Object.entries(layout.params)) paramIndex[model] = new Map(names.map((n, i) => [n, i]));
+}
+
+// Samples (count n, column-major at byte address ptr) as named Float64Arrays: one copy,
+// each column a view of it.
+function readSamples(ptr, n) {
+  const first = ptr / 8;
+  const all = mod.HEAPF64.slice(first, first + n * columns.length);
   const samples = {};
-  cols.forEach((c, i) => { samples[c] = flat.slice(i * n, (i + 1) * n); });
+  columns.forEach((c, i) => { samples[c] = all.subarray(i * n, (i + 1) * n); });
   return samples;
 }
 
+// The last JSON simulation's samples.
+function lastSamples() {
+  const flat = mod.samples();
+  return readSamples(flat.byteOffset, mod.sampleCount());
+}
+
+// Writes a request into the module's request buffer (binary.hpp); false when a field is
+// not one the buffer carries (a string with a unit, an unknown name, a parameter that is
+// not a number): such a request goes as JSON text, whose parser gives the same result or
+// the refusal. A number that JSON would write as null (NaN, Infinity) is absent, as there.
+function encode(req) {
+  if (typeof req !== 'object' || req === null || Array.isArray(req)) return false;
+  const heap = mod.HEAPF64;
+  const base = layout.request_buffer / 8;
+  const fields = layout.request;
+  for (let i = 0; i < fields.length; ++i) {
+    const v = req[fields[i]];
+    let x = NaN;
+    if (v === undefined || v === null) x = NaN;
+    else if (i < 4) {
+      const code = typeof v === 'string' ? codes[fields[i]].get(v) : undefined;
+      if (code === undefined) return false;
+      x = code;
+    } else if (typeof v === 'number') x = Number.isFinite(v) ? (v === 0 ? 0 : v) : NaN;
+    else return false;
+    heap[base + i] = x;
+  }
+  const pbase = base + fields.length;
+  heap.fill(NaN, pbase, pbase + layout.max_params);
+  const params = req.params;
+  if (params === undefined || params === null) return true;
+  if (typeof params !== 'object' || Array.isArray(params)) return false;
+  const index = paramIndex[req.model];
+  for (const name of Object.keys(params)) {
+    const v = params[name];
+    if (v === undefined) continue;
+    const i = index && index.get(name);
+    if (i === undefined || typeof v !== 'number' || !Number.isFinite(v)) return false;
+    heap[pbase + i] = v === 0 ? 0 : v;
+  }
+  return true;
+}
+
+// The answer of simulateBinary() (binary.hpp): the metrics object with the keys and
+// values of `simulate --metrics-json`, and the samples.
+function decode() {
+  const h = mod.HEAPF64; const u8 = mod.HEAPU8;
+  const hb = layout.header / 8;
+  const [sp, n, np, kp, ep, ne, tp, tl] = h.subarray(hb, hb + 8);
+  const texts = tl > 0 ? decoder.decode(u8.subarray(tp, tp + tl)).split('\x1f') : [];
+  const keys = layout.metrics;
+  const m = {};
+  let ti = 0;
+  for (let k = 0; k < keys.length; ++k) {
+    const value = h[np / 8 + k];
+    switch (u8[kp + k]) {
+      case 1: m[keys[k]] = value; break;
+      case 2: m[keys[k]] = null; break;
+      case 3: m[keys[k]] = texts[ti++]; break;
+      case 4: m[keys[k]] = texts.slice(ti, ti + value); ti += value; break;
+      case 5: {
+        const events = [];
+        for (let e = 0; e < ne; ++e) {
+          events.push({ joint: h[ep / 8 + 2 * e + 1], kind: texts[ti++], t: h[ep / 8 + 2 * e] });
+        }
+        m[keys[k]] = events;
+        break;
+      }
+      default: break;
+    }
+  }
+  return { metrics: m, samples: readSamples(sp, n) };
+}
+
 export const api = {
-  ready: createHrimpactModule().then((m) => { mod = m; return api; }),
+  /** How many simulations went through each path (binary request / JSON text). */
+  paths: { binary: 0, json: 0 },
+  ready: createHrimpactModule().then((m) => { init(m); return api; }),
   /** {model, contact, motion, depth, decel, speed, detect_force, latency, brake, after,
-   *  t_end, params} -> {metrics (simulate --metrics-json keys), samples {t, force, disp, vel, ...}} */
+   *  t_end, params} -> {metrics (simulate --metrics-json keys), samples {t, force, disp, vel, ...}}.
+   *  Numbers and names go through the binary request; anything else as JSON text. */
   simulate(request) {
+    if (!mod) throw new Error('hrimpact: not ready (await window.hrimpact.ready)');
+    if (!encode(request)) return api.simulateJson(request);
+    api.paths.binary += 1;
+    const reason = mod.simulateBinary();
+    if (reason) throw new Error(reason);
+    return decode();
+  },
+  /** The same through the JSON request and the metrics' JSON text (MetricsJson()). */
+  simulateJson(request) {
+    api.paths.json += 1;
     const metrics = call('simulate', request);
     return { metrics, samples: lastSamples() };
   },
@@ -47,7 +150,26 @@ export const api = {
   /** Drive mode: a real-time session {model, params, contact, haptic_scale, force_max}. */
   sessionStart(config) { return call('sessionStart', config); },
   /** Ticks (t, s, v) x n in one Float64Array -> {count, max_render_force, peak_force, last}. */
-  sessionTicks(knots) { return JSON.parse(mod.sessionTicks(knots)); },
+  sessionTicks(knots) {
+    const k = knots instanceof Float64Array ? knots : Float64Array.from(knots);
+    const n = Math.floor(k.length / 3);
+    const chunk = mod.knotBuffer().length / 3;
+    let out = null;
+    let i = 0;
+    do {
+      // The ticks go through the module's knot buffer, a chunk at a time (no conversion).
+      const m = Math.min(chunk, n - i);
+      mod.knotBuffer().set(k.subarray(3 * i, 3 * (i + m)));
+      const r = JSON.parse(mod.sessionTicksBuffered(m));
+      if (r.error !== undefined) return r;
+      out = out === null ? r : { count: out.count + r.count,
+        max_render_force: Math.max(out.max_render_force, r.max_render_force),
+        peak_force: r.peak_force, last: r.last };
+      if (r.count < m) break;
+      i += m;
+    } while (i < n);
+    return out;
+  },
   /** The drive's knots as a profile CSV. */
   profileCsv(knots) { return mod.profileCsv(knots); },
 };

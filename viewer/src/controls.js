@@ -56,7 +56,10 @@ export class Controls {
     const motionNames = { decel: 'decel (paper)', reactive: 'reactive (PFL)' };
     scen.append(row('motion', select('motion', this.catalog.motions.filter((m) => motionNames[m])
       .map((m) => [m, motionNames[m]]), 'decel')));
-    scen.append(row('end time', number('t_end', 0.5), 's'));
+    // Empty: the library's settled window (the robot's stop + 0.5 s), as `simulate`
+    // without --t-end.
+    const tEnd = el('input', { id: 't_end', type: 'number', step: 'any', placeholder: 'settled' });
+    scen.append(row('end time', tEnd, 's'));
     const decel = el('fieldset', { id: 'fs-decel' }, el('legend', { text: 'Motion: decel' }));
     for (const [id, label, v, unit] of DECEL_FIELDS) decel.append(row(label, number(id, v), unit));
     const reactive = el('fieldset', { id: 'fs-reactive' }, el('legend', { text: 'Motion: reactive' }));
@@ -147,9 +150,9 @@ export class Controls {
       model: this.$('model').value,
       contact: this.$('contact').value,
       motion: this.$('motion').value,
-      t_end: Number(this.$('t_end').value),
       params: this.params(),
     };
+    if (this.$('t_end').value !== '') req.t_end = Number(this.$('t_end').value);
     const fields = req.motion === 'reactive' ? REACTIVE_FIELDS : DECEL_FIELDS;
     const prefix = req.motion === 'reactive' ? 'r_' : '';
     for (const [id, , , , toReq] of fields) req[id] = toReq(Number(this.$(`${prefix}${id}`).value));

@@ -6,7 +6,9 @@
 // `hrimpact simulate --motion profile` replays.
 
 const TICK = 1e-3;           // [s] 1 kHz
-const MAX_TICKS_PER_FRAME = 250; // a stalled tab does not queue seconds of ticks
+// Real time down to 2 frames per second; a tab stalled longer (hidden, a breakpoint) does
+// not queue its whole stall as ticks.
+const MAX_TICKS_PER_FRAME = 500;
 
 const el = (tag, attrs = {}) => Object.assign(document.createElement(tag), attrs);
 

@@ -9,7 +9,7 @@ import { Drive } from './drive.js';
 window.hrimpact = api;
 
 // State the tests and the benchmark read (window.hrimpactViewer).
-const viewer = { simulations: 0, frames: 0, fps: 0, run: null, request: null, error: '' };
+const viewer = { simulations: 0, frames: 0, renders: 0, fps: 0, run: null, request: null, error: '' };
 window.hrimpactViewer = viewer;
 
 const $ = (id) => document.getElementById(id);
@@ -92,14 +92,19 @@ function rerun() {
   drawAt(tPlay);
 }
 
+// One playback instant: the scene's transforms, the plots' cursors (an overlay moved, the
+// curves stay drawn) and the clock. Nothing is simulated or rebuilt here.
+let shownClock = ''; let shownScrub = '';
 function drawAt(t) {
   const run = viewer.run;
   if (!run) return;
   const st = stateAt(run.samples, t);
   if (st) scene.pose(st, Math.max(1, run.metrics.peak_force));
   for (const p of Object.values(plots)) p.drawCursor(t);
-  $('clock').textContent = `t = ${(t * 1e3).toFixed(1)} ms`;
-  $('scrub').value = String(Math.round((t / run.metrics.t_end) * 1000));
+  const clock = `t = ${(t * 1e3).toFixed(1)} ms`;
+  const scrub = String(Math.round((t / run.metrics.t_end) * 1000));
+  if (clock !== shownClock) { $('clock').textContent = clock; shownClock = clock; }
+  if (scrub !== shownScrub) { $('scrub').value = scrub; shownScrub = scrub; }
 }
 
 function frame(now) {
@@ -114,7 +119,8 @@ function frame(now) {
     if (tPlay > viewer.run.metrics.t_end) tPlay = 0;
     drawAt(tPlay);
   }
-  scene.render();
+  // The scene is drawn only when something in it moved (a pose, the camera, a resize).
+  if (scene.render()) viewer.renders += 1;
   requestAnimationFrame(frame);
 }
 
@@ -128,6 +134,7 @@ async function start() {
     disp: new Plot($('plot-disp'), { title: 'impact point displacement', unit: 'mm', scale: 1000 }),
   };
   viewer.plots = plots;
+  viewer.scene = scene;
   controls = new Controls($('form'), api, catalog, rerun);
   drive = new Drive({ api, scene, controls, panel: $('drivepanel'), button: $('drive'), viewer });
   viewer.drive = drive;

@@ -1,6 +1,7 @@
 // Time plots on a 2D canvas: the model's curve, an optional measured overlay and a time
-// cursor. The curves are drawn once into an offscreen layer; a cursor move only blits
-// it and draws one line (playback at display rate).
+// cursor. The curves are drawn once per simulation; the cursor is a thin element over
+// the canvas that playback only moves (a compositor transform: no canvas is redrawn
+// per frame).
 
 const PAD = { l: 52, r: 10, t: 20, b: 26 };
 
@@ -19,8 +20,15 @@ export class Plot {
     this.scale = scale; // display scale of the values (e.g. 1000 for m -> mm)
     this.series = [];
     this.cursor = 0;
-    this.layer = document.createElement('canvas');
     this.redraws = 0; // counts full redraws (tests: a control change redraws)
+    const box = document.createElement('div');
+    box.className = 'plotbox';
+    canvas.replaceWith(box);
+    box.append(canvas);
+    this.cursorEl = document.createElement('div');
+    this.cursorEl.className = 'cursor';
+    box.append(this.cursorEl);
+    this.cursorX = NaN;
   }
 
   /** series: [{t, y, color, label, dots}] (typed arrays or arrays, seconds / SI). */
@@ -34,14 +42,14 @@ export class Plot {
     const dpr = window.devicePixelRatio || 1;
     const w = Math.max(50, Math.round(this.canvas.clientWidth * dpr));
     const h = Math.max(50, Math.round(this.canvas.clientHeight * dpr));
-    for (const c of [this.canvas, this.layer]) { c.width = w; c.height = h; }
+    this.canvas.width = w; this.canvas.height = h;
     this.dpr = dpr;
   }
 
   render() {
     this.resize();
-    const g = this.layer.getContext('2d');
-    const { width: w, height: h } = this.layer;
+    const g = this.canvas.getContext('2d');
+    const { width: w, height: h } = this.canvas;
     const d = this.dpr;
     g.clearRect(0, 0, w, h);
     let yMin = Infinity; let yMax = -Infinity;
@@ -102,18 +110,22 @@ export class Plot {
       g.stroke();
     }
     this.redraws += 1;
+    const c = this.cursorEl.style;
+    c.top = `${this.canvas.clientTop + y1 / d}px`;
+    c.height = `${(y0 - y1) / d}px`;
+    this.cursorX = NaN;
     this.drawCursor(this.cursor);
   }
 
+  /** Moves the time cursor to t [s] (CSS pixels over the canvas; nothing redrawn). */
   drawCursor(t) {
     this.cursor = t;
     if (!this.map) return;
-    const g = this.canvas.getContext('2d');
-    g.clearRect(0, 0, this.canvas.width, this.canvas.height);
-    g.drawImage(this.layer, 0, 0);
-    const { x0, x1, y0, y1 } = this.map;
-    const x = x0 + (Math.min(t, this.tMax) / this.tMax) * (x1 - x0);
-    g.strokeStyle = '#ff5252'; g.lineWidth = 1.5 * this.dpr;
-    g.beginPath(); g.moveTo(x, y0); g.lineTo(x, y1); g.stroke();
+    const { x0, x1 } = this.map;
+    const x = this.canvas.clientLeft + (x0 + (Math.min(t, this.tMax) / this.tMax) * (x1 - x0)) / this.dpr;
+    const px = Math.round(x * 4) / 4;
+    if (px === this.cursorX) return;
+    this.cursorX = px;
+    this.cursorEl.style.transform = `translateX(${px}px)`;
   }
 }

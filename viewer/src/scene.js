@@ -12,6 +12,8 @@ const PMLA_FOREARM = { length: 0.27, radius: 0.035 };
 const PAD_THICKNESS = 0.008;
 const PAD_RADIUS = 0.022;
 const ARROW_M_PER_N = 0.003;
+const DOWN = new THREE.Vector3(0, -1, 0);
+const UP = new THREE.Vector3(0, 1, 0);
 
 function cylinderBetween(radius, length, material) {
   const geo = new THREE.CylinderGeometry(radius, radius, length, 32);
@@ -39,6 +41,8 @@ export class Scene {
     this.controls = new OrbitControls(this.camera, this.renderer.domElement);
     this.controls.target.set(0.12, -0.05, 0);
     this.controls.update();
+    this.dirty = true;  // render() draws only after a change
+    this.controls.addEventListener('change', () => { this.dirty = true; });
     this.scene.add(new THREE.HemisphereLight(0xdde8ff, 0x334055, 1.6));
     const sun = new THREE.DirectionalLight(0xffffff, 1.6);
     sun.position.set(0.5, 1, 0.8);
@@ -64,6 +68,7 @@ export class Scene {
     this.renderer.setSize(w, h);
     this.camera.aspect = w / h;
     this.camera.updateProjectionMatrix();
+    this.dirty = true;
   }
 
   buildRobot() {
@@ -83,7 +88,10 @@ export class Scene {
 
   /** Rebuilds the arm for a model ("pmla" | "human") and its parameter values. */
   setArm(model, p) {
-    if (this.arm) this.scene.remove(this.arm.root);
+    if (this.arm) {
+      this.scene.remove(this.arm.root);
+      this.arm.root.traverse((o) => { if (o.geometry) o.geometry.dispose(); });
+    }
     const root = new THREE.Group();
     const arm = { model, root };
     const forearm = model === 'human' ? { length: p.l2, radius: p.r2 } : PMLA_FOREARM;
@@ -126,6 +134,7 @@ export class Scene {
     this.scene.add(root);
     this.controls.target.set(arm.impactX, arm.surface - 0.05, 0);
     this.controls.update();
+    this.dirty = true;
   }
 
   /** Poses the scene at one state {s, x, force, phi1, phi2}; `fullScale` [N] colours. */
@@ -147,12 +156,16 @@ export class Scene {
     const f = state.force;
     this.arrow.visible = Math.abs(f) > 1e-3;
     this.arrow.position.set(a.impactX, tipY + (f >= 0 ? 0.06 + Math.abs(f) * ARROW_M_PER_N : 0.06), 0.05);
-    this.arrow.setDirection(new THREE.Vector3(0, f >= 0 ? -1 : 1, 0));
+    this.arrow.setDirection(f >= 0 ? DOWN : UP);
     this.arrow.setLength(Math.max(0.005, Math.abs(f) * ARROW_M_PER_N), 0.015, 0.01);
+    this.dirty = true;
   }
 
+  /** Draws the scene if it changed since the last draw; true when it drew. */
   render() {
-    this.controls.update();
+    if (!this.dirty) return false;
+    this.dirty = false;
     this.renderer.render(this.scene, this.camera);
+    return true;
   }
 }

@@ -4,6 +4,8 @@
 //
 //   simulate(request)  -> metrics JSON (the `simulate --metrics-json` object) or
 //                         {"error": reason}; the samples stay in the module for samples()
+//   simulateBinary()   -> the same from the request buffer, answered in typed arrays: ""
+//                         or the reason (binary.hpp); binaryLayout() describes the buffers
 //   samples()          -> Float64Array view of the last samples, column-major
 //                         (kSampleColumns, each sampleCount() long); valid until the next call
 //   defaults(model)    -> the model's parameters: name, unit, meaning, default value
@@ -25,6 +27,7 @@
 #include <vector>
 
 #include "assess.hpp"
+#include "binary.hpp"
 #include "catalog.hpp"
 #include "cli_common.hpp"
 #include "hrimpact/error.hpp"
@@ -64,46 +67,26 @@ std::string Guarded(const std::string& request) {
   return out;
 }
 
-// The last simulation's samples, one column after another (see kSampleColumns).
-struct SampleStore {
-  std::vector<double> data;
-  std::size_t count = 0;
-};
-SampleStore& Store() {
-  static SampleStore store;
-  return store;
-}
-
-void KeepSamples(const std::vector<Sample>& samples) {
-  SampleStore& st = Store();
-  st.count = samples.size();
-  st.data.resize(st.count * kSampleColumns.size());
-  for (std::size_t i = 0; i < st.count; ++i) {
-    const Sample& s = samples[i];
-    const double row[] = {s.t,   s.s,    s.force,  s.x,    s.disp,
-                          s.vel, s.phi1, s.omega1, s.phi2, s.omega2};
-    for (std::size_t c = 0; c < kSampleColumns.size(); ++c) st.data[c * st.count + i] = row[c];
-  }
-}
-
 std::string SimulateImpl(const std::string& request) {
   const Request req = ParseRequest(request);
-  SimOptions opt;
-  opt.output_dt = req.dt;
-  opt.rtol = req.rtol;
-  Workspace& ws = SharedWorkspace();
-  const SimResult& res = Simulate(req.params, req.scenario, opt, ws);
-  cli::ThrowIfFailed(res);
-  KeepSamples(res.samples);
+  const SimResult& res = RunRequest(req);
   return MetricsJson(req.params.kind(), req.scenario, res, /*indent=*/-1);
 }
 
 emscripten::val Samples() {
-  const SampleStore& st = Store();
-  return emscripten::val(emscripten::typed_memory_view(st.data.size(), st.data.data()));
+  const std::vector<double>& data = SampleData();
+  return emscripten::val(emscripten::typed_memory_view(data.size(), data.data()));
 }
 
-int SampleCount() { return static_cast<int>(Store().count); }
+int SampleRows() { return static_cast<int>(SampleCount()); }
+
+// The binary simulate: "" when done, else the reason.
+std::string SimulateBinaryGuarded() {
+  static const std::string unused;
+  std::string out;
+  if (!hrimpact_wasm_guard(&SimulateBinary, &unused, &out)) return out.empty() ? "refused" : out;
+  return "";
+}
 
 std::string SampleColumns() {
   json cols = json::array();
@@ -127,6 +110,8 @@ std::string DefaultsImpl(const std::string& model) {
 
 std::string CatalogImpl(const std::string&) { return CatalogJson().dump(); }
 
+std::string BinaryLayoutImpl(const std::string&) { return BinaryLayout(); }
+
 std::string ExperimentImpl(const std::string& request) {
   return ExperimentJson(ParseObject(request)).dump();
 }
@@ -138,8 +123,10 @@ EMSCRIPTEN_BINDINGS(hrimpact) {
   using namespace hrimpact::wasm;
   emscripten::function("simulate", &Guarded<&SimulateImpl>);
   emscripten::function("samples", &Samples);
-  emscripten::function("sampleCount", &SampleCount);
+  emscripten::function("sampleCount", &SampleRows);
   emscripten::function("sampleColumns", &SampleColumns);
+  emscripten::function("simulateBinary", &SimulateBinaryGuarded);
+  emscripten::function("binaryLayout", &Guarded<&BinaryLayoutImpl>);
   emscripten::function("defaults", &Guarded<&DefaultsImpl>);
   emscripten::function("catalog", &Guarded<&CatalogImpl>);
   emscripten::function("experiment", &Guarded<&ExperimentImpl>);
@@ -147,6 +134,8 @@ EMSCRIPTEN_BINDINGS(hrimpact) {
   emscripten::function("sessionStart", &Guarded<&SessionStart>);
   emscripten::function("sessionStep", &SessionStep);
   emscripten::function("sessionTicks", &SessionTicks);
+  emscripten::function("knotBuffer", &KnotBuffer);
+  emscripten::function("sessionTicksBuffered", &SessionTicksBuffered);
   emscripten::function("sessionReset", &SessionReset);
   emscripten::function("profileCsv", &ProfileCsv);
 }

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_common.hpp"
+#include "hrimpact/assessment.hpp"
 #include "hrimpact/error.hpp"
 #include "motion_flags.hpp"
 
@@ -30,7 +31,8 @@ std::string StringField(const json& req, const char* key, const char* fallback) 
   return it->get<std::string>();
 }
 
-// params: {NAME: value} as the tool's --set NAME=VALUE overrides of the defaults.
+// params: {NAME: value} as the tool's --set NAME=VALUE overrides of the defaults (in the
+// order of the names: the JSON object's).
 std::vector<std::string> ParamSets(const json& req) {
   std::vector<std::string> sets;
   const auto it = req.find("params");
@@ -38,7 +40,7 @@ std::vector<std::string> ParamSets(const json& req) {
   if (!it->is_object()) throw InputError("params: expected an object {NAME: value}");
   for (const auto& [name, value] : it->items()) {
     if (!value.is_number()) throw InputError(fmt::format("params.{}: expected a number", name));
-    sets.push_back(fmt::format("{}={}", name, value.get<double>()));
+    sets.push_back(fmt::format("{}={}", name, NumberText(value.get<double>())));
   }
   return sets;
 }
@@ -50,7 +52,7 @@ std::vector<std::string> ParamSets(const json& req) {
 std::string FieldText(const json& req, const char* key) {
   const auto it = req.find(key);
   if (it == req.end() || it->is_null()) return "";
-  if (it->is_number()) return fmt::format("{}", it->get<double>());
+  if (it->is_number()) return NumberText(it->get<double>());
   if (it->is_string()) return it->get<std::string>();
   throw InputError(fmt::format("{}: expected a number or a string with a unit", key));
 }
@@ -68,41 +70,59 @@ json ParseObject(const std::string& json_text) {
   return req;
 }
 
-// The motion fields as the tool's motion flags (--motion, --speed, --detect-force, ...),
-// parsed by the same function as `hrimpact simulate`.
-RobotMotion ParseMotion(const json& req) {
-  cli::MotionArgs a;
-  a.motion = StringField(req, "motion", "decel");
-  if (std::find(kMotions.begin(), kMotions.end(), a.motion) == kMotions.end())
-    throw InputError(fmt::format("motion: unknown motion '{}' (expected {})", a.motion,
+std::string NumberText(double v) { return fmt::format("{}", v); }
+
+Request BuildRequest(const RequestFields& f) {
+  Request out;
+  const ModelKind kind = RequireModel(f.model);
+  Scenario& sc = out.scenario;
+  // The motion as the tool's motion flags (--motion, --speed, --detect-force, ...), parsed
+  // by the same function as `hrimpact simulate`.
+  if (std::find(kMotions.begin(), kMotions.end(), f.motion) == kMotions.end())
+    throw InputError(fmt::format("motion: unknown motion '{}' (expected {})", f.motion,
                                  fmt::join(kMotions, ", ")));
-  a.speed = FieldText(req, "speed");
-  a.detect_force = FieldText(req, "detect_force");
-  a.latency = FieldText(req, "latency");
-  a.brake = FieldText(req, "brake");
-  a.after = StringField(req, "after", "hold");
-  a.retract_speed = FieldText(req, "retract_speed");
-  return cli::ParseMotionFlags(a, FieldText(req, "depth"), FieldText(req, "decel"));
+  cli::MotionArgs a;
+  a.motion = f.motion;
+  a.speed = f.speed;
+  a.detect_force = f.detect_force;
+  a.latency = f.latency;
+  a.brake = f.brake;
+  a.after = f.after;
+  a.retract_speed = f.retract_speed;
+  sc.robot = cli::ParseMotionFlags(a, f.depth, f.decel);
+  sc.contact = cli::ParseContactFlag(f.contact);
+  // No t_end: the motion's settled window, as `simulate` without --t-end.
+  sc.t_end = f.t_end.empty() ? SettledEndTime(sc.robot) : cli::ParseEndTime(f.t_end, "t_end");
+  out.dt = cli::RequirePositive(f.dt, "dt");
+  if (sc.t_end / out.dt > 1e6)
+    throw InputError(
+        fmt::format("dt: {} s gives too many samples over t_end {} s", out.dt, sc.t_end));
+  out.rtol = f.rtol;
+  if (!(out.rtol >= 1e-13 && out.rtol < 1))
+    throw InputError(fmt::format("rtol: must be in [1e-13, 1) (got {})", out.rtol));
+  out.params = cli::LoadModelParams(kind, "", f.sets);
+  return out;
 }
 
 Request ParseRequest(const std::string& json_text) {
   const json req = ParseObject(json_text);
-  Request out;
-  const ModelKind kind = RequireModel(StringField(req, "model", ""));
-  Scenario& sc = out.scenario;
-  sc.robot = ParseMotion(req);
-  sc.contact = cli::ParseContactFlag(StringField(req, "contact", "bilateral"));
-  const std::string t_end = FieldText(req, "t_end");
-  sc.t_end = cli::ParseEndTime(t_end.empty() ? "0.5" : t_end, "t_end");
-  out.dt = cli::RequirePositive(NumberField(req, "dt", 1e-3), "dt");
-  if (sc.t_end / out.dt > 1e6)
-    throw InputError(
-        fmt::format("dt: {} s gives too many samples over t_end {} s", out.dt, sc.t_end));
-  out.rtol = NumberField(req, "rtol", out.rtol);
-  if (!(out.rtol >= 1e-13 && out.rtol < 1))
-    throw InputError(fmt::format("rtol: must be in [1e-13, 1) (got {})", out.rtol));
-  out.params = LoadParams(kind, req);
-  return out;
+  RequestFields f;
+  f.model = StringField(req, "model", "");
+  f.motion = StringField(req, "motion", "decel");
+  f.speed = FieldText(req, "speed");
+  f.detect_force = FieldText(req, "detect_force");
+  f.latency = FieldText(req, "latency");
+  f.brake = FieldText(req, "brake");
+  f.after = StringField(req, "after", "hold");
+  f.retract_speed = FieldText(req, "retract_speed");
+  f.depth = FieldText(req, "depth");
+  f.decel = FieldText(req, "decel");
+  f.contact = StringField(req, "contact", "bilateral");
+  f.t_end = FieldText(req, "t_end");
+  f.dt = NumberField(req, "dt", f.dt);
+  f.rtol = NumberField(req, "rtol", f.rtol);
+  f.sets = ParamSets(req);
+  return BuildRequest(f);
 }
 
 ModelParams LoadParams(ModelKind kind, const json& req) {

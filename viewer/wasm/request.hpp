@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "hrimpact/params.hpp"
 #include "hrimpact/simulate.hpp"
@@ -27,6 +28,25 @@ struct Request {
   double dt = 1e-3;    ///< sample spacing [s]
   double rtol = 1e-8;  ///< relative tolerance (as simulate --rtol)
 };
+
+/// A request's fields as the command-line flags would receive them ("" when absent). Both
+/// the JSON request and the binary one (binary.hpp) are turned into these texts and go
+/// through BuildRequest, so they accept and refuse exactly the same values.
+struct RequestFields {
+  std::string model, motion = "decel", after = "hold", contact = "bilateral";
+  std::string depth, decel, speed, detect_force, latency, brake, retract_speed, t_end;
+  double dt = 1e-3;
+  double rtol = 1e-8;
+  std::vector<std::string> sets;  ///< params as NAME=VALUE, in the order of their names
+};
+
+/// The fields checked and turned into the library's types (the window defaults to the
+/// motion's settled window, as `simulate` without --t-end). Throws InputError.
+Request BuildRequest(const RequestFields& f);
+
+/// A number as the text its flag would receive: the shortest form that reads back to the
+/// same double.
+std::string NumberText(double v);
 
 /// Parses {model, contact, motion, depth, decel, speed, detect_force, latency, brake, after,
 /// retract_speed, t_end, dt, rtol, params: {NAME: value}}. Numbers are SI; the motion's

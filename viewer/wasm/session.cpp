@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <vector>
@@ -78,15 +79,17 @@ std::string SessionStep(double t, double s, double v) {
   return TickJson(Current()->Step(t, s, v)).dump();
 }
 
-std::string SessionTicks(const emscripten::val& knots) {
+namespace {
+
+// Steps `n` knots (t, s, v) x n in order; stops at the first tick not accepted.
+std::string StepKnots(const double* k, std::size_t n) {
   if (!Current()) return NoSession().dump();
-  const std::vector<double> k = emscripten::convertJSArrayToNumberVector<double>(knots);
   RealtimeSession& session = *Current();
   std::size_t count = 0;
   double max_render = 0;
   TickResult last;
-  for (std::size_t i = 0; i + 2 < k.size(); i += 3) {
-    last = session.Step(k[i], k[i + 1], k[i + 2]);
+  for (std::size_t i = 0; i < n; ++i) {
+    last = session.Step(k[3 * i], k[3 * i + 1], k[3 * i + 2]);
     if (!Accepted(last.status)) break;
     ++count;
     max_render = std::max(max_render, last.render_force);
@@ -94,8 +97,32 @@ std::string SessionTicks(const emscripten::val& knots) {
   return json{{"count", count},
               {"max_render_force", max_render},
               {"peak_force", session.metrics().peak_force},
-              {"last", count == 0 && k.empty() ? json(nullptr) : TickJson(last)}}
+              {"last", count == 0 && n == 0 ? json(nullptr) : TickJson(last)}}
       .dump();
+}
+
+std::array<double, 3 * kKnotBufferTicks>& Knots() {
+  static std::array<double, 3 * kKnotBufferTicks> knots{};
+  return knots;
+}
+
+}  // namespace
+
+std::string SessionTicks(const emscripten::val& knots) {
+  const std::vector<double> k = emscripten::convertJSArrayToNumberVector<double>(knots);
+  return StepKnots(k.data(), k.size() / 3);
+}
+
+emscripten::val KnotBuffer() {
+  return emscripten::val(emscripten::typed_memory_view(Knots().size(), Knots().data()));
+}
+
+std::string SessionTicksBuffered(int n) {
+  if (n < 0 || static_cast<std::size_t>(n) > kKnotBufferTicks)
+    return json{{"error", fmt::format("real-time session: {} ticks do not fit the buffer ({})", n,
+                                      kKnotBufferTicks)}}
+        .dump();
+  return StepKnots(Knots().data(), static_cast<std::size_t>(n));
 }
 
 void SessionReset() {

@@ -4,6 +4,7 @@
 
 #include <emscripten/val.h>
 
+#include <cstddef>
 #include <string>
 
 namespace hrimpact::wasm {
@@ -21,6 +22,16 @@ std::string SessionStep(double t, double s, double v);
 /// "ok"/"first" -> {count (ticks stepped), max_render_force (over them), peak_force (the
 /// session's since its start), last (the last tick, as SessionStep)}.
 std::string SessionTicks(const emscripten::val& knots);
+
+/// The ticks SessionTicksBuffered() steps at most in one call.
+inline constexpr std::size_t kKnotBufferTicks = 4096;
+
+/// The knot buffer in the module's memory (3 * kKnotBufferTicks doubles): the page writes
+/// a frame's ticks there and calls SessionTicksBuffered, with no array conversion.
+emscripten::val KnotBuffer();
+
+/// SessionTicks on the first `n` ticks of the knot buffer.
+std::string SessionTicksBuffered(int n);
 
 /// Back to rest, before the first tick (same configuration).
 void SessionReset();
