@@ -1,11 +1,13 @@
 // The viewer's speed figures in headless Chromium (a benchmark, not a test):
 //   node viewer/bench.mjs [PAGE] [CLI]
 // 1. one simulation in the page (window.hrimpact.simulate, 1 kHz samples, the scenario
-//    and tolerance of `hrimpact bench`) against the native tool's median;
+//    and tolerance of `hrimpact bench`) against the native tool's median; the JSON path
+//    (simulateJson) and the page's own request (all parameters given) beside it;
 // 2. playback frame rate (slow motion, scene + three plots redrawn every frame);
 // 3. drive mode: session ticks per second of wall time (real time is 1000), in the page
 //    and of the session alone (ticks sent in one batch, no rendering).
 import { execFileSync } from 'node:child_process';
+import { readdirSync, readFileSync } from 'node:fs';
 import { resolve } from 'node:path';
 import { pathToFileURL } from 'node:url';
 import { launchBrowser, openViewer } from '../tests/viewer/support.mjs';
@@ -14,28 +16,77 @@ const page = resolve(process.argv[2] ?? 'out/viewer/index.html');
 const cli = process.argv[3] ?? 'build/bin/hrimpact';
 const REQUEST = { model: 'pmla', depth: 0.02, decel: 3, t_end: 0.5, rtol: 1e-6 };
 
+// CPU time [ns] of the renderer processes' main threads, where the page's JavaScript and
+// WebAssembly run: the in-page figure comparable with the native tool's thread CPU time,
+// whatever else the machine runs (Linux /proc schedstat; the main thread's id is the
+// process id).
+function rendererMainThreads(browserPid) {
+  const parent = (pid) => {
+    try { return readFileSync(`/proc/${pid}/stat`, 'utf8').split(') ')[1].split(' ')[1]; } catch { return '0'; }
+  };
+  const descends = (pid) => {  // renderers are forked by the browser's zygote
+    for (let p = pid, k = 0; p !== '0' && p !== '1' && k < 10; p = parent(p), ++k) if (p === String(browserPid)) return true;
+    return false;
+  };
+  const found = [];
+  for (const pid of readdirSync('/proc').filter((d) => /^\d+$/.test(d))) {
+    try {
+      const cmd = readFileSync(`/proc/${pid}/cmdline`, 'utf8');
+      if (cmd.includes('--type=renderer') && descends(pid)) found.push(`/proc/${pid}/task/${pid}/schedstat`);
+    } catch { /* gone */ }
+  }
+  return found;
+}
+function cpuNs(files) {
+  return files.reduce((sum, f) => { try { return sum + Number(readFileSync(f, 'utf8').split(' ')[0]); } catch { return sum; } }, 0);
+}
+
 const native = JSON.parse(execFileSync(cli, ['bench', '--json', '--reps', '9'], { encoding: 'utf8' }));
 const browser = await launchBrowser();
 try {
   const { tab } = await openViewer(browser, pathToFileURL(page).href);
-  const sim = await tab.evaluate((req) => {
-    for (let i = 0; i < 20; ++i) window.hrimpact.simulate(req);  // warm-up (JIT tiers)
-    const times = [];
-    for (let b = 0; b < 15; ++b) {
-      const t0 = performance.now();
-      for (let i = 0; i < 20; ++i) window.hrimpact.simulate(req);
-      times.push(((performance.now() - t0) / 20) * 1000);
-    }
-    times.sort((a, b) => a - b);
-    return { median_us: times[7], best_us: times[0] };
-  }, REQUEST);
+  // Warm-up first: the WebAssembly starts on V8's baseline tier and is optimized in
+  // background threads once hot (seconds on a loaded machine). Then batches of 50 calls:
+  // wall time per call (median, best batch) and the main thread's CPU time per call.
+  const threads = rendererMainThreads(browser.process().pid);
+  const timeCalls = async (name, req) => {
+    await tab.evaluate(async (name, req) => {
+      for (let k = 0; k < 15; ++k) {
+        const w = performance.now();
+        while (performance.now() - w < 200) window.hrimpact[name](req);
+        await new Promise((r) => setTimeout(r, 50));
+      }
+    }, name, req);
+    const c0 = cpuNs(threads);
+    const wall = await tab.evaluate((name, req) => {
+      const f = () => window.hrimpact[name](req);
+      const times = [];
+      for (let b = 0; b < 41; ++b) {
+        const t0 = performance.now();
+        for (let i = 0; i < 50; ++i) f();
+        times.push(((performance.now() - t0) / 50) * 1000);
+      }
+      times.sort((a, b) => a - b);
+      return { median_us: times[20], best_us: times[0] };
+    }, name, req);
+    return { ...wall, cpu_us: (cpuNs(threads) - c0) / 1e3 / (41 * 50) };
+  };
+  const sim = await timeCalls('simulate', REQUEST);
+  const simJson = await timeCalls('simulateJson', REQUEST);
+  // The page's own request (every parameter of the controls given, as a control change
+  // sends it).
+  const pageRequest = await tab.evaluate(() => window.hrimpactViewer.request);
+  const simPage = await timeCalls('simulate', { ...pageRequest, rtol: 1e-6 });
+  // Playback: frames per second and scene renders per second while playing at 1/50.
   const fps = await tab.evaluate(async () => {
     const v = window.hrimpactViewer;
     v.play(true);
-    const f0 = v.frames; const t0 = performance.now();
+    await new Promise((r) => setTimeout(r, 500));
+    const f0 = v.frames; const r0 = v.renders; const t0 = performance.now();
     await new Promise((r) => setTimeout(r, 3000));
     v.play(false);
-    return ((v.frames - f0) * 1000) / (performance.now() - t0);
+    const s = (performance.now() - t0) / 1000;
+    return { frames_per_s: (v.frames - f0) / s, scene_renders_per_s: (v.renders - r0) / s };
   });
   const drive = await tab.evaluate(async () => {
     const v = window.hrimpactViewer;
@@ -68,9 +119,14 @@ try {
   const nativeUs = native.models.pmla.samples;  // thread CPU time, median and best batch
   console.log(JSON.stringify({
     page_simulation_us: sim,
+    page_simulation_json_path_us: simJson,
+    page_simulation_page_request_us: simPage,
     native_simulation_us: { median_us: nativeUs.cpu_us, best_us: nativeUs.best_cpu_us },
+    ratio_cpu: sim.cpu_us / nativeUs.cpu_us,
     ratio_median: sim.median_us / nativeUs.cpu_us,
     ratio_best: sim.best_us / nativeUs.best_cpu_us,
+    ratio_cpu_page_request: simPage.cpu_us / nativeUs.cpu_us,
+    renderer_main_threads: threads.length,
     playback_fps: fps,
     drive,
   }, null, 2));

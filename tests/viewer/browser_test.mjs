@@ -108,6 +108,12 @@ try {
   ];
   const paths = await tab.evaluate((cases, refused) => {
     const h = window.hrimpact;
+    // Every parameter given (as the controls send them), one changed.
+    for (const model of ['pmla', 'human']) {
+      const params = Object.fromEntries(h.defaults(model).map((p) => [p.name, p.value]));
+      params.Kr *= 1.3;
+      cases.push({ model, depth: 0.015, decel: 4, params });
+    }
     const b0 = h.paths.binary;
     const same = cases.map((r) => {
       const a = h.simulate(r); const j = h.simulateJson(r);
@@ -120,7 +126,7 @@ try {
     const refusals = refused.map((r) => ({ binary: reason(() => h.simulate(r)), json: reason(() => h.simulateJson(r)) }));
     return { same, refusals, binary: h.paths.binary - b0 };
   }, [...SCENARIOS, ...EXTRA], REFUSED);
-  check('binary path taken for numeric requests', paths.binary === SCENARIOS.length + EXTRA.length + REFUSED.length,
+  check('binary path taken for numeric requests', paths.binary === SCENARIOS.length + EXTRA.length + 2 + REFUSED.length,
     `${paths.binary} binary calls`);
   paths.same.forEach((x, i) => check(`binary = JSON path: case ${i + 1}`, x.metrics && x.samples,
     `metrics equal ${x.metrics}, samples equal ${x.samples}: ${x.text}`));

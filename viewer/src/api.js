@@ -32,13 +32,19 @@ function init(m) {
   for (const [model, names] of Object.entries(layout.params)) paramIndex[model] = new Map(names.map((n, i) => [n, i]));
 }
 
-// Samples (count n, column-major at byte address ptr) as named Float64Arrays: one copy,
-// each column a view of it.
+// Samples (count n, column-major at byte address ptr) as named arrays of numbers, copied
+// out of the module's memory (a view would die with the next run or a memory growth).
+// Plain arrays, not Float64Arrays: Chromium allocates a typed array's memory outside
+// the JavaScript heap, which cost ~10x the copy itself per simulation.
 function readSamples(ptr, n) {
-  const first = ptr / 8;
-  const all = mod.HEAPF64.slice(first, first + n * columns.length);
+  const h = mod.HEAPF64;
   const samples = {};
-  columns.forEach((c, i) => { samples[c] = all.subarray(i * n, (i + 1) * n); });
+  for (let c = 0; c < columns.length; ++c) {
+    const first = ptr / 8 + c * n;
+    const col = new Array(n);
+    for (let i = 0; i < n; ++i) col[i] = h[first + i];
+    samples[columns[c]] = col;
+  }
   return samples;
 }
 

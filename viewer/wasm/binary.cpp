@@ -92,17 +92,20 @@ std::string Name(double code, const std::array<std::string_view, N>& names,
 
 std::string Text(double v) { return std::isnan(v) ? std::string() : NumberText(v); }
 
-// The parameters set (not NaN) as NAME=VALUE, sorted by name as a JSON object's keys.
+// The parameters set (not NaN) as NAME=VALUE, sorted by name as a JSON object's keys. A
+// value equal to the model's default is left out: applying it changes nothing (the
+// defaults are valid and each parameter is set once), and the page sends every
+// parameter with each request.
 std::vector<std::string> Sets(ModelKind kind, const double* values) {
   const ModelParams p(kind);
   std::vector<std::size_t> order(p.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return p.Info()[a].name < p.Info()[b].name;
-  });
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return p.Info()[a].name < p.Info()[b].name; });
   std::vector<std::string> sets;
   for (std::size_t i : order)
-    if (!std::isnan(values[i])) sets.push_back(std::string(p.Info()[i].name) + "=" + NumberText(values[i]));
+    if (!std::isnan(values[i]) && values[i] != p.Get(i))
+      sets.push_back(std::string(p.Info()[i].name) + "=" + NumberText(values[i]));
   return sets;
 }
 

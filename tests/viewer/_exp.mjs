@@ -1,0 +1,22 @@
+import { pathToFileURL } from 'node:url';
+import { launchBrowser, openViewer } from './support.mjs';
+const browser = await launchBrowser();
+const { tab } = await openViewer(browser, pathToFileURL('/work/wt/viewer/out/viewer/index.html').href);
+console.log(await tab.evaluate(() => {
+  const m = window.__mod;
+  window.hrimpact.simulate({ model: 'pmla', depth: 0.02, decel: 3, t_end: 0.5, rtol: 1e-6 });
+  const flat = m.samples(); const p = flat.byteOffset / 8; const n = flat.length;
+  const T = (name, f) => { for (let i = 0; i < 200; ++i) f(); const t0 = performance.now(); for (let i = 0; i < 2000; ++i) f(); return `${name} ${((performance.now() - t0) / 2000 * 1000).toFixed(2)} us`; };
+  const out = [];
+  out.push('buffer ' + m.HEAPF64.buffer.byteLength + ' resizable ' + m.HEAPF64.buffer.resizable + ' n ' + n);
+  out.push(T('slice', () => m.HEAPF64.slice(p, p + n)));
+  out.push(T('new+set', () => { const a = new Float64Array(n); a.set(m.HEAPF64.subarray(p, p + n)); }));
+  out.push(T('subarray only', () => m.HEAPF64.subarray(p, p + n)));
+  out.push(T('new only', () => new Float64Array(n)));
+  out.push(T('flat.slice', () => flat.slice()));
+  out.push(T('ArrayBuffer slice', () => new Float64Array(m.HEAPF64.buffer.slice(p * 8, (p + n) * 8))));
+  out.push(T('loop copy', () => { const a = new Float64Array(n); const h = m.HEAPF64; for (let i = 0; i < n; ++i) a[i] = h[p + i]; }));
+  out.push(T('simulateBinary raw', () => m.simulateBinary()));
+  return out.join('\n');
+}));
+await browser.close();
