@@ -31,7 +31,9 @@ export function forceColor(force, full, target = new THREE.Color()) {
 export class Scene {
   constructor(container) {
     this.container = container;
-    this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+    // No multisampling and Lambert shading: without a GPU (software WebGL) the scene
+    // renders at display rate only so; with them it reached 13 of 60 fps.
+    this.renderer = new THREE.WebGLRenderer({ antialias: false, preserveDrawingBuffer: true });
     this.renderer.setPixelRatio(window.devicePixelRatio || 1);
     container.appendChild(this.renderer.domElement);
     this.scene = new THREE.Scene();
@@ -50,10 +52,10 @@ export class Scene {
     const grid = new THREE.GridHelper(1.2, 24, 0x3a4350, 0x2b323c);
     grid.position.y = -0.42;
     this.scene.add(grid);
-    this.skin = new THREE.MeshStandardMaterial({ color: 0xd9a07a, roughness: 0.7 });
-    this.metal = new THREE.MeshStandardMaterial({ color: 0x9aa7b4, metalness: 0.6, roughness: 0.35 });
-    this.robotMat = new THREE.MeshStandardMaterial({ color: 0xf29d2b, roughness: 0.5 });
-    this.padMat = new THREE.MeshStandardMaterial({ color: 0x3060ff, roughness: 0.6 });
+    this.skin = new THREE.MeshLambertMaterial({ color: 0xd9a07a });
+    this.metal = new THREE.MeshLambertMaterial({ color: 0x9aa7b4 });
+    this.robotMat = new THREE.MeshLambertMaterial({ color: 0xf29d2b });
+    this.padMat = new THREE.MeshLambertMaterial({ color: 0x3060ff });
     this.arm = null;
     this.buildRobot();
     this.arrow = new THREE.ArrowHelper(new THREE.Vector3(0, -1, 0), new THREE.Vector3(), 0.05, 0xff4040, 0.02, 0.012);
