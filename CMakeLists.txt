@@ -46,13 +46,49 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 
-# The library: every src/*.cpp (new units are picked up without editing this file).
-file(GLOB HRIMPACT_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
-add_library(hrimpact ${HRIMPACT_SOURCES})
+# The library, by layer (docs/architecture.md). Sources are listed, not globbed, so that
+# adding or removing a unit is a visible change to the build.
+add_library(hrimpact
+  src/core/metrics_json.cpp
+  src/data/campaign.cpp
+  src/data/csv.cpp
+  src/data/params_io.cpp
+  src/data/synth.cpp
+  src/engine/realtime.cpp
+  src/engine/simulate.cpp
+  src/engine/simulate_at.cpp
+  src/estimation/criterion.cpp
+  src/estimation/fit.cpp
+  src/estimation/fminsearch.cpp
+  src/estimation/identifiability.cpp
+  src/estimation/identifiability_text.cpp
+  src/estimation/nlopt_methods.cpp
+  src/estimation/validate.cpp
+  src/fmu/fmu_engine.cpp
+  src/fmu/fmu_model.cpp
+  src/fmu/fmu_resources.cpp
+  src/models/human.cpp
+  src/models/motion.cpp
+  src/models/params.cpp
+  src/models/pmla.cpp
+  src/models/profile.cpp
+  src/report/plot.cpp
+  src/report/report.cpp
+  src/report/report_figures.cpp
+  src/report/report_html.cpp
+  src/safety/assessment.cpp
+  src/safety/iso_data.cpp
+  src/safety/iso_formulas.cpp
+  src/safety/limit_search.cpp
+  src/safety/run_checks.cpp
+  src/sweep/sweep.cpp
+  src/util/file_io.cpp
+  src/util/units.cpp
+  src/util/zip_store.cpp)
 add_library(hrimpact::hrimpact ALIAS hrimpact)
 # The version header is generated from project(VERSION ...), the one place it is set.
-configure_file(${PROJECT_SOURCE_DIR}/include/hrimpact/version.hpp.in
-  ${PROJECT_BINARY_DIR}/include/hrimpact/version.hpp @ONLY)
+configure_file(${PROJECT_SOURCE_DIR}/include/hrimpact/core/version.hpp.in
+  ${PROJECT_BINARY_DIR}/include/hrimpact/core/version.hpp @ONLY)
 target_include_directories(hrimpact
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
          $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include> $<INSTALL_INTERFACE:include>
@@ -68,8 +104,7 @@ set_target_properties(hrimpact PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # The FMU binary: the library behind the FMI 2.0 C API (src/fmi/*.cpp), a shared object
 # that exports only the fmi2* functions (docs/fmu.md). `hrimpact fmu` copies it into the
 # archive as binaries/linux64/<modelIdentifier>.so.
-file(GLOB HRIMPACT_FMI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/fmi/*.cpp)
-add_library(hrimpact_fmu MODULE ${HRIMPACT_FMI_SOURCES})
+add_library(hrimpact_fmu MODULE src/fmi/fmi2_lifecycle.cpp src/fmi/fmi2_values.cpp)
 set_target_properties(hrimpact_fmu PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 target_include_directories(hrimpact_fmu PRIVATE ${PROJECT_SOURCE_DIR}/src
@@ -80,9 +115,25 @@ target_link_options(hrimpact_fmu PRIVATE
   -Wl,--version-script=${PROJECT_SOURCE_DIR}/src/fmi/exports.map -Wl,--no-undefined)
 set_property(TARGET hrimpact_fmu APPEND PROPERTY LINK_DEPENDS ${PROJECT_SOURCE_DIR}/src/fmi/exports.map)
 
-# The command-line tool: every apps/*.cpp.
-file(GLOB HRIMPACT_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/*.cpp)
-add_executable(hrimpact_cli ${HRIMPACT_APP_SOURCES})
+# The command-line tool: main, the command table, one file per command, and their flags.
+add_executable(hrimpact_cli
+  apps/cli_common.cpp
+  apps/cmd_bench.cpp
+  apps/cmd_fit.cpp
+  apps/cmd_fmu.cpp
+  apps/cmd_merge.cpp
+  apps/cmd_report.cpp
+  apps/cmd_rt.cpp
+  apps/cmd_safety.cpp
+  apps/cmd_simulate.cpp
+  apps/cmd_sweep.cpp
+  apps/cmd_synth.cpp
+  apps/cmd_validate.cpp
+  apps/commands.cpp
+  apps/main.cpp
+  apps/motion_flags.cpp
+  apps/signals.cpp
+  apps/sweep_dist.cpp)
 set_target_properties(hrimpact_cli PROPERTIES OUTPUT_NAME hrimpact)
 target_include_directories(hrimpact_cli PRIVATE ${PROJECT_SOURCE_DIR}/apps ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(hrimpact_cli PRIVATE -Wall -Wextra)
@@ -134,7 +185,7 @@ install(TARGETS hrimpact EXPORT hrimpactTargets
 install(TARGETS hrimpact_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS hrimpact_fmu LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/hrimpact)
 install(DIRECTORY include/hrimpact DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} PATTERN "*.in" EXCLUDE)
-install(FILES ${PROJECT_BINARY_DIR}/include/hrimpact/version.hpp
+install(FILES ${PROJECT_BINARY_DIR}/include/hrimpact/core/version.hpp
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hrimpact)
 install(FILES data/iso15066.toml DESTINATION ${CMAKE_INSTALL_DATADIR}/hrimpact)
 install(EXPORT hrimpactTargets NAMESPACE hrimpact:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hrimpact)

@@ -1,20 +1,19 @@
 #include "cli_common.hpp"
 
-#include <charconv>
-#include <cmath>
-#include <cerrno>
+#include <fmt/format.h>
 #include <stdio_ext.h>
 
+#include <cerrno>
+#include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 
-#include <fmt/format.h>
-
 #include "commands.hpp"
-#include "hrimpact/error.hpp"
-#include "hrimpact/assessment.hpp"
-#include "hrimpact/units.hpp"
+#include "hrimpact/core/error.hpp"
+#include "hrimpact/core/units.hpp"
+#include "hrimpact/safety/assessment.hpp"
 
 namespace hrimpact::cli {
 

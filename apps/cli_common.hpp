@@ -2,18 +2,17 @@
 #pragma once
 
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
-#include "hrimpact/campaign.hpp"
-#include "hrimpact/error.hpp"
-#include "hrimpact/params.hpp"
-#include "hrimpact/file_io.hpp"
-#include "hrimpact/params_io.hpp"
-#include "hrimpact/simulate.hpp"
+#include "hrimpact/core/error.hpp"
+#include "hrimpact/core/params.hpp"
+#include "hrimpact/core/simulate.hpp"
+#include "hrimpact/data/campaign.hpp"
+#include "hrimpact/data/params_io.hpp"
+#include "hrimpact/util/file_io.hpp"
 
 namespace hrimpact::cli {
 

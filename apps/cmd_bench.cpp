@@ -2,23 +2,22 @@
 // h = 20 mm, a = 3 m/s^2, t_end 0.5 s, rtol 1e-6): median µs per simulation with 1 kHz
 // samples and metrics only, steps, RHS evaluations, ns per RHS evaluation and the
 // overhead ratio time / (RHS evals x ns per RHS).
+#include <fmt/format.h>
 #include <time.h>
 
-#include <array>
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <vector>
 
-#include <fmt/format.h>
-#include <nlohmann/json.hpp>
-
 #include "commands.hpp"
-#include "hrimpact/error.hpp"
-#include "hrimpact/realtime.hpp"
-#include "hrimpact/simulate.hpp"
-#include "rhs_probe.hpp"
+#include "engine/rhs_probe.hpp"
+#include "hrimpact/core/error.hpp"
+#include "hrimpact/core/realtime.hpp"
+#include "hrimpact/core/simulate.hpp"
 
 namespace hrimpact::cli {
 namespace {

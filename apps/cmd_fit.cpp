@@ -1,15 +1,15 @@
 // hrimpact fit: parameter estimation on a campaign (docs/model.md §6).
+#include <fmt/format.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <memory>
 
-#include <fmt/format.h>
-
 #include "cli_common.hpp"
 #include "commands.hpp"
-#include "hrimpact/error.hpp"
-#include "hrimpact/fit.hpp"
+#include "hrimpact/core/error.hpp"
+#include "hrimpact/estimation/fit.hpp"
 
 namespace hrimpact::cli {
 

@@ -6,10 +6,10 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
-#include "hrimpact/error.hpp"
-#include "hrimpact/file_io.hpp"
-#include "hrimpact/fmu.hpp"
-#include "hrimpact/units.hpp"
+#include "hrimpact/core/error.hpp"
+#include "hrimpact/core/units.hpp"
+#include "hrimpact/fmu/fmu.hpp"
+#include "hrimpact/util/file_io.hpp"
 
 namespace hrimpact::cli {
 namespace {

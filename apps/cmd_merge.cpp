@@ -14,8 +14,8 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
-#include "hrimpact/error.hpp"
-#include "hrimpact/sweep.hpp"
+#include "hrimpact/core/error.hpp"
+#include "hrimpact/sweep/sweep.hpp"
 #include "sweep_parts.hpp"
 
 namespace hrimpact::cli {

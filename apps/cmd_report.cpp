@@ -1,16 +1,16 @@
 // hrimpact report: the HTML report with the paper's figures for any campaign.
+#include <fmt/format.h>
+
 #include <cstdio>
 #include <memory>
 #include <sstream>
 
-#include <fmt/format.h>
-
 #include "cli_common.hpp"
 #include "commands.hpp"
-#include "hrimpact/file_io.hpp"
-#include "hrimpact/error.hpp"
-#include "hrimpact/report.hpp"
-#include "message_text.hpp"
+#include "hrimpact/core/error.hpp"
+#include "hrimpact/report/report.hpp"
+#include "hrimpact/util/file_io.hpp"
+#include "util/message_text.hpp"
 
 namespace hrimpact::cli {
 

@@ -20,9 +20,9 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
-#include "hrimpact/error.hpp"
-#include "hrimpact/realtime.hpp"
-#include "hrimpact/units.hpp"
+#include "hrimpact/core/error.hpp"
+#include "hrimpact/core/realtime.hpp"
+#include "hrimpact/core/units.hpp"
 
 namespace hrimpact::cli {
 namespace {

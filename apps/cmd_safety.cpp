@@ -1,5 +1,5 @@
 // hrimpact iso speed | iso regions | assess | limit: ISO/TS 15066 safety verdicts beside
-// the impact models (include/hrimpact/iso.hpp, docs/safety.md).
+// the impact models (include/hrimpact/safety/iso.hpp, docs/safety.md).
 #include <fmt/format.h>
 
 #include <cmath>
@@ -13,9 +13,9 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
-#include "hrimpact/assessment.hpp"
-#include "hrimpact/error.hpp"
-#include "hrimpact/units.hpp"
+#include "hrimpact/core/error.hpp"
+#include "hrimpact/core/units.hpp"
+#include "hrimpact/safety/assessment.hpp"
 
 namespace hrimpact::cli {
 namespace {

@@ -1,16 +1,16 @@
 // hrimpact params / hrimpact simulate.
+#include <fmt/format.h>
+
 #include <cstdio>
 #include <memory>
 
-#include <fmt/format.h>
-
 #include "cli_common.hpp"
-#include "hrimpact/metrics_json.hpp"
-#include "motion_flags.hpp"
 #include "commands.hpp"
-#include "hrimpact/error.hpp"
-#include "hrimpact/iso.hpp"
-#include "hrimpact/units.hpp"
+#include "hrimpact/core/error.hpp"
+#include "hrimpact/core/metrics_json.hpp"
+#include "hrimpact/core/units.hpp"
+#include "hrimpact/safety/iso.hpp"
+#include "motion_flags.hpp"
 
 namespace hrimpact::cli {
 

@@ -17,12 +17,12 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "hrimpact/core/error.hpp"
+#include "hrimpact/core/version.hpp"
+#include "hrimpact/safety/assessment.hpp"
+#include "hrimpact/safety/iso.hpp"
+#include "hrimpact/sweep/sweep.hpp"
 #include "motion_flags.hpp"
-#include "hrimpact/assessment.hpp"
-#include "hrimpact/error.hpp"
-#include "hrimpact/iso.hpp"
-#include "hrimpact/sweep.hpp"
-#include "hrimpact/version.hpp"
 #include "sweep_dist.hpp"
 #include "sweep_parts.hpp"
 

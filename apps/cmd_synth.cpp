@@ -1,15 +1,15 @@
 // hrimpact synth: a synthetic campaign of the paper's experiment grid.
+#include <fmt/format.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 
-#include <fmt/format.h>
-
 #include "cli_common.hpp"
 #include "commands.hpp"
-#include "hrimpact/error.hpp"
-#include "hrimpact/synth.hpp"
-#include "hrimpact/units.hpp"
+#include "hrimpact/core/error.hpp"
+#include "hrimpact/core/units.hpp"
+#include "hrimpact/data/synth.hpp"
 
 namespace hrimpact::cli {
 

@@ -1,14 +1,14 @@
 // hrimpact validate: parameters against every experiment of a campaign.
+#include <fmt/format.h>
+
 #include <cmath>
 #include <cstdio>
 #include <memory>
 
-#include <fmt/format.h>
-
 #include "cli_common.hpp"
 #include "commands.hpp"
-#include "hrimpact/error.hpp"
-#include "hrimpact/validate.hpp"
+#include "hrimpact/core/error.hpp"
+#include "hrimpact/estimation/validate.hpp"
 
 namespace hrimpact::cli {
 

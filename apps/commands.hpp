@@ -3,10 +3,9 @@
 // CliExit for other outcomes with an exit code.
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <stdexcept>
 #include <string>
-
-#include <CLI/CLI.hpp>
 
 namespace hrimpact::cli {
 
@@ -16,8 +15,21 @@ struct CliExit : std::runtime_error {
   int code;
 };
 
-void RegisterParams(CLI::App& app);    // hrimpact params
-void RegisterSimulate(CLI::App& app);  // hrimpact simulate
-void RegisterExtra(CLI::App& app);     // every further subcommand (see extra.cpp)
+// One per command file apps/cmd_<name>.cpp, in the order `hrimpact --help` lists them.
+void RegisterParams(CLI::App& app);    // params            (cmd_simulate.cpp)
+void RegisterSimulate(CLI::App& app);  // simulate          (cmd_simulate.cpp)
+void RegisterSynth(CLI::App& app);     // synth             (campaigns)
+void RegisterFit(CLI::App& app);       // fit               (parameter estimation)
+void RegisterValidate(CLI::App& app);  // validate
+void RegisterSweep(CLI::App& app);     // sweep             (threads, MPI ranks, parts)
+void RegisterMerge(CLI::App& app);     // merge             (parts of a sweep)
+void RegisterBench(CLI::App& app);     // bench
+void RegisterSafety(CLI::App& app);    // iso, assess, limit
+void RegisterReport(CLI::App& app);    // report            (HTML report, figures)
+void RegisterRt(CLI::App& app);        // rt                (real-time session bridge)
+void RegisterFmu(CLI::App& app);       // fmu               (FMI 2.0 co-simulation FMU)
+
+/// Every subcommand above, in that order.
+void RegisterAll(CLI::App& app);
 
 }  // namespace hrimpact::cli

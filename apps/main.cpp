@@ -1,15 +1,15 @@
 // hrimpact: simulate robot–forearm impacts, fit the models to experiments, judge safety.
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
 #include <string>
 #include <string_view>
 
-#include <CLI/CLI.hpp>
-#include <fmt/format.h>
-
 #include "commands.hpp"
-#include "hrimpact/error.hpp"
-#include "hrimpact/version.hpp"
+#include "hrimpact/core/error.hpp"
+#include "hrimpact/core/version.hpp"
 #include "signals.hpp"
 #include "sweep_dist.hpp"
 #include "sweep_parts.hpp"
@@ -24,9 +24,7 @@ int Run(int argc, char** argv) {
   app.require_subcommand(1);
   hrimpact::cli::SetCommandLine(argc, argv);
   app.set_version_flag("--version", std::string("hrimpact ") + hrimpact::kVersion);
-  hrimpact::cli::RegisterParams(app);
-  hrimpact::cli::RegisterSimulate(app);
-  hrimpact::cli::RegisterExtra(app);
+  hrimpact::cli::RegisterAll(app);
   try {
     // An option given an empty value (--params '') is a mistake, never "not given".
     for (int i = 1; i + 1 < argc; ++i) {

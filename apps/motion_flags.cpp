@@ -3,8 +3,8 @@
 #include <fmt/format.h>
 
 #include "cli_common.hpp"
-#include "hrimpact/error.hpp"
-#include "hrimpact/units.hpp"
+#include "hrimpact/core/error.hpp"
+#include "hrimpact/core/units.hpp"
 
 namespace hrimpact::cli {
 

@@ -5,7 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
-#include "hrimpact/motion.hpp"
+#include "hrimpact/core/motion.hpp"
 
 namespace hrimpact::cli {
 

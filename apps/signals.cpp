@@ -11,8 +11,8 @@
 #include <string>
 #include <thread>
 
-#include "hrimpact/file_io.hpp"
-#include "message_text.hpp"
+#include "hrimpact/util/file_io.hpp"
+#include "util/message_text.hpp"
 
 namespace hrimpact::cli {
 

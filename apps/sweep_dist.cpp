@@ -25,7 +25,7 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "hrimpact/error.hpp"
+#include "hrimpact/core/error.hpp"
 
 #ifdef HRIMPACT_WITH_MPI
 #include <mpi.h>

@@ -15,7 +15,7 @@
 #include <string_view>
 #include <utility>
 
-#include "hrimpact/sweep.hpp"
+#include "hrimpact/sweep/sweep.hpp"
 
 namespace hrimpact::cli {
 

@@ -1,7 +1,6 @@
 # Google Benchmark suite: build/bench/hrimpact_bench (`make bench` runs it).
 find_package(benchmark REQUIRED)
-file(GLOB HRIMPACT_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_executable(hrimpact_bench ${HRIMPACT_BENCH_SOURCES})
+add_executable(hrimpact_bench hrimpact_bench.cpp)
 # Next to its sources' build folder (not bin/), as `make bench` expects.
 set_target_properties(hrimpact_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 target_include_directories(hrimpact_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)

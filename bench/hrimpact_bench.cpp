@@ -4,15 +4,14 @@
 // Counters: steps, rhs_evals, ns_per_rhs and ratio = time / (rhs_evals x ns_per_rhs)
 // (1 = nothing but the RHS).
 #include <benchmark/benchmark.h>
-
 #include <time.h>
 
 #include <algorithm>
 #include <vector>
 
-#include "hrimpact/simulate.hpp"
-#include "hrimpact/sweep.hpp"
-#include "rhs_probe.hpp"
+#include "engine/rhs_probe.hpp"
+#include "hrimpact/core/simulate.hpp"
+#include "hrimpact/sweep/sweep.hpp"
 
 namespace hrimpact {
 namespace {

@@ -1,7 +1,7 @@
 // 01: simulate one impact of the PMLA with the default parameters and print its metrics.
 #include <cstdio>
 
-#include "hrimpact/simulate.hpp"
+#include "hrimpact/core/simulate.hpp"
 
 int main() {
   hrimpact::Scenario scenario;

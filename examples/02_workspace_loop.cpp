@@ -2,7 +2,7 @@
 // peak force of the human arm model over the paper's grid, metrics only.
 #include <cstdio>
 
-#include "hrimpact/simulate.hpp"
+#include "hrimpact/core/simulate.hpp"
 
 int main() {
   const hrimpact::ModelParams human(hrimpact::HumanParams{});

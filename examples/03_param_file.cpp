@@ -2,8 +2,8 @@
 // output samples.
 #include <cstdio>
 
-#include "hrimpact/params_io.hpp"
-#include "hrimpact/simulate.hpp"
+#include "hrimpact/core/simulate.hpp"
+#include "hrimpact/data/params_io.hpp"
 
 int main() {
   hrimpact::ParamFile file = hrimpact::LoadParamFile("03_param_file.toml");

@@ -5,8 +5,8 @@
 // estimates.
 #include <cstdio>
 
-#include "hrimpact/campaign.hpp"
-#include "hrimpact/fit.hpp"
+#include "hrimpact/data/campaign.hpp"
+#include "hrimpact/estimation/fit.hpp"
 
 int main() {
   // Loading aligns every experiment on its detected contact (t = 0 at the force onset).

@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "hrimpact/sweep.hpp"
+#include "hrimpact/sweep/sweep.hpp"
 
 int main() {
   hrimpact::SweepPlan plan;

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "hrimpact/report.hpp"
+#include "hrimpact/report/report.hpp"
 
 namespace fs = std::filesystem;
 

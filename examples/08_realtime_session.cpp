@@ -8,7 +8,7 @@
 #include <numbers>
 #include <string>
 
-#include "hrimpact/realtime.hpp"
+#include "hrimpact/core/realtime.hpp"
 
 int main() {
   hrimpact::RealtimeConfig cfg;

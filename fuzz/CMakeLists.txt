@@ -16,14 +16,8 @@ target_compile_options(hrimpact PRIVATE ${HRIMPACT_FUZZ_SAN})
 add_custom_target(hrimpact_fuzzers)
 set(HRIMPACT_FUZZ_TARGETS "" CACHE INTERNAL "")
 
-# fuzz_<name> from fuzz/<name>.cpp; built only when every header it needs exists.
+# fuzz_<name> from fuzz/<name>.cpp, one per input parser.
 function(hrimpact_fuzzer name)
-  foreach(h ${ARGN})
-    if(NOT EXISTS ${PROJECT_SOURCE_DIR}/include/hrimpact/${h})
-      message(STATUS "fuzz_${name}: skipped (include/hrimpact/${h} not there yet)")
-      return()
-    endif()
-  endforeach()
   add_executable(fuzz_${name} ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp)
   target_compile_options(fuzz_${name} PRIVATE ${HRIMPACT_FUZZ_SAN})
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined)
@@ -34,12 +28,9 @@ function(hrimpact_fuzzer name)
   set(HRIMPACT_FUZZ_TARGETS "${HRIMPACT_FUZZ_TARGETS};${name}" CACHE INTERNAL "")
 endfunction()
 
-hrimpact_fuzzer(units units.hpp)
-hrimpact_fuzzer(params params_io.hpp)
-hrimpact_fuzzer(iso iso.hpp)
-hrimpact_fuzzer(csv csv.hpp)
-hrimpact_fuzzer(campaign campaign.hpp)
-hrimpact_fuzzer(gnuplot plot.hpp)
+foreach(target units params iso csv campaign gnuplot)
+  hrimpact_fuzzer(${target})
+endforeach()
 
 # The list of built fuzzers, for scripts (make fuzz reads it).
 string(REPLACE ";" "\n" _fuzz_list "${HRIMPACT_FUZZ_TARGETS}")

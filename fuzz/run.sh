@@ -33,7 +33,7 @@ while read -r t; do
 done <"$list"
 if [ ${#failed[@]} -ne 0 ]; then
   echo "fuzz: crashes in: ${failed[*]} (inputs in $build/fuzz/artifacts/; add each as a" \
-       "regression case to tests/fuzz_regression_test.cpp)" >&2
+       "regression case to tests/fuzz/regression_test.cpp)" >&2
   exit 1
 fi
 echo "fuzz: no crash" >&2

@@ -1,6 +1,6 @@
 // The fuzz targets' bodies: one function per parser, checking its contract on one input.
 // Used by the libFuzzer executables (fuzz/<name>.cpp) and by the regression test
-// (tests/fuzz_regression_test.cpp), which replays fuzz/corpus/<name>/ and
+// (tests/fuzz/regression_test.cpp), which replays fuzz/corpus/<name>/ and
 // fuzz/regressions/<name>/ through the same checks.
 //
 // A contract violation calls HRIMPACT_FUZZ_FAIL(message): std::abort() in the fuzzers
@@ -19,25 +19,25 @@
 #include <string>
 #include <string_view>
 
-#include "hrimpact/error.hpp"
-#include "hrimpact/params_io.hpp"
-#include "hrimpact/units.hpp"
-#if __has_include("hrimpact/iso.hpp")
-#include "hrimpact/iso.hpp"
+#include "hrimpact/core/error.hpp"
+#include "hrimpact/core/units.hpp"
+#include "hrimpact/data/params_io.hpp"
+#if __has_include("hrimpact/safety/iso.hpp")
+#include "hrimpact/safety/iso.hpp"
 #define HRIMPACT_FUZZ_HAVE_ISO 1
 #endif
-#if __has_include("hrimpact/csv.hpp")
-#include "hrimpact/csv.hpp"
+#if __has_include("hrimpact/data/csv.hpp")
+#include "hrimpact/data/csv.hpp"
 #define HRIMPACT_FUZZ_HAVE_CSV 1
 #endif
-#if __has_include("hrimpact/campaign.hpp")
-#include "hrimpact/campaign.hpp"
+#if __has_include("hrimpact/data/campaign.hpp")
+#include "hrimpact/data/campaign.hpp"
 #define HRIMPACT_FUZZ_HAVE_CAMPAIGN 1
 #endif
 
-#if __has_include("hrimpact/plot.hpp")
-#include "hrimpact/plot.hpp"
-#include "message_text.hpp"
+#if __has_include("hrimpact/report/plot.hpp")
+#include "hrimpact/report/plot.hpp"
+#include "util/message_text.hpp"
 #define HRIMPACT_FUZZ_HAVE_PLOT 1
 #endif
 

@@ -12,6 +12,7 @@ pkgs=(
   libeigen3-dev                               # small linear algebra (identifiability)
   gnuplot-nox                                 # figures (SVG + PNG via pngcairo)
   clang libclang-rt-14-dev                    # fuzzers, sanitizers
+  clang-format                                # source shape check (scripts/lint.py)
   libopenmpi-dev openmpi-bin                  # sweep over MPI ranks (docs/cluster.md)
   pybind11-dev python3-dev python3-numpy      # the Python module (for /usr/bin/python3)
   python3-venv python3-setuptools python3-wheel python3-pip  # its offline venv install

@@ -1,9 +1,43 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
-# One test binary; every tests/*_test.cpp is picked up.
-file(GLOB HRIMPACT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-add_executable(hrimpact_tests ${HRIMPACT_TEST_SOURCES})
+# One test binary. unit/<dir>/<unit>[_<aspect>]_test.cpp tests src/<dir>/<unit>.* through
+# the library; cli/ runs the built tool; fuzz/ replays the fuzz corpora.
+add_executable(hrimpact_tests
+  cli/bad_input_test.cpp
+  cli/bench_cli_test.cpp
+  cli/cli_test.cpp
+  cli/fmu_archive_test.cpp
+  cli/fmu_motion_test.cpp
+  cli/hardening_test.cpp
+  cli/rt_cli_test.cpp
+  cli/safety_cli_test.cpp
+  cli/sweep_cluster_test.cpp
+  cli/sweep_region_test.cpp
+  cli/verdict_cli_test.cpp
+  fuzz/regression_test.cpp
+  unit/data/campaign_test.cpp
+  unit/data/csv_test.cpp
+  unit/data/synth_test.cpp
+  unit/engine/hybrid_root_test.cpp
+  unit/engine/realtime_test.cpp
+  unit/engine/simulate_alloc_test.cpp
+  unit/engine/simulate_test.cpp
+  unit/engine/sincos_test.cpp
+  unit/estimation/criterion_test.cpp
+  unit/estimation/fit_test.cpp
+  unit/estimation/fminsearch_test.cpp
+  unit/estimation/validate_test.cpp
+  unit/fmu/fmu_engine_test.cpp
+  unit/models/models_property_test.cpp
+  unit/models/motion_test.cpp
+  unit/models/params_test.cpp
+  unit/report/report_test.cpp
+  unit/safety/assessment_test.cpp
+  unit/safety/iso_test.cpp
+  unit/sweep/sweep_test.cpp
+  unit/util/units_test.cpp)
 target_include_directories(hrimpact_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/apps
+  ${CMAKE_CURRENT_SOURCE_DIR}/support
   ${PROJECT_SOURCE_DIR}/third_party/fmi2)
 target_link_libraries(hrimpact_tests PRIVATE hrimpact GTest::gtest GTest::gtest_main
   nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus Boost::boost NLopt::nlopt Eigen3::Eigen)
@@ -16,6 +50,16 @@ if(HRIMPACT_WITH_MPI)
 endif()
 add_dependencies(hrimpact_tests hrimpact_cli hrimpact_fmu)
 gtest_discover_tests(hrimpact_tests DISCOVERY_TIMEOUT 60)
+
+# The source shape rules (docs/architecture.md): clang-format clean, files <= 600 lines,
+# functions <= 120 lines.
+find_program(HRIMPACT_CLANG_FORMAT clang-format)
+if(HRIMPACT_CLANG_FORMAT)
+  add_test(NAME lint COMMAND ${HRIMPACT_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/lint.py
+    --clang-format ${HRIMPACT_CLANG_FORMAT})
+else()
+  message(WARNING "lint test off: clang-format not found (scripts/install-deps.sh)")
+endif()
 
 # The installed package works in a separate project (find_package + hrimpact::hrimpact).
 add_test(NAME installed_package_consumer

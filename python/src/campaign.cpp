@@ -1,11 +1,11 @@
 // hrimpact.Campaign / Experiment: measured campaigns, their arrays as zero-copy views.
-#include "hrimpact/campaign.hpp"
+#include "hrimpact/data/campaign.hpp"
 
 #include <fmt/format.h>
 #include <pybind11/stl.h>
 
 #include "bind.hpp"
-#include "hrimpact/error.hpp"
+#include "hrimpact/core/error.hpp"
 
 namespace hrimpact::py {
 

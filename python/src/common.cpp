@@ -2,10 +2,10 @@
 
 #include <fmt/format.h>
 
-#include "hrimpact/error.hpp"
-#include "hrimpact/iso.hpp"
-#include "hrimpact/params_io.hpp"
-#include "hrimpact/units.hpp"
+#include "hrimpact/core/error.hpp"
+#include "hrimpact/core/units.hpp"
+#include "hrimpact/data/params_io.hpp"
+#include "hrimpact/safety/iso.hpp"
 
 namespace hrimpact::py {
 

@@ -10,8 +10,8 @@
 #include <string>
 #include <string_view>
 
-#include "hrimpact/params.hpp"
-#include "hrimpact/simulate.hpp"
+#include "hrimpact/core/params.hpp"
+#include "hrimpact/core/simulate.hpp"
 
 namespace hrimpact::py {
 

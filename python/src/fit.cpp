@@ -1,13 +1,13 @@
 // hrimpact.fit / validate: parameter estimation and validation on a campaign.
-#include "hrimpact/fit.hpp"
+#include "hrimpact/estimation/fit.hpp"
 
 #include <fmt/format.h>
 #include <pybind11/stl.h>
 
 #include "bind.hpp"
-#include "hrimpact/error.hpp"
-#include "hrimpact/params_io.hpp"
-#include "hrimpact/validate.hpp"
+#include "hrimpact/core/error.hpp"
+#include "hrimpact/data/params_io.hpp"
+#include "hrimpact/estimation/validate.hpp"
 
 namespace hrimpact::py {
 

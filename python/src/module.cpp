@@ -1,6 +1,6 @@
 // The compiled part of the Python package `hrimpact` (imported as hrimpact._hrimpact).
 #include "bind.hpp"
-#include "hrimpact/version.hpp"
+#include "hrimpact/core/version.hpp"
 
 PYBIND11_MODULE(_hrimpact, m) {
   namespace py = hrimpact::py;

@@ -3,8 +3,8 @@
 #include <pybind11/stl.h>
 
 #include "bind.hpp"
-#include "hrimpact/error.hpp"
-#include "hrimpact/iso.hpp"
+#include "hrimpact/core/error.hpp"
+#include "hrimpact/safety/iso.hpp"
 
 namespace hrimpact::py {
 

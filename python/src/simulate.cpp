@@ -8,8 +8,8 @@
 #include "bind.hpp"
 #include "cli_common.hpp"
 #include "common.hpp"
-#include "hrimpact/error.hpp"
-#include "hrimpact/metrics_json.hpp"
+#include "hrimpact/core/error.hpp"
+#include "hrimpact/core/metrics_json.hpp"
 
 namespace hrimpact::py {
 

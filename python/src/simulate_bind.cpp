@@ -3,7 +3,7 @@
 #include <pybind11/stl.h>
 
 #include "bind.hpp"
-#include "hrimpact/error.hpp"
+#include "hrimpact/core/error.hpp"
 
 namespace hrimpact::py {
 

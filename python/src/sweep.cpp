@@ -1,5 +1,5 @@
 // hrimpact.sweep: the library's threaded sweep driver, rows copied once into numpy columns.
-#include "hrimpact/sweep.hpp"
+#include "hrimpact/sweep/sweep.hpp"
 
 #include <fmt/format.h>
 #include <pybind11/stl.h>
@@ -7,7 +7,7 @@
 #include <thread>
 
 #include "bind.hpp"
-#include "hrimpact/error.hpp"
+#include "hrimpact/core/error.hpp"
 
 namespace hrimpact::py {
 

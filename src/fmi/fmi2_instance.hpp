@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "fmi2Functions.h"
-#include "fmu_engine.hpp"
-#include "hrimpact/fmu.hpp"
+#include "fmu/fmu_engine.hpp"
+#include "hrimpact/fmu/fmu.hpp"
 
 namespace hrimpact::fmu {
 

@@ -10,7 +10,7 @@
 #include <filesystem>
 
 #include "fmi2_instance.hpp"
-#include "fmu_vr.hpp"
+#include "fmu/fmu_vr.hpp"
 
 namespace hrimpact::fmu {
 

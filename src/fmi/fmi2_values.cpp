@@ -7,8 +7,8 @@
 #include <type_traits>
 
 #include "fmi2_instance.hpp"
-#include "fmu_vr.hpp"
-#include "hrimpact/error.hpp"
+#include "fmu/fmu_vr.hpp"
+#include "hrimpact/core/error.hpp"
 
 namespace hrimpact::fmu {
 namespace {

@@ -5,7 +5,7 @@
 
 #include "catalog.hpp"
 #include "cli_common.hpp"
-#include "hrimpact/assessment.hpp"
+#include "hrimpact/safety/assessment.hpp"
 #include "request.hpp"
 
 namespace hrimpact::wasm {

@@ -9,9 +9,9 @@
 #include <map>
 
 #include "cli_common.hpp"
-#include "hrimpact/campaign.hpp"
-#include "hrimpact/error.hpp"
-#include "hrimpact/iso.hpp"
+#include "hrimpact/core/error.hpp"
+#include "hrimpact/data/campaign.hpp"
+#include "hrimpact/safety/iso.hpp"
 #include "request.hpp"
 
 namespace hrimpact::wasm {

@@ -3,7 +3,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "hrimpact/iso.hpp"
+#include "hrimpact/safety/iso.hpp"
 
 namespace hrimpact::wasm {
 

@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_common.hpp"
-#include "hrimpact/error.hpp"
+#include "hrimpact/core/error.hpp"
 #include "motion_flags.hpp"
 
 namespace hrimpact::wasm {

@@ -8,8 +8,8 @@
 #include <string>
 #include <string_view>
 
-#include "hrimpact/params.hpp"
-#include "hrimpact/simulate.hpp"
+#include "hrimpact/core/params.hpp"
+#include "hrimpact/core/simulate.hpp"
 
 namespace hrimpact::wasm {
 

@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "cli_common.hpp"
-#include "hrimpact/error.hpp"
-#include "hrimpact/realtime.hpp"
+#include "hrimpact/core/error.hpp"
+#include "hrimpact/core/realtime.hpp"
 #include "request.hpp"
 
 namespace hrimpact::wasm {

@@ -1,0 +1,179 @@
+// Hybrid simulation of one impact: scenario, options, workspace, result (docs/model.md §1–§4, §7).
+//
+// Usage (allocation-free in a loop once the workspace has grown to size):
+//
+//   hrimpact::Workspace ws;
+//   hrimpact::Scenario sc{.robot = {.depth = 0.02, .decel = 3.0}};
+//   const hrimpact::SimResult& res = hrimpact::Simulate(params, sc, {}, ws);
+//   if (res.status == hrimpact::SimStatus::kOk) use(res.metrics.peak_force);
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "hrimpact/core/motion.hpp"
+#include "hrimpact/core/params.hpp"
+
+namespace hrimpact {
+
+/// Tissue contact law (docs/model.md §2).
+enum class Contact {
+  kBilateral,   ///< F = Kr x + br x' always (the paper's: "they remain in contact")
+  kUnilateral,  ///< F = max(0, Kr x + br x') while x > 0, F = 0 while x <= 0
+};
+std::string_view ContactName(Contact c);
+std::optional<Contact> ParseContact(std::string_view name);
+
+/// What is simulated: the robot's motion, the contact law and the time span.
+struct Scenario {
+  RobotMotion robot{};  ///< decel (default), reactive or profile (motion.hpp)
+  Contact contact = Contact::kBilateral;
+  double t_end = 0.5;  ///< end time [s], > 0
+};
+
+/// How it is simulated.
+struct SimOptions {
+  double rtol = 1e-8;         ///< relative tolerance of the dopri5 error control
+  double atol_scale = 1e-2;   ///< absolute tolerance = rtol * atol_scale [rad, rad/s]
+  double output_dt = 1e-3;    ///< sample spacing [s]; <= 0 stores no samples
+  bool store_samples = true;  ///< false: metrics only (fastest)
+  double max_step = 5e-3;     ///< largest integration step [s] (bounds missed events)
+  double event_tol = 1e-12;   ///< event time tolerance [s] (spec: <= 1e-9 s)
+  long max_steps = 200000;    ///< step budget before giving up
+  int max_switches = 10000;   ///< chattering guard: mode switches allowed
+  /// Extra quadrature states for the PMLA energy balance (tests, diagnostics).
+  bool track_energy = false;
+  /// Samples at these sorted times in [0, t_end] instead of the output_dt grid (used by
+  /// SimulateAt; not owned, must outlive the call). nullptr: the uniform grid.
+  const double* sample_times = nullptr;
+  std::size_t n_sample_times = 0;
+};
+
+/// Outcome of a simulation; anything but kOk means the metrics are incomplete.
+enum class SimStatus {
+  kOk,
+  kTooManySteps,     ///< max_steps exceeded
+  kStepUnderflow,    ///< step size fell below the resolution of t
+  kNonFinite,        ///< the state became NaN/inf
+  kTooManySwitches,  ///< chattering guard tripped
+  kInvalidInput,     ///< parameters or scenario invalid (see message)
+};
+std::string_view SimStatusName(SimStatus s);
+
+/// One output sample. For the PMLA phi1/omega1 are the elbow's phi/omega and
+/// phi2 = omega2 = 0, mode2 = 0.
+struct Sample {
+  double t;       ///< time since contact [s]
+  double s;       ///< robot position [m]
+  double force;   ///< contact force F [N]
+  double x;       ///< tissue compression [m]
+  double phi1;    ///< PMLA: elbow angle; human: shoulder angle [rad]
+  double omega1;  ///< [rad/s]
+  double phi2;    ///< human: elbow angle [rad]
+  double omega2;  ///< [rad/s]
+  double disp;    ///< displacement of the impact point, away from the robot [m]
+  double vel;     ///< its velocity [m/s]
+  int mode1;      ///< 0 stick, +1/-1 slip direction (PMLA elbow / human shoulder)
+  int mode2;      ///< human elbow
+};
+
+/// Metrics on the continuous solution (docs/model.md §7): extrema are located on the dense
+/// output by root finding on their time derivative, not read off the samples.
+struct Metrics {
+  double v_init = 0;            ///< contact speed [m/s]
+  double t_imp = 0;             ///< robot stop time [s] (decel t_imp, reactive t_s, profile t_n)
+  double peak_force = 0;        ///< max F [N]
+  double t_peak_force = 0;      ///< its time [s]
+  double peak_vel = 0;          ///< max |vel| [m/s]
+  double t_peak_vel = 0;        ///< [s]
+  double max_disp = 0;          ///< max disp [m]
+  double t_max_disp = 0;        ///< [s]
+  double final_force = 0;       ///< F(t_end) [N]
+  double final_disp = 0;        ///< disp(t_end) [m]
+  double final_force_rate = 0;  ///< dF/dt at t_end [N/s] (> 0: F still rising)
+  double max_rotation = 0;      ///< max |joint angle| over the joints [rad]
+  // The motion's figures (docs/model.md §9.2): nullopt when not reached in [0, t_end].
+  std::optional<double> t_detect;  ///< reactive: detection time t_det [s]
+  std::optional<double> t_react;   ///< reaction (braking) start t_r [s]; decel: 0
+  std::optional<double> t_stop;    ///< the robot at rest: t_imp, t_s, last knot [s]
+  double stop_depth = 0;           ///< max s over [0, t_end]: the depth reached [m]
+  int switches = 0;    ///< mode switches (stick/slip, contact, robot stop, detection, braking)
+  long steps = 0;      ///< accepted integration steps
+  long rhs_evals = 0;  ///< right-hand-side evaluations
+  // Energy bookkeeping (PMLA, when SimOptions::track_energy) [J]:
+  double work_robot = 0;           ///< ∫ r F ω dt
+  double kinetic = 0;              ///< ½ J ω² at t_end
+  double dissipated_damper = 0;    ///< ∫ b ω² dt
+  double dissipated_friction = 0;  ///< ∫ N ω dt
+};
+
+/// A mode switch located during the simulation.
+struct Event {
+  enum class Kind : std::uint8_t {
+    kRobotStop,
+    kStickToSlip,
+    kSlipToStick,
+    kReversal,
+    kContactLost,
+    kContactRegained,
+    kDetect,       ///< reactive: F reached F_det
+    kBrakeStart,   ///< reactive: braking starts (t_r)
+    kRetractFull,  ///< reactive retract: full retract speed reached (t_v)
+    kKnot,         ///< profile: a knot (break point) passed
+  };
+  double t;  ///< [s]
+  Kind kind;
+  int joint;  ///< 0 (PMLA elbow / human shoulder) or 1 (human elbow); -1 for robot/contact
+};
+std::string_view EventKindName(Event::Kind k);
+
+/// Result of Simulate(); lives in the workspace and is overwritten by the next call.
+struct SimResult {
+  SimStatus status = SimStatus::kOk;
+  std::string message;  ///< empty when kOk; otherwise the cause and the time
+  Metrics metrics;
+  std::vector<Sample> samples;  ///< at t = 0, dt, 2dt, ... <= t_end (and t_end)
+  std::vector<Event> events;    ///< every located switch, in time order
+};
+
+/// Per-thread scratch: holds the result buffers so that repeated simulations do not
+/// allocate. Not shareable between threads; cheap to create.
+class Workspace {
+ public:
+  Workspace();
+  ~Workspace();
+  Workspace(Workspace&&) noexcept;
+  Workspace& operator=(Workspace&&) noexcept;
+  SimResult result;
+};
+
+/// Simulates one impact of `params`' model in `scenario`. Never throws on numerical
+/// failure: the status says what happened. Invalid input gives kInvalidInput.
+const SimResult& Simulate(const ModelParams& params, const Scenario& scenario,
+                          const SimOptions& options, Workspace& ws);
+
+/// The one check of a robot motion, for every command that takes one (simulate, sweep
+/// axes, synth, assess, limit): stop depth h in (0, kMaxStopDepth] m, deceleration a in
+/// [kMinDeceleration, kMaxDeceleration] m/s^2, and the derived contact speed sqrt(2 a h)
+/// and stop time sqrt(2 h / a) finite, the stop within kMaxEndTime. Empty when valid,
+/// otherwise a one-line reason.
+inline constexpr double kMinDeceleration = 1e-3;  ///< [m/s^2]
+std::string ValidateDepthDecel(double depth, double decel);
+
+/// Checks a scenario; empty string when valid, otherwise a one-line reason.
+std::string ValidateScenario(const Scenario& scenario);
+
+/// Simulates like Simulate() and evaluates the solution's dense output at `times` [s]
+/// (sorted ascending, any spacing; times < 0 give the pre-contact rest state, times
+/// > scenario.t_end are not allowed). `out` receives one Sample per time; metrics are
+/// those of Simulate() over [0, t_end]. Returns the result (its samples are not used).
+const SimResult& SimulateAt(const ModelParams& params, const Scenario& scenario,
+                            const SimOptions& options, Workspace& ws, std::span<const double> times,
+                            std::vector<Sample>& out);
+
+}  // namespace hrimpact

@@ -1,0 +1,122 @@
+// The HTML report: a campaign judged by a parameter set, with the paper's figures.
+//
+// BuildReport() loads each section's campaign and parameters, simulates every experiment
+// on its measured samples, writes the figures (hrimpact/plot.hpp: SVG + PNG + data +
+// gnuplot script) into OUT/figures/ and a self-contained OUT/report.html (inline CSS, the
+// SVGs inlined; no script, no network) with: a summary table, per section the model and
+// parameter table (units, fit statistics), the validation table, the figures, the
+// identifiability notes, and the commands that reproduce it.
+//
+//   hrimpact::report::ReportInput in;
+//   in.sections.push_back({.campaign_dir = "data/campaigns/pmla", .params_file = "fit.toml"});
+//   in.out_dir = "out/report";
+//   hrimpact::report::ReportOutput out = hrimpact::report::BuildReport(in);
+#pragma once
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "hrimpact/core/params.hpp"
+#include "hrimpact/report/plot.hpp"
+
+namespace hrimpact::report {
+
+/// One campaign and the parameters it is judged by.
+struct Section {
+  std::string campaign_dir;  ///< folder with campaign.toml
+  std::string params_file;   ///< parameter file (e.g. `hrimpact fit --output`)
+  /// Optional: `hrimpact fit --json` output: fit statistics (method, iterations,
+  /// simulations, criterion, training experiments) and identifiability (correlations).
+  std::string fit_json;
+  std::string title;    ///< heading; empty: "<model> — <campaign folder>"
+  std::string subject;  ///< only this subject's experiments (empty: all)
+  /// Training experiments (marked "train"; the others are held out). Empty: those named
+  /// by fit_json, else the parameter file's [meta] train list, else none.
+  std::vector<std::string> train;
+  /// Optional: the parameters that generated a synthetic campaign, shown beside the
+  /// fitted ones (fitted-vs-true column).
+  std::string true_params_file;
+  bool figures = true;           ///< draw this section's time-series figures (the paper's)
+  bool validation_chart = true;  ///< draw its validation bar chart
+};
+
+/// A sweep result to draw as a heat map of peak force over depth x deceleration.
+struct SweepInput {
+  std::string csv;    ///< `hrimpact sweep --output` CSV (columns depth [m], decel, peak_force)
+  std::string title;  ///< empty: from the model column / file name
+};
+
+/// What to build.
+struct ReportInput {
+  std::vector<Section> sections;
+  /// Heat maps from sweep files. When empty, each section's model gets a heat map
+  /// computed here with its parameters over the validated domain (5-30 mm x 1-5 m/s^2).
+  std::vector<SweepInput> sweeps;
+  std::string out_dir;  ///< created if missing
+  std::string title = "hrimpact report";
+  std::string intro;  ///< optional paragraph under the title (plain text)
+  /// Extra links in the report's navigation bar: (text, href), e.g. the 3D viewer.
+  std::vector<std::pair<std::string, std::string>> links;
+  /// Commands that reproduce the report, shown verbatim (the report command itself is
+  /// appended by the CLI).
+  std::vector<std::string> commands;
+  /// ISO/TS 15066 body-model file for the limit contour; empty: the bundled one.
+  std::string iso_file;
+  std::string iso_region = "lower-arm";
+  /// Contact area [cm^2] for the pressure limit (its force p·A is drawn too when it
+  /// governs); none: the force limit only.
+  std::optional<double> iso_area;
+  std::string iso_site;  ///< specific area of the region (empty: lowest pressure)
+  plot::RenderOptions render;
+};
+
+/// One rendered figure.
+struct FigureOut {
+  std::string id;       ///< html id and file stem
+  std::string caption;  ///< plain text
+  std::string svg;      ///< path
+  std::string png;      ///< path
+  int series = 0;       ///< plotted series (what the SVG's plot groups should count)
+};
+
+/// Validation of one experiment (errors in % of the measured value, model - measured), as
+/// hrimpact::Validate computes them (hrimpact/validate.hpp), with the subject.
+struct ValidationRow {
+  std::string name, subject;
+  double depth = 0, decel = 0;  ///< [m], [m/s^2]
+  bool train = false;
+  double peak_force_meas = 0, peak_force_model = 0, peak_force_err = 0;  ///< [N], [N], [%]
+  double max_disp_meas = 0, max_disp_model = 0, max_disp_err = 0;        ///< [m], [m], [%]
+  double peak_vel_meas = 0, peak_vel_model = 0, peak_vel_err = 0;        ///< [m/s] (NaN: absent)
+  double rmse_force = 0;                                                 ///< [N]
+  std::string failure;  ///< non-empty: the simulation failed (excluded from the stats)
+};
+
+/// Summary of one section.
+struct SectionOut {
+  std::string title;
+  ModelKind model = ModelKind::kPmla;
+  std::vector<ValidationRow> rows;
+  double held_out_max_abs_force_err = 0;   ///< [%] (NaN without held-out experiments)
+  double held_out_max_abs_disp_err = 0;    ///< [%]
+  double held_out_mean_abs_force_err = 0;  ///< [%]
+  double held_out_mean_abs_disp_err = 0;   ///< [%]
+};
+
+/// What BuildReport() wrote.
+struct ReportOutput {
+  std::string html;  ///< path of report.html
+  std::vector<FigureOut> figures;
+  std::vector<SectionOut> sections;
+};
+
+/// Builds the report. Throws InputError for bad inputs (files, names), PlotError when
+/// gnuplot is missing or fails, and std::runtime_error when a simulation fails.
+ReportOutput BuildReport(const ReportInput& input);
+
+/// Escapes text for HTML (&, <, >, ").
+std::string HtmlEscape(std::string_view text);
+
+}  // namespace hrimpact::report

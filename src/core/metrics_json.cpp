@@ -1,0 +1,117 @@
+// The metrics JSON of `simulate --metrics-json`, shared by every front end.
+#include "hrimpact/core/metrics_json.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "hrimpact/safety/assessment.hpp"
+#include "hrimpact/safety/iso.hpp"
+
+namespace hrimpact {
+namespace {
+
+nlohmann::json OrNull(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+nlohmann::json FiniteOrNull(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+void MotionKeys(const RobotMotion& r, nlohmann::json& j) {
+  j["motion"] = std::string(MotionKindName(r.kind));
+  const bool decel = r.kind == MotionKind::kDecel;
+  j["depth"] = decel ? nlohmann::json(r.depth) : nlohmann::json(nullptr);
+  j["decel"] = decel ? nlohmann::json(r.decel) : nlohmann::json(nullptr);
+  if (r.kind == MotionKind::kReactive) {
+    j["speed"] = r.reactive.speed;
+    j["detect_force"] = r.reactive.detect_force;
+    j["latency"] = r.reactive.latency;
+    j["brake"] = r.reactive.brake;
+    j["after"] = std::string(AfterStopName(r.reactive.after));
+    j["retract_speed"] = r.reactive.after == AfterStop::kRetract
+                             ? nlohmann::json(r.reactive.retract_speed)
+                             : nlohmann::json(nullptr);
+  } else if (r.kind == MotionKind::kProfile && r.profile) {
+    j["knots"] = r.profile->t.size();
+  }
+}
+
+// §9.4's validated grid for the motions that are not `decel` (whose depth and
+// deceleration CheckRun checks): reached depth, contact speed, braking.
+void MotionDomain(ModelKind kind, const Scenario& sc, const Metrics& m,
+                  std::vector<std::string>& w) {
+  const double h_lo = kind == ModelKind::kPmla ? 0.005 : 0.010, h_hi = 0.030;
+  const double v_lo = kind == ModelKind::kPmla ? 0.10 : 0.14, v_hi = 0.55;
+  auto outside = [](double v, double lo, double hi) {
+    return v < lo * (1 - 1e-9) || v > hi * (1 + 1e-9);
+  };
+  if (outside(m.stop_depth, h_lo, h_hi))
+    w.push_back(fmt::format("reached depth {:.4g} mm is outside the validated {:g}-{:g} mm",
+                            m.stop_depth * 1e3, h_lo * 1e3, h_hi * 1e3));
+  if (outside(m.v_init, v_lo, v_hi))
+    w.push_back(fmt::format("contact speed {:.4g} m/s is outside the validated {:g}-{:g} m/s",
+                            m.v_init, v_lo, v_hi));
+  if (sc.robot.kind == MotionKind::kReactive && outside(sc.robot.reactive.brake, 1.0, 5.0))
+    w.push_back(fmt::format("braking {:.4g} m/s^2 is outside the validated 1-5 m/s^2",
+                            sc.robot.reactive.brake));
+}
+
+}  // namespace
+
+std::vector<std::string> ResultWarnings(ModelKind kind, const Scenario& sc, const SimResult& res) {
+  std::vector<std::string> w;
+  if (sc.robot.kind == MotionKind::kDecel) w = CheckRun(kind, sc, res.metrics).domain;
+  const Metrics& m = res.metrics;
+  if (sc.robot.kind != MotionKind::kDecel) MotionDomain(kind, sc, m, w);
+  if (sc.robot.kind == MotionKind::kReactive) {
+    if (!m.t_detect)
+      w.push_back(fmt::format("not detected: F stayed below {:g} N up to t_end = {:g} s",
+                              sc.robot.reactive.detect_force, sc.t_end));
+    else if (!m.t_stop || *m.t_stop > sc.t_end)
+      w.push_back(fmt::format("truncated: the robot is still braking at t_end = {:g} s", sc.t_end));
+  } else if (sc.robot.kind == MotionKind::kProfile && sc.robot.StopTime() > sc.t_end) {
+    w.push_back(
+        fmt::format("truncated: t_end = {:g} s ends before the profile's last knot "
+                    "({:g} s)",
+                    sc.t_end, sc.robot.StopTime()));
+  }
+  return w;
+}
+
+std::string MetricsJson(ModelKind kind, const Scenario& sc, const SimResult& res, int indent) {
+  const Metrics& m = res.metrics;
+  nlohmann::json j;
+  j["model"] = std::string(ModelName(kind));
+  j["contact"] = std::string(ContactName(sc.contact));
+  MotionKeys(sc.robot, j);
+  j["t_end"] = sc.t_end;
+  j["v_init"] = m.v_init;
+  j["t_imp"] = FiniteOrNull(m.t_imp);
+  j["peak_force"] = m.peak_force;
+  j["t_peak_force"] = m.t_peak_force;
+  j["peak_vel"] = m.peak_vel;
+  j["t_peak_vel"] = m.t_peak_vel;
+  j["max_disp"] = m.max_disp;
+  j["t_max_disp"] = m.t_max_disp;
+  j["final_force"] = m.final_force;
+  j["final_disp"] = m.final_disp;
+  j["max_rotation"] = m.max_rotation;
+  j["t_detect"] = OrNull(m.t_detect);
+  j["t_react"] = OrNull(m.t_react);
+  j["t_stop"] = OrNull(m.t_stop);
+  j["stop_depth"] = m.stop_depth;
+  j["switches"] = m.switches;
+  j["steps"] = m.steps;
+  j["rhs_evals"] = m.rhs_evals;
+  j["status"] = std::string(SimStatusName(res.status));
+  j["warnings"] = ResultWarnings(kind, sc, res);
+  nlohmann::json ev = nlohmann::json::array();
+  for (const auto& e : res.events)
+    ev.push_back({{"t", e.t}, {"kind", std::string(EventKindName(e.kind))}, {"joint", e.joint}});
+  j["events"] = ev;
+  return j.dump(indent);
+}
+
+}  // namespace hrimpact

@@ -1,0 +1,82 @@
+// The hybrid modes shared by the arm models: the robot's motion track (its current piece,
+// next break point, detection) and the joints' and contact's modes (private header).
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <optional>
+
+#include "hrimpact/core/motion.hpp"
+#include "hrimpact/core/simulate.hpp"
+
+namespace hrimpact::detail {
+
+/// Every mode of an arm model in one place, trivially copyable (a session's snapshot).
+struct ArmModes {
+  MotionTrack track;
+  std::array<int, 2> joint{0, 0};  ///< 0 stick, ±1 slip direction (PMLA: joint[0] only)
+  bool pushing = true;             ///< unilateral contact: in contact with positive force
+};
+
+inline Event::Kind EventKindOf(MotionEvent e) {
+  switch (e) {
+    case MotionEvent::kBrakeStart:
+      return Event::Kind::kBrakeStart;
+    case MotionEvent::kRetractFull:
+      return Event::Kind::kRetractFull;
+    case MotionEvent::kKnot:
+      return Event::Kind::kKnot;
+    case MotionEvent::kDetect:
+      return Event::Kind::kDetect;
+    default:
+      return Event::Kind::kRobotStop;
+  }
+}
+
+/// The break at t: onto the motion's next piece. Returns the mode switches made (a
+/// profile knot is a restart, not a switch).
+template <class Sink>
+int AdvanceMotion(MotionTrack& tr, double t, Sink& events) {
+  const MotionEvent e = tr.Advance(t);
+  if (e == MotionEvent::kNone) return 0;  // a tick's end: not an event
+  events.push_back({t, EventKindOf(e), -1});
+  return e == MotionEvent::kKnot ? 0 : 1;
+}
+
+/// Detection at t (reactive): t_r = t + t_lat becomes the next break.
+template <class Sink>
+int DetectMotion(MotionTrack& tr, double t, Sink& events) {
+  tr.Detect(t);
+  events.push_back({t, Event::Kind::kDetect, -1});
+  return 1;
+}
+
+/// Consistent motion modes at t: a detection already reached (F(t) >= F_det, e.g. at
+/// t = 0) happens now; a break already due (t_r = t_det with no latency) is taken now.
+/// `force()` is the contact force at t in the current modes. Returns the switches made.
+template <class Sink, class Force>
+int SettleMotion(MotionTrack& tr, double t, Sink& events, Force force) {
+  int n = 0;
+  for (int guard = 0; guard < 8; ++guard) {
+    if (tr.BreakWitness(t) <= 0) {
+      n += AdvanceMotion(tr, t, events);
+    } else if (tr.detect_armed() && force() >= tr.detect_force()) {
+      n += DetectMotion(tr, t, events);
+    } else {
+      break;
+    }
+  }
+  return n;
+}
+
+/// Fills the motion's metrics from its track at t_end.
+inline void MotionMetrics(const MotionTrack& tr, double t_end, Metrics& m) {
+  auto opt = [](double v) { return std::isnan(v) ? std::optional<double>{} : v; };
+  m.t_detect = opt(tr.t_detect());
+  m.t_react = opt(tr.t_react());
+  m.t_stop = opt(tr.t_stop());
+  m.stop_depth = tr.MaxDepth(t_end);
+  if (m.t_stop && std::isnan(m.t_imp)) m.t_imp = *m.t_stop;  // reactive: t_s
+}
+
+}  // namespace hrimpact::detail

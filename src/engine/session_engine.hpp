@@ -1,0 +1,126 @@
+// The engine under a real-time session: one model's HybridRun advanced tick by tick,
+// with a trivially copyable snapshot for rollback and GetState/SetState (private header).
+#pragma once
+
+#include <cstring>
+#include <memory>
+#include <type_traits>
+
+#include "engine/hybrid.hpp"
+#include "engine/motion_modes.hpp"
+#include "hrimpact/core/realtime.hpp"
+
+namespace hrimpact::detail {
+
+/// The events of one tick, into the tick's fixed-capacity array (no allocation).
+struct TickEvents {
+  TickResult* r = nullptr;
+  void push_back(const Event& e) {
+    if (r->n_events < TickResult::kMaxEvents)
+      r->events[r->n_events++] = e;
+    else
+      r->events_truncated = true;
+  }
+};
+
+/// A model behind a session (one implementation per model, in its own source file).
+class SessionEngine {
+ public:
+  virtual ~SessionEngine() = default;
+  /// At rest at t0 with the robot on `track`; false: the start modes already chatter.
+  virtual bool Start(double t0, const MotionTrack& track, TickResult& r) = 0;
+  /// The driven piece of the next tick, ending (a break) at t_end; then consistent modes.
+  virtual void Drive(const MotionSegment& seg, double t_end, TickResult& r) = 0;
+  /// Integrates to t with at most `budget` steps (events into r).
+  virtual SimStatus Advance(double t, long budget, TickResult& r) = 0;
+  /// The state at the current time into r (t, s, force, x, angles, modes, peak in tick).
+  virtual void Fill(TickResult& r) = 0;
+  virtual void FillMetrics(Metrics& m) = 0;
+  virtual double time() const = 0;
+  /// The snapshot's size and copies (trivially copyable bytes).
+  virtual std::size_t SnapshotSize() const = 0;
+  virtual void Save(unsigned char* out) const = 0;
+  virtual void Load(const unsigned char* in) = 0;
+};
+
+template <class System>
+class SessionEngineT final : public SessionEngine {
+ public:
+  using State = typename System::State;
+  struct Snapshot {
+    HybridCore<State> core;
+    ArmModes modes;
+    long rhs_evals;
+  };
+  static_assert(std::is_trivially_copyable_v<Snapshot>);
+  static_assert(sizeof(Snapshot) + 64 <= SessionState::kBytes);
+
+  SessionEngineT(System sys, const SimOptions& opt) : opt_(opt), sys_(sys), run_(sys_, opt_) {}
+
+  bool Start(double t0, const MotionTrack& track, TickResult& r) override {
+    sys_.m.track = track;
+    TickEvents ev{&r};
+    run_.ResetTickPeak();
+    return run_.Start(t0, State{}, ev);
+  }
+  void Drive(const MotionSegment& seg, double t_end, TickResult& r) override {
+    sys_.m.track.SetDriven(seg, t_end);
+    TickEvents ev{&r};
+    run_.Restart(ev);
+  }
+  SimStatus Advance(double t, long budget, TickResult& r) override {
+    TickEvents ev{&r};
+    run_.ResetTickPeak();
+    return run_.AdvanceTo(t, budget, ev, nullptr);
+  }
+  void Fill(TickResult& r) override {
+    const auto& c = run_.core();
+    const Sample smp = sys_.MakeSample(c.t, c.x);
+    r.t = c.t;
+    r.s = smp.s;
+    r.force = smp.force;
+    r.x = smp.x;
+    r.disp = smp.disp;
+    r.vel = smp.vel;
+    r.phi1 = smp.phi1;
+    r.omega1 = smp.omega1;
+    r.phi2 = smp.phi2;
+    r.omega2 = smp.omega2;
+    r.mode1 = smp.mode1;
+    r.mode2 = smp.mode2;
+    const ExtremumTracker& tp = run_.tick_peak();
+    r.peak_force = std::isfinite(tp.value) ? std::max(tp.value, smp.force) : smp.force;
+  }
+  void FillMetrics(Metrics& m) override {
+    run_.Finish(m);
+    sys_.Finish(run_.core().t, run_.core().x, m);
+    m.rhs_evals = sys_.rhs_evals;
+    MotionMetrics(sys_.m.track, run_.core().t, m);
+  }
+  double time() const override { return run_.core().t; }
+  std::size_t SnapshotSize() const override { return sizeof(Snapshot); }
+  void Save(unsigned char* out) const override {
+    const Snapshot s{run_.core(), sys_.m, sys_.rhs_evals};
+    std::memcpy(out, &s, sizeof s);
+  }
+  void Load(const unsigned char* in) override {
+    Snapshot s;
+    std::memcpy(&s, in, sizeof s);
+    run_.core() = s.core;
+    sys_.SetModes(s.modes);
+    sys_.rhs_evals = s.rhs_evals;
+  }
+
+ private:
+  SimOptions opt_;
+  System sys_;
+  HybridRun<System, TickEvents> run_;
+};
+
+/// The session engines of the two models (pmla.cpp, human.cpp).
+std::unique_ptr<SessionEngine> MakePmlaEngine(const PmlaParams& p, Contact contact,
+                                              const SimOptions& opt);
+std::unique_ptr<SessionEngine> MakeHumanEngine(const HumanParams& p, Contact contact,
+                                               const SimOptions& opt);
+
+}  // namespace hrimpact::detail

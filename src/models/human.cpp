@@ -1,0 +1,255 @@
+// Human arm model (2 DOF shoulder + elbow, posture-dependent inertia, per-joint muscle
+// stick-slip), docs/model.md §4.
+//
+// Note on energy: the paper's decoupled equations (22, 24) omit the inertia-coupling
+// term ½·J'(φ2)·φ̇2·φ̇1² (and the off-diagonal inertia), so this model does not conserve
+// energy exactly; no energy balance is asserted for it.
+#include <cmath>
+
+#include "engine/hybrid.hpp"
+#include "engine/motion_modes.hpp"
+#include "engine/rhs_probe.hpp"
+#include "engine/session_engine.hpp"
+#include "engine/sincos.hpp"
+#include "models/models.hpp"
+
+namespace hrimpact::detail {
+namespace {
+
+/// The human arm in one hybrid mode. State: φ1, ω1, φ2, ω2.
+struct HumanSystem {
+  using State = std::array<double, 4>;
+  static constexpr int kNumWitness = 5;  // motion break, shoulder, elbow, contact, detection
+
+  const HumanParams p;  // a copy: next to the stepper on the stack (see performance.md)
+  bool unilateral;
+  double Rx, Ry;       // elbow at rest [m]
+  double J_const;      // posture-independent part of J(φ2) [kg m^2]
+  double J_elbow;      // Ĵ [kg m^2]
+  double inv_J_elbow;  // 1/Ĵ (a multiply in the RHS instead of a divide)
+  double J_coupling;   // m2 l1 l2 [kg m^2]
+  double cos_phi0, sin_phi0;
+  ArmModes m;  // the robot's motion track, the joints (0 stick, ±1 slip) and the contact
+  mutable long rhs_evals = 0;
+
+  HumanSystem(const HumanParams& params, Contact contact, const MotionTrack& track)
+      : p(params), unilateral(contact == Contact::kUnilateral) {
+    m.track = track;
+    Rx = -p.l1 * std::cos(p.phi0);
+    Ry = -p.l1 * std::sin(p.phi0);
+    J_const = 0.25 * (p.m1 * p.r1 * p.r1 + p.m2 * p.r2 * p.r2) + p.m1 * p.l1 * p.l1 / 3 +
+              p.m2 * p.l2 * p.l2 / 12 + p.m2 * (p.l1 * p.l1 + 0.25 * p.l2 * p.l2);
+    J_elbow = 0.25 * p.m2 * p.r2 * p.r2 + p.m2 * p.l2 * p.l2 / 3;
+    inv_J_elbow = 1.0 / J_elbow;
+    J_coupling = p.m2 * p.l1 * p.l2;
+    cos_phi0 = std::cos(p.phi0);
+    sin_phi0 = std::sin(p.phi0);
+  }
+
+  /// Shoulder inertia J(φ2), eq. 21 (with the cylinder's (1/12) m l² [choice]).
+  /// From cos φ2, sin φ2 (no further trigonometry): cos(φ0 + φ2) expanded.
+  double JShoulder(double c2, double s2) const {
+    return J_const - J_coupling * (cos_phi0 * c2 - sin_phi0 * s2);
+  }
+
+  void Robot(double t, double& s, double& sd, double& sdd) const { m.track.Eval(t, s, sd, sdd); }
+
+  /// Kinematics of the impact point and the contact force at a state.
+  struct Kin {
+    double Px, Py, c12, s12;  // impact point, cos/sin(φ1+φ2)
+    double vel;               // -dPy/dt [m/s]
+    double x, xd, f_raw, f;   // compression, rate, raw and actual force
+    double Q1, Q2;            // generalized forces [N m]
+    double c2, s2;            // cos/sin φ2
+    double s, sd, sdd;        // robot position, speed, acceleration
+  };
+  [[gnu::always_inline]] Kin KinAt(double t, const State& q) const {
+    Kin k;
+    Robot(t, k.s, k.sd, k.sdd);
+    const double s = k.s, sd = k.sd;
+    double c1, s1, c2, s2;
+    SinCos(q[0], s1, c1);
+    SinCos(q[2], s2, c2);
+    k.c2 = c2;
+    k.s2 = s2;
+    const double ax = Rx + p.r * c2, ay = Ry - p.r * s2;
+    k.Px = c1 * ax + s1 * ay;
+    k.Py = -s1 * ax + c1 * ay;
+    k.c12 = c1 * c2 - s1 * s2;
+    k.s12 = s1 * c2 + c1 * s2;
+    // Terms that do not depend on the angles are grouped so that they are ready
+    // before sin/cos are: the RHS's latency is the chain angle -> force -> torque.
+    const double lever2 = p.r * k.c12;
+    k.vel = k.Px * q[1] + lever2 * q[3];
+    k.x = k.Py + (s - Ry);
+    k.xd = sd - k.vel;
+    k.f_raw = p.Kr * k.x + p.br * k.xd;
+    k.f = (!unilateral || m.pushing) ? k.f_raw : 0.0;
+    k.Q1 = k.f * k.Px;
+    k.Q2 = k.f * lever2;
+    return k;
+  }
+
+  void operator()(const State& q, State& dq, double t) const {
+    ++rhs_evals;
+    if (m.joint[0] == 0 && m.joint[1] == 0) {  // both joints stuck: nothing moves
+      dq = {0.0, 0.0, 0.0, 0.0};
+      return;
+    }
+    const Kin k = KinAt(t, q);
+    dq[0] = m.joint[0] != 0 ? q[1] : 0.0;
+    // 1/J(φ2) depends on φ2 alone: computed while the force is, then a multiply.
+    const double inv_J = 1.0 / JShoulder(k.c2, k.s2);
+    dq[1] = m.joint[0] != 0 ? (k.Q1 - (p.b1 * q[1] + p.K1 * m.joint[0])) * inv_J : 0.0;
+    dq[2] = m.joint[1] != 0 ? q[3] : 0.0;
+    dq[3] = m.joint[1] != 0 ? (k.Q2 - (p.b2 * q[3] + p.K2 * m.joint[1])) * inv_J_elbow : 0.0;
+  }
+
+  void Witnesses(double t, const State& q, std::array<double, kNumWitness>& g) const {
+    WitnessesOf(t, q, KinAt(t, q), g);
+  }
+  void Probe(double t, const State& q, const State& dq, std::array<double, kNumWitness>& g,
+             Observables& o) const {
+    const Kin k = KinAt(t, q);
+    WitnessesOf(t, q, k, g);
+    o = ObserveOf(q, dq, k);
+  }
+  void WitnessesOf(double t, const State& q, const Kin& k,
+                   std::array<double, kNumWitness>& g) const {
+    g[0] = m.track.BreakWitness(t);
+    g[1] = m.joint[0] == 0 ? p.K1 - std::abs(k.Q1) : m.joint[0] * q[1];
+    g[2] = m.joint[1] == 0 ? p.K2 - std::abs(k.Q2) : m.joint[1] * q[3];
+    if (!unilateral)
+      g[3] = 1.0;
+    else
+      g[3] = m.pushing ? k.f_raw : -std::min(k.x, k.f_raw);
+    g[4] = m.track.DetectWitness(k.f);
+  }
+
+  template <class Sink>
+  int Apply(int ev, double t, State& q, Sink& events) {
+    if (ev == 0) return AdvanceMotion(m.track, t, events);
+    if (ev == 4) return DetectMotion(m.track, t, events);
+    if (ev == 1 || ev == 2) {
+      const int j = ev - 1;
+      const double K = j == 0 ? p.K1 : p.K2;
+      if (m.joint[j] == 0) {
+        const Kin k = KinAt(t, q);
+        const double Q = j == 0 ? k.Q1 : k.Q2;
+        m.joint[j] = Q >= 0 ? 1 : -1;
+        events.push_back({t, Event::Kind::kStickToSlip, j});
+      } else {
+        q[2 * j + 1] = 0.0;
+        const Kin k = KinAt(t, q);
+        const double Q = j == 0 ? k.Q1 : k.Q2;
+        if (std::abs(Q) <= K) {
+          m.joint[j] = 0;
+          events.push_back({t, Event::Kind::kSlipToStick, j});
+        } else {
+          m.joint[j] = Q > 0 ? 1 : -1;
+          events.push_back({t, Event::Kind::kReversal, j});
+        }
+      }
+    } else {
+      m.pushing = !m.pushing;
+      events.push_back(
+          {t, m.pushing ? Event::Kind::kContactRegained : Event::Kind::kContactLost, -1});
+    }
+    return 1;
+  }
+
+  // At rest at t: the joints stuck; a unilateral contact pushes unless the robot is away
+  // (x < 0) or pulling.
+  void StartModes(double t, const State& q) {
+    m.joint = {0, 0};
+    const Kin k = KinAt(t, q);
+    m.pushing = k.x > 0 || (k.x == 0 && k.f_raw >= 0);
+  }
+  void SetModes(const ArmModes& modes) { m = modes; }
+  template <class Sink>
+  int InitModes(double t, State& q, Sink& events) {
+    const int n = SettleMotion(m.track, t, events, [&] { return KinAt(t, q).f; });
+    // A stuck joint whose torque already reaches its limit breaks away now.
+    const Kin k = KinAt(t, q);
+    if (m.joint[0] == 0 && std::abs(k.Q1) >= p.K1 && k.Q1 != 0) m.joint[0] = k.Q1 > 0 ? 1 : -1;
+    if (m.joint[1] == 0 && std::abs(k.Q2) >= p.K2 && k.Q2 != 0) m.joint[1] = k.Q2 > 0 ? 1 : -1;
+    return n;
+  }
+
+  Observables Observe(double t, const State& q, const State& dq) const {
+    return ObserveOf(q, dq, KinAt(t, q));
+  }
+  Observables ObserveOf(const State& q, const State& dq, const Kin& k) const {
+    const double sdd = k.sdd;
+    const double w1 = q[1], w2 = q[3];
+    const double Pxd = k.Py * w1 - p.r * k.s12 * w2;
+    Observables o;
+    o.disp = Ry - k.Py;
+    o.vel = k.vel;
+    o.ddisp = k.vel;
+    o.dvel = Pxd * w1 + k.Px * dq[1] - p.r * k.s12 * (w1 + w2) * w2 + p.r * k.c12 * dq[3];
+    o.force = k.f;
+    o.dforce = (!unilateral || m.pushing) ? p.Kr * k.xd + p.br * (sdd - o.dvel) : 0.0;
+    o.rotation = std::max(std::abs(q[0]), std::abs(q[2]));
+    return o;
+  }
+
+  Sample MakeSample(double t, const State& q) const {
+    const Kin k = KinAt(t, q);
+    return Sample{t,    k.s,  k.f,       k.x,   q[0],       q[1],
+                  q[2], q[3], Ry - k.Py, k.vel, m.joint[0], m.joint[1]};
+  }
+
+  bool Stationary() const { return m.track.at_rest() && m.joint[0] == 0 && m.joint[1] == 0; }
+  // The witness equal to the observable force in this mode (unilateral, pushing), or -1.
+  int ForceWitness() const { return unilateral && m.pushing ? 3 : -1; }
+  void Finish(double t, const State& q, Metrics& out) const {
+    // dF/dt at t_end in the final modes (says whether the window was cut short); the
+    // extra right-hand side is not counted as work of the integrator.
+    State dq{};
+    const long evals = rhs_evals;
+    (*this)(q, dq, t);
+    rhs_evals = evals;
+    out.final_force_rate = Observe(t, q, dq).dforce;
+  }
+};
+
+}  // namespace
+
+void SimulateHuman(const HumanParams& p, const Scenario& sc, const SimOptions& opt,
+                   SimResult& res) {
+  HumanSystem sys(p, sc.contact, MotionTrack(sc.robot));
+  RunHybrid(sys, sc, opt, res);
+  MotionMetrics(sys.m.track, sc.t_end, res.metrics);
+}
+
+double HumanRhsProbe(const HumanParams& p, const Scenario& sc, long n) {
+  HumanSystem sys(p, sc.contact, MotionTrack(sc.robot));
+  sys.m.joint = {1, 1};  // both joints slipping: the full right-hand side
+  HumanSystem::State q{0.01, 0.2, 0.02, 0.5}, dq{};
+  double t = 0.01, acc = 0;
+  for (long i = 0; i < n; ++i) {
+    sys(q, dq, t);
+    // Chain the next state on this derivative, as the stages of a step do.
+    for (std::size_t j = 0; j < q.size(); ++j) q[j] += 1e-9 * dq[j];
+    t += 1e-9;
+    acc += dq[1];
+  }
+  return acc + q[0];
+}
+
+double HumanStepperProbe(const HumanParams& p, const Scenario& sc, int steps, double rtol,
+                         long& rhs_evals) {
+  HumanSystem sys(p, sc.contact, MotionTrack(sc.robot));
+  sys.m.joint = {1, 1};
+  const double chk = BareSteps(sys, {0.01, 0.2, 0.02, 0.5}, 0.01, steps, rtol);
+  rhs_evals += sys.rhs_evals;
+  return chk;
+}
+
+std::unique_ptr<SessionEngine> MakeHumanEngine(const HumanParams& p, Contact contact,
+                                               const SimOptions& opt) {
+  return std::make_unique<SessionEngineT<HumanSystem>>(HumanSystem(p, contact, MotionTrack{}), opt);
+}
+
+}  // namespace hrimpact::detail

@@ -1,0 +1,263 @@
+// PMLA model (passive mechanical lower arm, 1 DOF elbow, Stribeck stick-slip), docs/model.md §3.
+#include <cmath>
+
+#include "engine/hybrid.hpp"
+#include "engine/motion_modes.hpp"
+#include "engine/rhs_probe.hpp"
+#include "engine/session_engine.hpp"
+#include "engine/sincos.hpp"
+#include "models/models.hpp"
+
+namespace hrimpact::detail {
+namespace {
+
+/// The PMLA in one hybrid mode. State: φ, ω [, ∫rFω, ∫bω², ∫Nω when tracking energy].
+template <std::size_t N>
+struct PmlaSystem {
+  using State = std::array<double, N>;
+  static constexpr int kNumWitness = 4;  // motion break, elbow stick/slip, contact, detection
+  static constexpr bool kEnergy = N == 5;
+
+  const PmlaParams p;  // a copy: next to the stepper on the stack (see performance.md)
+  bool unilateral;
+  double Ns;
+  double inv_J;  // 1/J (a multiply in the RHS instead of a divide)
+  ArmModes m;    // the robot's motion track, the elbow (joint[0]) and the contact
+  mutable long rhs_evals = 0;
+
+  PmlaSystem(const PmlaParams& params, Contact contact, const MotionTrack& track)
+      : p(params),
+        unilateral(contact == hrimpact::Contact::kUnilateral),
+        Ns(params.PL * params.Kcoul * (1 + params.Kstat)),
+        inv_J(1.0 / params.J) {
+    m.track = track;
+  }
+
+  // Robot position/speed/acceleration on the motion's current piece.
+  void Robot(double t, double& s, double& sd, double& sdd) const { m.track.Eval(t, s, sd, sdd); }
+  // Kinematics at a point: robot motion, sin/cos of φ (one evaluation), compression,
+  // its rate, the raw spring-damper force and the actual force.
+  struct Kin {
+    double s, sd, sdd, sn, c, x, xd, f_raw, f;
+  };
+  Kin KinAt(double t, double phi, double omega) const {
+    Kin k;
+    Robot(t, k.s, k.sd, k.sdd);
+    SinCos(phi, k.sn, k.c);
+    k.x = k.s - p.r * k.sn;
+    k.xd = k.sd - p.r * k.c * omega;
+    k.f_raw = p.Kr * k.x + p.br * k.xd;
+    k.f = (!unilateral || m.pushing) ? k.f_raw : 0.0;
+    return k;
+  }
+  double ForceAt(double t, double phi, double omega) const { return KinAt(t, phi, omega).f; }
+  // Friction torque N in slip direction d (eq. 11-12), with |ω| = d ω:
+  //   N = PL (d Kcoul (1 + Kstat exp(-Kstri d ω)) + Kvisc ω),
+  // expanded with the mode's constants (SetElbow) so that after the exp only a
+  // multiply-add remains on the RHS's critical path.
+  double fr_coul = 0, fr_stat = 0, fr_rate = 0, fr_visc = 0;
+  void SetElbow(int d) {
+    m.joint[0] = d;
+    fr_coul = p.PL * p.Kcoul * d;
+    fr_stat = p.PL * p.Kcoul * p.Kstat * d;
+    fr_rate = -p.Kstri * d;
+    fr_visc = p.PL * p.Kvisc;
+  }
+  double Friction(double omega) const {
+    return fr_stat * std::exp(fr_rate * omega) + (fr_coul + fr_visc * omega);
+  }
+
+  void operator()(const State& x, State& dxdt, double t) const {
+    ++rhs_evals;
+    const double phi = x[0], omega = x[1];
+    if (m.joint[0] == 0) {
+      // Stuck: φ and ω are frozen (the force only matters for the energy terms).
+      dxdt[0] = 0.0;
+      dxdt[1] = 0.0;
+      if constexpr (kEnergy) {
+        dxdt[2] = p.r * ForceAt(t, phi, omega) * omega;
+        dxdt[3] = p.b * omega * omega;
+        dxdt[4] = 0.0;
+      }
+      return;
+    }
+    const double f = ForceAt(t, phi, omega);
+    const double n_fr = Friction(omega);
+    dxdt[0] = omega;
+    dxdt[1] = (p.r * f - p.b * omega - n_fr) * inv_J;
+    if constexpr (kEnergy) {
+      dxdt[2] = p.r * f * omega;
+      dxdt[3] = p.b * omega * omega;
+      dxdt[4] = n_fr * omega;
+    }
+  }
+
+  void WitnessesOf(double t, const State& x, const Kin& k,
+                   std::array<double, kNumWitness>& g) const {
+    const int elbow = m.joint[0];
+    g[0] = m.track.BreakWitness(t);
+    g[1] = elbow == 0 ? Ns - std::abs(p.r * k.f) : elbow * x[1];
+    if (!unilateral)
+      g[2] = 1.0;
+    else
+      g[2] = m.pushing ? k.f_raw : -std::min(k.x, k.f_raw);
+    g[3] = m.track.DetectWitness(k.f);
+  }
+  Observables ObserveOf(const State& x, const State& dxdt, const Kin& k) const {
+    const double phi = x[0], omega = x[1], wd = dxdt[1];
+    Observables o;
+    o.disp = p.r * k.sn;
+    o.vel = p.r * k.c * omega;
+    o.ddisp = o.vel;
+    o.dvel = -p.r * k.sn * omega * omega + p.r * k.c * wd;
+    o.force = k.f;
+    const double xdd = k.sdd - o.dvel;
+    o.dforce = (!unilateral || m.pushing) ? p.Kr * k.xd + p.br * xdd : 0.0;
+    o.rotation = std::abs(phi);
+    return o;
+  }
+
+  void Witnesses(double t, const State& x, std::array<double, kNumWitness>& g) const {
+    WitnessesOf(t, x, KinAt(t, x[0], x[1]), g);
+  }
+  void Probe(double t, const State& x, const State& dxdt, std::array<double, kNumWitness>& g,
+             Observables& o) const {
+    const Kin k = KinAt(t, x[0], x[1]);
+    WitnessesOf(t, x, k, g);
+    o = ObserveOf(x, dxdt, k);
+  }
+
+  template <class Sink>
+  int Apply(int k, double t, State& x, Sink& events) {
+    if (k == 0) return AdvanceMotion(m.track, t, events);
+    if (k == 3) return DetectMotion(m.track, t, events);
+    if (k == 1) {
+      if (m.joint[0] == 0) {
+        const double f = ForceAt(t, x[0], x[1]);
+        SetElbow((p.r * f >= 0) ? 1 : -1);
+        events.push_back({t, Event::Kind::kStickToSlip, 0});
+      } else {
+        x[1] = 0.0;
+        const double rf = p.r * ForceAt(t, x[0], 0.0);
+        if (std::abs(rf) <= Ns) {
+          SetElbow(0);
+          events.push_back({t, Event::Kind::kSlipToStick, 0});
+        } else {
+          SetElbow(rf > 0 ? 1 : -1);
+          events.push_back({t, Event::Kind::kReversal, 0});
+        }
+      }
+      return 1;
+    }
+    m.pushing = !m.pushing;
+    events.push_back(
+        {t, m.pushing ? Event::Kind::kContactRegained : Event::Kind::kContactLost, -1});
+    return 1;
+  }
+
+  // At rest at t: the elbow stuck; a unilateral contact pushes unless the robot is away
+  // (x < 0) or pulling.
+  void StartModes(double t, const State& x) {
+    SetElbow(0);
+    const Kin k = KinAt(t, x[0], x[1]);
+    m.pushing = k.x > 0 || (k.x == 0 && k.f_raw >= 0);
+  }
+  template <class Sink>
+  int InitModes(double t, State& x, Sink& events) {
+    const int n = SettleMotion(m.track, t, events, [&] { return ForceAt(t, x[0], x[1]); });
+    // Stuck but the torque already exceeds the static limit: break away now
+    // (at t = 0: r br v_init >= Ns).
+    if (m.joint[0] == 0) {
+      const double rf = p.r * ForceAt(t, x[0], x[1]);
+      if (std::abs(rf) >= Ns && rf != 0) SetElbow(rf > 0 ? 1 : -1);
+    }
+    return n;
+  }
+  void SetModes(const ArmModes& modes) {
+    m = modes;
+    SetElbow(modes.joint[0]);
+  }
+
+  Observables Observe(double t, const State& x, const State& dxdt) const {
+    return ObserveOf(x, dxdt, KinAt(t, x[0], x[1]));
+  }
+
+  Sample MakeSample(double t, const State& x) const {
+    const Kin k = KinAt(t, x[0], x[1]);
+    return Sample{t,          k.s, k.f, k.x, x[0], x[1], 0.0, 0.0, p.r * k.sn, p.r * k.c * x[1],
+                  m.joint[0], 0};
+  }
+
+  bool Stationary() const { return m.track.at_rest() && m.joint[0] == 0; }
+  // The witness equal to the observable force in this mode (unilateral, pushing), or -1.
+  int ForceWitness() const { return unilateral && m.pushing ? 2 : -1; }
+
+  void Finish(double t, const State& x, Metrics& out) const {
+    // dF/dt at t_end in the final modes (says whether the window was cut short); the
+    // extra right-hand side is not counted as work of the integrator.
+    State dxdt{};
+    const long evals = rhs_evals;
+    (*this)(x, dxdt, t);
+    rhs_evals = evals;
+    out.final_force_rate = Observe(t, x, dxdt).dforce;
+    if constexpr (kEnergy) {
+      out.work_robot = x[2];
+      out.dissipated_damper = x[3];
+      out.dissipated_friction = x[4];
+      out.kinetic = 0.5 * p.J * x[1] * x[1];
+    }
+  }
+};
+
+}  // namespace
+
+void SimulatePmla(const PmlaParams& p, const Scenario& sc, const SimOptions& opt, SimResult& res) {
+  const MotionTrack track(sc.robot);
+  if (opt.track_energy) {
+    PmlaSystem<5> sys(p, sc.contact, track);
+    RunHybrid(sys, sc, opt, res);
+    MotionMetrics(sys.m.track, sc.t_end, res.metrics);
+  } else {
+    PmlaSystem<2> sys(p, sc.contact, track);
+    RunHybrid(sys, sc, opt, res);
+    MotionMetrics(sys.m.track, sc.t_end, res.metrics);
+  }
+}
+
+double PmlaRhsProbe(const PmlaParams& p, const Scenario& sc, long n) {
+  PmlaSystem<2> sys(p, sc.contact, MotionTrack(sc.robot));
+  sys.SetElbow(1);  // slipping: the full right-hand side (contact, Stribeck friction)
+  PmlaSystem<2>::State x{0.01, 0.3}, dx{};
+  double t = 0.01, acc = 0;
+  for (long i = 0; i < n; ++i) {
+    sys(x, dx, t);
+    // Chain the next state on this derivative, as the stages of a step do.
+    x[0] += 1e-9 * dx[0];
+    x[1] += 1e-9 * dx[1];
+    t += 1e-9;
+    acc += dx[1];
+  }
+  return acc + x[0];
+}
+
+double PmlaStepperProbe(const PmlaParams& p, const Scenario& sc, int steps, double rtol,
+                        long& rhs_evals) {
+  // Without friction (PL = 0; the exp is still evaluated, so the RHS costs the same):
+  // a slipping elbow whose friction never reverses stays smooth, where the real model
+  // would stick (past ω = 0 the slip mode's Stribeck term grows without bound).
+  PmlaParams q = p;
+  q.PL = 0;
+  PmlaSystem<2> sys(q, sc.contact, MotionTrack(sc.robot));
+  sys.SetElbow(1);
+  const double chk = BareSteps(sys, {0.01, 0.3}, 0.01, steps, rtol);
+  rhs_evals += sys.rhs_evals;
+  return chk;
+}
+
+std::unique_ptr<SessionEngine> MakePmlaEngine(const PmlaParams& p, Contact contact,
+                                              const SimOptions& opt) {
+  return std::make_unique<SessionEngineT<PmlaSystem<2>>>(PmlaSystem<2>(p, contact, MotionTrack{}),
+                                                         opt);
+}
+
+}  // namespace hrimpact::detail

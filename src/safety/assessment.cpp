@@ -1,0 +1,303 @@
+// The verdict of a simulated impact: criteria, run checks, PASS/FAIL/INVALID, and its
+// JSON (assessment.hpp).
+#include "hrimpact/safety/assessment.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "hrimpact/core/error.hpp"
+
+namespace hrimpact {
+
+std::string_view VerdictName(Verdict v) {
+  switch (v) {
+    case Verdict::kPass:
+      return "PASS";
+    case Verdict::kFail:
+      return "FAIL";
+    case Verdict::kInvalid:
+      return "INVALID";
+  }
+  return "INVALID";
+}
+
+namespace {
+
+// The criteria of the verdict, in order, each as (value, limit): the one definition
+// that JudgeRun (with names and sources) and JudgeSummary (numbers only) share.
+enum class Kind { kTransientForce, kTransientPressure, kQsForce, kQsPressure };
+
+template <class F>
+void ForEachCriterion(const BodyRegion& region, const SpecificArea& site, const Metrics& m,
+                      std::optional<double> area, F&& f) {
+  const double clamp = std::max(0.0, m.final_force);  // a pulling force does not clamp
+  f(Kind::kTransientForce, m.peak_force, region.ForceLimit(ContactType::kTransient));
+  if (area)
+    f(Kind::kTransientPressure, m.peak_force / *area,
+      region.PressureLimit(ContactType::kTransient, site));
+  f(Kind::kQsForce, clamp, region.ForceLimit(ContactType::kQuasiStatic));
+  if (area)
+    f(Kind::kQsPressure, clamp / *area, region.PressureLimit(ContactType::kQuasiStatic, site));
+}
+
+double Margin(double value, double limit) { return (limit - value) / limit * 100.0; }
+
+SafetyCriterion MakeCriterion(std::string id, std::string quantity, std::string unit, double value,
+                              double limit, bool informative, std::string source) {
+  return SafetyCriterion{
+      std::move(id),  std::move(quantity), std::move(unit),  value, limit, Margin(value, limit),
+      value <= limit, informative,         std::move(source)};
+}
+
+void CheckArea(std::optional<double> area) {
+  if (area && (!std::isfinite(*area) || *area <= 0))
+    throw InputError(fmt::format("area: must be a finite number > 0 (got {})", *area));
+}
+
+}  // namespace
+
+const BodyRegion& ResolveRegion(const IsoData& iso, const AssessOptions& o) {
+  const BodyRegion& region = iso.Region(o.region);
+  (void)region.Site(o.site);
+  CheckArea(o.area);
+  if (region.id != kModelRegion && !o.allow_other_region)
+    throw InputError(fmt::format(
+        "region: the impact models are of a lower arm ({}); a verdict for the {} ({}) from them "
+        "needs allow_other_region (the models' tissue, inertia and effective mass stay the "
+        "forearm's)",
+        kModelRegion, region.name, region.id));
+  // A simulated impact is transient contact.
+  region.RequireTransientAllowed();
+  return region;
+}
+
+Assessment JudgeRun(const ModelParams& params, const Scenario& sc, const SimResult& res,
+                    const IsoData& iso, const AssessOptions& o) {
+  const BodyRegion& region = ResolveRegion(iso, o);
+  const SpecificArea& site = region.Site(o.site);
+  Assessment a;
+  a.model = params.kind();
+  a.scenario = sc;
+  a.metrics = res.metrics;
+  a.status = res.status;
+  a.message = res.message;
+  a.standard = region.edition;
+  a.also_in = iso.also_in;
+  a.region = region.id;
+  a.region_name = region.name;
+  a.site = site.id;
+  a.area = o.area;
+  a.model_effective_mass = ModelEffectiveMass(params);
+  a.iso_effective_mass = region.mass;
+  if (region.id != kModelRegion)
+    a.warnings.push_back(fmt::format(
+        "the impact models are of a lower arm: this verdict for the {} uses the forearm's "
+        "tissue, inertia and effective mass ({:.4g} kg against the region's {:.4g} kg)",
+        region.name, a.model_effective_mass, region.mass));
+  if (res.status != SimStatus::kOk) {
+    a.verdict = Verdict::kInvalid;
+    a.reasons.push_back(
+        fmt::format("the simulation failed ({}): {}", SimStatusName(res.status), res.message));
+    return a;
+  }
+  a.run = CheckRun(a.model, sc, res.metrics);
+  for (const auto& w : a.run.domain) a.warnings.push_back("outside the validated domain: " + w);
+
+  const std::string table = fmt::format("{}, Table A.2", region.edition);
+  const std::string note = fmt::format("{}, Table A.2 (transient = {:g} x quasi-static)",
+                                       region.edition, region.transient_factor);
+  ForEachCriterion(region, site, res.metrics, o.area, [&](Kind k, double value, double limit) {
+    switch (k) {
+      case Kind::kTransientForce:
+        a.criteria.push_back(
+            MakeCriterion("transient_force", "transient force", "N", value, limit, false, note));
+        break;
+      case Kind::kTransientPressure:
+        a.criteria.push_back(MakeCriterion("transient_pressure", "transient pressure", "N/cm^2",
+                                           value, limit, false, note));
+        break;
+      case Kind::kQsForce:
+        a.criteria.push_back(MakeCriterion("quasi_static_force", "quasi-static force", "N", value,
+                                           limit, false, table));
+        break;
+      case Kind::kQsPressure:
+        a.criteria.push_back(MakeCriterion("quasi_static_pressure", "quasi-static pressure",
+                                           "N/cm^2", value, limit, false, table));
+        break;
+    }
+  });
+  bool all_pass = true;
+  for (std::size_t i = 0; i < a.criteria.size(); ++i) {
+    const SafetyCriterion& c = a.criteria[i];
+    if (a.governing < 0 || c.margin < a.criteria[a.governing].margin)
+      a.governing = static_cast<int>(i);
+    if (!c.pass) {
+      all_pass = false;
+      a.reasons.push_back(fmt::format("{} {:.6g} {} exceeds the limit {:.6g} {} ({})", c.quantity,
+                                      c.value, c.unit, c.limit, c.unit, c.source));
+    }
+  }
+  if (!a.run.valid()) {
+    a.verdict = Verdict::kInvalid;
+    a.reasons = a.run.invalid;  // a cut-short or broken run gives no verdict at all
+  } else {
+    a.verdict = all_pass ? Verdict::kPass : Verdict::kFail;
+  }
+  return a;
+}
+
+Assessment Assess(const ModelParams& params, const Scenario& sc, const IsoData& iso,
+                  const AssessOptions& o, Workspace& ws) {
+  (void)ResolveRegion(iso, o);  // bad input fails before simulating
+  SimOptions opt;
+  opt.store_samples = false;
+  Assessment a = JudgeRun(params, sc, Simulate(params, sc, opt, ws), iso, o);
+  if (!o.energy || a.status != SimStatus::kOk) return a;
+  const EnergyResult e = EnergyTransferred(params, sc, opt, ws);
+  if (e.status != SimStatus::kOk) {
+    a.status = e.status;
+    a.message = e.message;
+    a.verdict = Verdict::kInvalid;
+    a.reasons = {
+        fmt::format("the energy simulation failed ({}): {}", SimStatusName(e.status), e.message)};
+    return a;
+  }
+  a.energy = e.work;
+  // ISO's energy limit is that of the governing transient limit (pressure x area when it
+  // is the smaller force): E = F_lim^2 / (2k).
+  const BodyRegion& region = iso.Region(o.region);
+  const ForceLimit flim = TransientForceLimit(region, o.site, o.area);
+  const std::string source =
+      fmt::format("{}, Annex A: E = F^2/(2k), F the {}-governed transient limit, k of Table A.3",
+                  region.edition, flim.governing);
+  a.criteria.push_back(MakeCriterion("energy", "energy transferred", "J", e.work,
+                                     flim.value * flim.value / (2 * region.stiffness), true,
+                                     source));
+  if (o.area)
+    a.criteria.push_back(MakeCriterion("energy_density", "energy density", "J/cm^2",
+                                       e.work / *o.area, kSoftTissueEnergyDensity, true,
+                                       "soft-tissue threshold, B. Povše et al., IEEE BioRob 2010 "
+                                       "(after DLR)"));
+  for (const auto& c : a.criteria)
+    if (c.informative && !c.pass)
+      a.warnings.push_back(
+          fmt::format("{} {:.4g} {} is above {:.4g} {} ({}): informative, not part "
+                      "of the verdict",
+                      c.quantity, c.value, c.unit, c.limit, c.unit, c.source));
+  return a;
+}
+
+VerdictSummary JudgeSummary(ModelKind kind, const BodyRegion& region, const SpecificArea& site,
+                            const Scenario& sc, const Metrics& m, std::optional<double> area) {
+  VerdictSummary v{Verdict::kPass, 1e300};
+  ForEachCriterion(region, site, m, area, [&](Kind, double value, double limit) {
+    if (!(value <= limit)) v.verdict = Verdict::kFail;
+    v.margin = std::min(v.margin, Margin(value, limit));
+  });
+  if (RunFlags(kind, sc, m) & kRunInvalidMask) v.verdict = Verdict::kInvalid;
+  return v;
+}
+
+// ------------------------------------------------------------------------------ JSON
+
+namespace {
+
+using nlohmann::json;
+
+json Opt(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+
+json CriterionJson(const SafetyCriterion& c) {
+  return {{"id", c.id},        {"quantity", c.quantity},
+          {"unit", c.unit},    {"value", c.value},
+          {"limit", c.limit},  {"margin", c.margin},
+          {"pass", c.pass},    {"informative", c.informative},
+          {"source", c.source}};
+}
+
+json ToJson(const Assessment& a) {
+  json criteria = json::array();
+  for (const auto& c : a.criteria) criteria.push_back(CriterionJson(c));
+  const Metrics& m = a.metrics;
+  const SafetyCriterion* gov = a.governing >= 0 ? &a.criteria[a.governing] : nullptr;
+  json energy = nullptr;
+  if (a.energy)
+    energy = {{"transferred", *a.energy},
+              {"definition",
+               "work of the contact force along the robot's motion, integral of F ds/dt dt"},
+              {"density", a.area ? json(*a.energy / *a.area) : json(nullptr)}};
+  return {{"verdict", std::string(VerdictName(a.verdict))},
+          {"pass", a.verdict == Verdict::kPass},
+          {"reasons", a.reasons},
+          {"warnings", a.warnings},
+          {"model", std::string(ModelName(a.model))},
+          {"standard", a.standard},
+          {"also_in", a.also_in},
+          {"region", a.region},
+          {"region_name", a.region_name},
+          {"site", a.site},
+          {"area", Opt(a.area)},
+          {"depth", a.scenario.robot.depth},
+          {"decel", a.scenario.robot.decel},
+          {"speed", a.scenario.robot.ContactSpeed()},
+          {"contact", std::string(ContactName(a.scenario.contact))},
+          {"t_end", a.scenario.t_end},
+          {"status", std::string(SimStatusName(a.status))},
+          {"t_imp", m.t_imp},
+          {"peak_force", m.peak_force},
+          {"t_peak_force", m.t_peak_force},
+          {"peak_pressure", a.area ? json(m.peak_force / *a.area) : json(nullptr)},
+          {"final_force", m.final_force},
+          {"final_force_rate", m.final_force_rate},
+          {"max_rotation", m.max_rotation},
+          {"criteria", criteria},
+          {"governing", gov ? json(gov->quantity) : json(nullptr)},
+          {"margin", gov ? json(gov->margin) : json(nullptr)},
+          {"run",
+           {{"truncated", a.run.truncated()},
+            {"geometry_valid", a.run.geometry_valid()},
+            {"in_domain", a.run.in_domain()},
+            {"invalid", a.run.invalid},
+            {"domain", a.run.domain}}},
+          {"effective_mass", {{"model", a.model_effective_mass}, {"iso", a.iso_effective_mass}}},
+          {"energy", energy}};
+}
+
+}  // namespace
+
+std::string AssessmentJson(const Assessment& a, int indent) { return ToJson(a).dump(indent); }
+
+std::string LimitJson(const LimitResult& r, int indent) {
+  const Assessment& a = r.at;
+  json j{{"verdict", std::string(VerdictName(r.verdict))},
+         {"reasons", a.reasons},
+         {"bound", r.bound},
+         {"model", std::string(ModelName(a.model))},
+         {"standard", a.standard},
+         {"region", a.region},
+         {"site", a.site},
+         {"area", Opt(a.area)},
+         {"decel", a.scenario.robot.decel},
+         {"max_depth", r.max_depth},
+         {"depth", Opt(r.depth)},
+         {"speed", Opt(r.speed)},
+         {"force_limit", r.force_limit.value},
+         {"force_limit_governing", r.force_limit.governing},
+         {"transient_force_limit", r.force_limit.force},
+         {"transient_pressure_force_limit", Opt(r.force_limit.pressure_force)},
+         {"peak_force", a.metrics.peak_force},
+         {"peak_force_depth", a.scenario.robot.depth},
+         {"governing", a.governing >= 0 ? json(a.criteria[a.governing].quantity) : json(nullptr)},
+         {"max_rotation", a.metrics.max_rotation},
+         {"rel_tol", r.rel_tol},
+         {"simulations", r.simulations},
+         {"iso_speed_rigid_robot", r.iso_speed_rigid_robot},
+         {"warnings", a.warnings},
+         {"assessment", ToJson(a)},
+         {"beyond", r.beyond ? ToJson(*r.beyond) : json(nullptr)}};
+  return j.dump(indent);
+}
+
+}  // namespace hrimpact

@@ -1,0 +1,162 @@
+// The FMU archive: modelDescription.xml (well-formed, unique value references, the
+// variables' names and attributes), the ZIP container, the exported symbols, the CLI.
+#include <gtest/gtest.h>
+
+#include <regex>
+#include <set>
+
+#include "cli_support.hpp"
+#include "hrimpact/fmu/fmu.hpp"
+#include "util/zip_store.hpp"
+
+namespace hrimpact {
+namespace {
+
+using testing::RunCli;
+using testing::TempDir;
+
+std::vector<std::string> Names(const std::string& xml, const std::string& causality) {
+  std::vector<std::string> out;
+  const std::regex var("<ScalarVariable name=\"([^\"]+)\"[^>]*causality=\"" + causality + "\"");
+  for (auto it = std::sregex_iterator(xml.begin(), xml.end(), var); it != std::sregex_iterator();
+       ++it)
+    out.push_back((*it)[1]);
+  return out;
+}
+
+TEST(FmuArchive, ModelDescriptionHasTheExactVariables) {
+  FmuConfig c;
+  c.params = ModelParams(ModelKind::kHuman);
+  c.motion = FmuMotion::kReactive;
+  const std::string xml = ModelDescriptionXml(c);
+  using V = std::vector<std::string>;
+  EXPECT_EQ(Names(xml, "output"),
+            (V{"force", "render_force", "x", "disp", "vel", "phi1", "omega1", "phi2", "omega2",
+               "peak_force", "max_disp", "mode1", "mode2", "s"}));
+  EXPECT_EQ(Names(xml, "parameter"), (V{"speed",        "detect_force",
+                                        "latency",      "brake",
+                                        "after",        "retract_speed",
+                                        "m1",           "l1",
+                                        "r1",           "m2",
+                                        "l2",           "r2",
+                                        "phi0",         "r",
+                                        "Kr",           "br",
+                                        "b1",           "b2",
+                                        "K1",           "K2",
+                                        "haptic_scale", "force_max",
+                                        "rtol",         "contact"}));
+  EXPECT_TRUE(Names(xml, "input").empty());
+
+  c.params = ModelParams(ModelKind::kPmla);
+  c.motion = FmuMotion::kDriven;
+  const std::string driven = ModelDescriptionXml(c);
+  EXPECT_EQ(Names(driven, "input"), (V{"s", "v"}));
+  EXPECT_EQ(Names(driven, "output"), (V{"force", "render_force", "x", "disp", "vel", "phi", "omega",
+                                        "peak_force", "max_disp", "mode"}));
+  // Inputs have a start value and no initial attribute; parameters are exact; outputs
+  // calculated (FMI 2.0 §2.2.7).
+  EXPECT_TRUE(std::regex_search(driven, std::regex("name=\"s\"[^>]*causality=\"input\" "
+                                                   "variability=\"continuous\">\\s*<Real "
+                                                   "unit=\"m\" start=\"0\"/>")));
+  EXPECT_TRUE(std::regex_search(driven, std::regex("name=\"Kr\"[^>]*causality=\"parameter\" "
+                                                   "variability=\"fixed\" initial=\"exact\">"
+                                                   "\\s*<Real unit=\"N/m\" start=\"5000\"/>")));
+  EXPECT_TRUE(std::regex_search(driven, std::regex("name=\"mode\"[^>]*causality=\"output\" "
+                                                   "variability=\"discrete\" "
+                                                   "initial=\"calculated\">\\s*<Integer/>")));
+  EXPECT_NE(driven.find("<Unit name=\"N.m.s/rad\"><BaseUnit kg=\"1\" m=\"2\" s=\"-1\" "
+                        "rad=\"-1\"/></Unit>"),
+            std::string::npos);
+  EXPECT_NE(driven.find("canGetAndSetFMUstate=\"true\""), std::string::npos);
+  EXPECT_NE(driven.find("needsExecutionTool=\"false\""), std::string::npos);
+}
+
+TEST(FmuArchive, GuidIsStableAndFollowsTheParameters) {
+  FmuConfig a, b;
+  EXPECT_EQ(FmuGuid(a), FmuGuid(b));
+  EXPECT_TRUE(
+      std::regex_match(FmuGuid(a), std::regex("\\{[0-9a-f]{8}(-[0-9a-f]{4}){3}-[0-9a-f]{12}\\}")));
+  b.params.Set("Kr", 5000.5);
+  EXPECT_NE(FmuGuid(a), FmuGuid(b));
+  b = a;
+  b.contact = Contact::kUnilateral;
+  EXPECT_NE(FmuGuid(a), FmuGuid(b));
+  b = a;
+  b.motion = FmuMotion::kDriven;
+  EXPECT_NE(FmuGuid(a), FmuGuid(b));
+}
+
+TEST(FmuArchive, Crc32MatchesTheStandardCheckValue) {
+  EXPECT_EQ(Crc32("123456789"), 0xCBF43926U);  // the CRC-32/ISO-HDLC check value
+  EXPECT_EQ(Crc32(""), 0U);
+}
+
+TEST(FmuArchive, CliWritesAWellFormedFmuThatUnzipAccepts) {
+  const auto dir = TempDir("fmu_archive");
+  for (const std::string args :
+       {"--model pmla --motion driven --contact unilateral", "--model human --motion decel",
+        "--model pmla --motion reactive --speed 0.3 --detect-force 40N --latency 0.005"}) {
+    SCOPED_TRACE(args);
+    const auto fmu = dir / "m.fmu";
+    const auto r = RunCli("fmu " + args + " --out " + fmu.string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto x = dir / "x";
+    std::filesystem::remove_all(x);
+    ASSERT_EQ(std::system(("unzip -tq " + fmu.string() + " >/dev/null").c_str()), 0);
+    ASSERT_EQ(std::system(("unzip -q " + fmu.string() + " -d " + x.string()).c_str()), 0);
+    const auto xml = (x / "modelDescription.xml").string();
+    ASSERT_EQ(std::system(("xmllint --noout " + xml).c_str()), 0);
+    // Unique value references (xmllint pulls them out; sort | uniq -d prints repeats).
+    const std::string dup = "xmllint --xpath '//ScalarVariable/@valueReference' " + xml +
+                            " | tr ' ' '\\n' | grep . | sort | uniq -d | wc -l";
+    FILE* p = popen(dup.c_str(), "r");
+    char buf[32] = {};
+    ASSERT_TRUE(p && std::fgets(buf, sizeof buf, p));
+    pclose(p);
+    EXPECT_EQ(std::string(buf), "0\n");
+    EXPECT_TRUE(std::filesystem::exists(x / "resources" / "params.toml"));
+    EXPECT_TRUE(std::filesystem::exists(x / "resources" / "fmu.toml"));
+    // The resources give back the configuration the GUID was made from.
+    const FmuConfig back = LoadFmuResources((x / "resources").string());
+    std::ifstream in(xml);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    EXPECT_NE(ss.str().find("guid=\"" + FmuGuid(back) + "\""), std::string::npos);
+    const std::string so =
+        (x / "binaries" / "linux64" / (FmuModelIdentifier(back) + ".so")).string();
+    ASSERT_TRUE(std::filesystem::exists(so));
+    // Only the FMI functions are exported.
+    const std::string others =
+        "nm -D --defined-only " + so + " | awk '{print $3}' | grep -v '^fmi2' | wc -l";
+    p = popen(others.c_str(), "r");
+    ASSERT_TRUE(p && std::fgets(buf, sizeof buf, p));
+    pclose(p);
+    EXPECT_EQ(std::string(buf), "0\n");
+  }
+}
+
+TEST(FmuArchive, CliRefusesBadFlagsWithoutWritingAFile) {
+  const auto dir = TempDir("fmu_bad");
+  const auto out = (dir / "m.fmu").string();
+  struct Case {
+    std::string args, message;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"--model pmla --motion bogus", "--motion: unknown motion 'bogus'"},
+           {"--model pmla --motion driven --depth 20mm", "a flag of another motion"},
+           {"--model pmla --set Kr=-5", "Kr"},
+           {"--model pmla --haptic-scale 2", "haptic_scale = 2 must be in (0, 1]"},
+           {"--model pmla --motion reactive --latency -1", "--latency"},
+       }) {
+    const auto r = RunCli("fmu " + c.args + " --out " + out);
+    EXPECT_EQ(r.code, 2) << c.args;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << ": " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out)) << c.args;
+  }
+  const auto r = RunCli("fmu --model pmla --out " + (dir / "m.zip").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("must end in .fmu"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace hrimpact

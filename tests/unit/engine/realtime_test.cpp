@@ -1,0 +1,150 @@
+// RealtimeSession (docs/model.md §10): replay equivalence with the batch profile, refused
+// ticks, render force, built-in motions in steps, state snapshots.
+#include "hrimpact/core/realtime.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "hrimpact/core/error.hpp"
+
+namespace hrimpact {
+namespace {
+
+ProfileKnots SomeProfile() {
+  // An approach that slows, pauses a little deeper and comes back out (with v given).
+  std::vector<double> t, s, v;
+  for (int i = 0; i <= 120; ++i) {
+    const double tt = i * 1e-3;
+    t.push_back(tt);
+    s.push_back(0.3 * tt - 2.0 * tt * tt + 1e-4 * std::sin(200 * tt));
+    v.push_back(0.3 - 4.0 * tt + 0.02 * std::cos(200 * tt));
+  }
+  return MakeProfileKnots(t, s, v);
+}
+
+double Rel(double a, double b) { return std::abs(a - b) / std::max(1e-3, std::abs(b)); }
+
+TEST(Realtime, ReplayOfProfileKnotsEqualsBatchAtEveryKnot) {
+  for (ModelKind kind : {ModelKind::kPmla, ModelKind::kHuman}) {
+    for (Contact c : {Contact::kBilateral, Contact::kUnilateral}) {
+      const ProfileKnots k = SomeProfile();
+      Scenario sc{.robot = RobotMotion::Profile(k), .contact = c, .t_end = k.t.back()};
+      Workspace ws;
+      std::vector<Sample> batch;
+      const SimResult& res = SimulateAt(ModelParams(kind), sc, {}, ws, k.t, batch);
+      ASSERT_EQ(res.status, SimStatus::kOk) << res.message;
+      RealtimeSession session({.params = ModelParams(kind), .contact = c});
+      double peak = -1e300;
+      for (std::size_t i = 0; i < k.t.size(); ++i) {
+        const TickResult r = session.Step(k.t[i], k.s[i], k.v[i]);
+        ASSERT_EQ(r.status, i == 0 ? TickStatus::kFirst : TickStatus::kOk) << i;
+        const Sample& b = batch[i];
+        EXPECT_LT(Rel(r.force, b.force), 1e-9) << ModelName(kind) << " knot " << i;
+        EXPECT_LT(Rel(r.disp, b.disp), 1e-9) << i;
+        EXPECT_LT(Rel(r.vel, b.vel), 1e-9) << i;
+        EXPECT_LT(Rel(r.phi1, b.phi1), 1e-9) << i;
+        EXPECT_EQ(r.mode1, b.mode1) << i;
+        EXPECT_EQ(r.mode2, b.mode2) << i;
+        peak = std::max(peak, r.peak_force);
+      }
+      EXPECT_LT(Rel(peak, res.metrics.peak_force), 1e-9);
+      EXPECT_LT(Rel(session.metrics().peak_force, res.metrics.peak_force), 1e-9);
+    }
+  }
+}
+
+TEST(Realtime, LateRepeatedAndNonFiniteTicksAreRefusedStateUnchanged) {
+  RealtimeSession s({.params = ModelParams(ModelKind::kPmla)});
+  EXPECT_EQ(s.Step(0, 0, 0.3).status, TickStatus::kFirst);
+  const TickResult a = s.Step(0.001, 0.0003, 0.3);
+  ASSERT_EQ(a.status, TickStatus::kOk);
+  const SessionState before = s.GetState();
+  EXPECT_EQ(s.Step(0.001, 0.0004, 0.3).status, TickStatus::kLate);
+  EXPECT_EQ(s.Step(0.0005, 0.0004, 0.3).status, TickStatus::kLate);
+  EXPECT_EQ(s.Step(0.002, std::nan(""), 0.3).status, TickStatus::kNonFinite);
+  EXPECT_EQ(s.Step(std::numeric_limits<double>::infinity(), 0, 0).status, TickStatus::kNonFinite);
+  EXPECT_EQ(s.AdvanceTo(0.01).status, TickStatus::kWrongMode);
+  EXPECT_EQ(s.GetState().bytes, before.bytes);
+  EXPECT_EQ(s.time(), 0.001);
+  // Bilateral contact must start at the surface.
+  RealtimeSession b({.params = ModelParams(ModelKind::kPmla)});
+  EXPECT_EQ(b.Step(0, -0.01, 0.3).status, TickStatus::kBadStart);
+  EXPECT_TRUE(std::isnan(b.time()));
+}
+
+TEST(Realtime, UnilateralStartsAwayAndRendersScaledClampedForce) {
+  RealtimeSession s({.params = ModelParams(ModelKind::kHuman),
+                     .contact = Contact::kUnilateral,
+                     .haptic_scale = 0.5,
+                     .force_max = 10.0});
+  const double v = 0.3;
+  bool touched = false, clamped = false;
+  for (int k = 0; k <= 200; ++k) {
+    const double t = k * 1e-3, sp = -0.005 + v * t;  // 5 mm away at t = 0
+    const TickResult r = s.Step(t, sp, v);
+    ASSERT_TRUE(r.status == TickStatus::kOk || r.status == TickStatus::kFirst);
+    if (sp < 0) EXPECT_EQ(r.force, 0.0) << t;
+    EXPECT_EQ(r.render_force, std::min(10.0, std::max(0.0, 0.5 * r.force)));
+    touched = touched || r.force > 0;
+    clamped = clamped || r.render_force == 10.0;
+    for (std::size_t i = 0; i < r.n_events; ++i)
+      if (r.events[i].kind == Event::Kind::kContactRegained)
+        EXPECT_NEAR(r.events[i].t, 0.005 / v, 1e-9);
+  }
+  EXPECT_TRUE(touched);
+  EXPECT_TRUE(clamped);
+}
+
+TEST(Realtime, BuiltInMotionAdvancedInStepsMatchesBatch) {
+  const ReactiveParams rp{.speed = 0.3, .detect_force = 25, .latency = 0.008, .brake = 4};
+  Scenario sc{.robot = RobotMotion::Reactive(rp), .t_end = 0.3};
+  Workspace ws;
+  SimOptions opt;
+  opt.store_samples = false;
+  const Metrics mb = Simulate(ModelParams(ModelKind::kPmla), sc, opt, ws).metrics;
+  RealtimeSession s({.params = ModelParams(ModelKind::kPmla), .motion = sc.robot});
+  EXPECT_EQ(s.AdvanceTo(0).status, TickStatus::kOk);
+  bool detected = false;
+  for (int k = 1; k <= 300; ++k) {
+    const TickResult r = s.AdvanceTo(k * 1e-3);
+    ASSERT_EQ(r.status, TickStatus::kOk);
+    for (std::size_t i = 0; i < r.n_events; ++i)
+      if (r.events[i].kind == Event::Kind::kDetect) {
+        detected = true;
+        EXPECT_NEAR(r.events[i].t, *mb.t_detect, 1e-7);
+        EXPECT_GT(r.events[i].t, (k - 1) * 1e-3);
+      }
+  }
+  EXPECT_TRUE(detected);
+  const Metrics& m = s.metrics();
+  EXPECT_LT(Rel(m.peak_force, mb.peak_force), 1e-6);
+  EXPECT_LT(Rel(m.max_disp, mb.max_disp), 1e-6);
+  EXPECT_LT(Rel(m.stop_depth, mb.stop_depth), 1e-6);
+  EXPECT_NEAR(m.final_force, mb.final_force, 1e-5 * std::abs(mb.peak_force));
+}
+
+TEST(Realtime, GetSetStateRollsBack) {
+  RealtimeSession s(
+      {.params = ModelParams(ModelKind::kPmla), .motion = RobotMotion::Decel(0.02, 3.0)});
+  s.AdvanceTo(0.02);
+  const SessionState st = s.GetState();
+  const TickResult a = s.AdvanceTo(0.05);
+  s.AdvanceTo(0.08);
+  ASSERT_TRUE(s.SetState(st));
+  const TickResult b = s.AdvanceTo(0.05);
+  EXPECT_EQ(a.force, b.force);
+  EXPECT_EQ(a.phi1, b.phi1);
+  RealtimeSession other({.params = ModelParams(ModelKind::kHuman)});
+  EXPECT_FALSE(other.SetState(st));
+}
+
+TEST(Realtime, InvalidConfigurationThrows) {
+  EXPECT_THROW(RealtimeSession({.haptic_scale = 1.5}), InputError);
+  EXPECT_THROW(RealtimeSession({.force_max = 0}), InputError);
+  EXPECT_THROW(RealtimeSession({.max_steps_per_tick = 0}), InputError);
+}
+
+}  // namespace
+}  // namespace hrimpact

@@ -1,0 +1,132 @@
+// Zero heap allocations per simulation once a workspace exists.
+//
+// The global operator new/delete are replaced by counting versions. The count is only
+// read around the code under test, so other tests in this binary are unaffected (they
+// merely bump the counter). This is a count, not a timing.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+#include <vector>
+
+#include "hrimpact/core/params.hpp"
+#include "hrimpact/core/simulate.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return std::malloc(n ? n : 1);
+}
+void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return std::malloc(n ? n : 1);
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
+void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
+
+namespace hrimpact {
+namespace {
+
+long AllocationsDuring(const auto& fn) {
+  const long before = g_allocations.load();
+  fn();
+  return g_allocations.load() - before;
+}
+
+struct AllocCase {
+  ModelKind kind;
+  Contact contact;
+  bool samples;
+};
+
+class AllocTest : public ::testing::TestWithParam<AllocCase> {};
+
+TEST_P(AllocTest, NoAllocationOnceTheWorkspaceHasGrown) {
+  const AllocCase c = GetParam();
+  const ModelParams params(c.kind);
+  SimOptions opt;
+  opt.rtol = 1e-6;
+  opt.store_samples = c.samples;
+  Workspace ws;
+  // Warm-up: the first calls grow the workspace's sample and event buffers.
+  Scenario warm{.robot = {.depth = 0.03, .decel = 1.0}, .contact = c.contact, .t_end = 0.5};
+  ASSERT_EQ(Simulate(params, warm, opt, ws).status, SimStatus::kOk);
+
+  // The counter works: a fresh workspace must allocate when it stores samples/events.
+  if (c.samples) {
+    const long fresh = AllocationsDuring([&] {
+      Workspace ws2;
+      Simulate(params, warm, opt, ws2);
+    });
+    EXPECT_GT(fresh, 0);
+  }
+
+  // Pass 1 over a grid may still grow the buffers (a scenario with more events); pass 2
+  // over the same grid, and any repeat, must allocate nothing at all.
+  std::vector<Scenario> grid;
+  for (double h : {0.005, 0.01, 0.02, 0.03})
+    for (double a : {1.0, 2.0, 3.0, 5.0})
+      grid.push_back({.robot = {.depth = h, .decel = a}, .contact = c.contact, .t_end = 0.5});
+  for (const Scenario& sc : grid) {
+    const SimResult& r = Simulate(params, sc, opt, ws);
+    ASSERT_EQ(r.status, SimStatus::kOk) << r.message;
+    if (c.samples)
+      EXPECT_EQ(r.samples.size(), 501u);
+    else
+      EXPECT_TRUE(r.samples.empty());
+  }
+  for (const Scenario& sc : grid) {
+    const long n = AllocationsDuring([&] { Simulate(params, sc, opt, ws); });
+    EXPECT_EQ(n, 0) << "h=" << sc.robot.depth << " a=" << sc.robot.decel;
+  }
+  EXPECT_EQ(AllocationsDuring([&] {
+              for (int i = 0; i < 10; ++i) Simulate(params, warm, opt, ws);
+            }),
+            0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, AllocTest,
+                         ::testing::Values(AllocCase{ModelKind::kPmla, Contact::kBilateral, true},
+                                           AllocCase{ModelKind::kPmla, Contact::kBilateral, false},
+                                           AllocCase{ModelKind::kPmla, Contact::kUnilateral, true},
+                                           AllocCase{ModelKind::kHuman, Contact::kBilateral, true},
+                                           AllocCase{ModelKind::kHuman, Contact::kBilateral, false},
+                                           AllocCase{ModelKind::kHuman, Contact::kUnilateral,
+                                                     true}));
+
+// A failed simulation (message formatted) may allocate; a valid one after it must not
+// need to again beyond the message buffer it already holds.
+TEST(AllocTest, FailureMessageDoesNotLeakIntoLaterRuns) {
+  const ModelParams params(ModelKind::kPmla);
+  SimOptions opt;
+  opt.rtol = 1e-6;
+  Workspace ws;
+  Scenario ok{.robot = {.depth = 0.02, .decel = 3.0}};
+  Simulate(params, ok, opt, ws);
+  Scenario bad{.robot = {.depth = -1.0, .decel = 3.0}};
+  EXPECT_EQ(Simulate(params, bad, opt, ws).status, SimStatus::kInvalidInput);
+  EXPECT_FALSE(ws.result.message.empty());
+  EXPECT_EQ(AllocationsDuring([&] { Simulate(params, ok, opt, ws); }), 0);
+  EXPECT_TRUE(ws.result.message.empty());
+}
+
+}  // namespace
+}  // namespace hrimpact
