@@ -8,8 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_common.hpp"
+#include "hrimpact/core/error.hpp"
 #include "hrimpact/assessment.hpp"
-#include "hrimpact/error.hpp"
 #include "motion_flags.hpp"
 
 namespace hrimpact::wasm {

@@ -9,8 +9,8 @@
 #include <string_view>
 #include <vector>
 
-#include "hrimpact/params.hpp"
-#include "hrimpact/simulate.hpp"
+#include "hrimpact/core/params.hpp"
+#include "hrimpact/core/simulate.hpp"
 
 namespace hrimpact::wasm {
 
