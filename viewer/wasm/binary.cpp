@@ -10,10 +10,10 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_common.hpp"
-#include "hrimpact/error.hpp"
-#include "hrimpact/metrics_json.hpp"
-#include "hrimpact/motion.hpp"
-#include "hrimpact/params.hpp"
+#include "hrimpact/core/error.hpp"
+#include "hrimpact/core/metrics_json.hpp"
+#include "hrimpact/core/motion.hpp"
+#include "hrimpact/core/params.hpp"
 
 namespace hrimpact::wasm {
 namespace {
@@ -56,8 +56,10 @@ struct Answer {
   }
   void Null(std::size_t k) { kind[k] = MetricKind::kNull; }
   void Optional(std::size_t k, const std::optional<double>& v) {
-    if (v) Number(k, *v);
-    else Null(k);
+    if (v)
+      Number(k, *v);
+    else
+      Null(k);
   }
   void Text(std::size_t k, std::string_view s) {
     kind[k] = MetricKind::kText;
@@ -82,8 +84,7 @@ const std::array<std::string_view, 2> kAfterNames = {AfterStopName(AfterStop::kH
                                                      AfterStopName(AfterStop::kRetract)};
 
 template <std::size_t N>
-std::string Name(double code, const std::array<std::string_view, N>& names,
-                 const char* fallback) {
+std::string Name(double code, const std::array<std::string_view, N>& names, const char* fallback) {
   if (std::isnan(code)) return fallback;
   if (!(code >= 0 && code < static_cast<double>(N)))
     throw InputError("request: a name's index out of range");
@@ -147,8 +148,10 @@ void MotionMetrics(const RobotMotion& r, Answer& a) {
     a.Number(Key("latency"), r.reactive.latency);
     a.Number(Key("brake"), r.reactive.brake);
     a.Text(Key("after"), AfterStopName(r.reactive.after));
-    if (r.reactive.after == AfterStop::kRetract) a.Number(Key("retract_speed"), r.reactive.retract_speed);
-    else a.Null(Key("retract_speed"));
+    if (r.reactive.after == AfterStop::kRetract)
+      a.Number(Key("retract_speed"), r.reactive.retract_speed);
+    else
+      a.Null(Key("retract_speed"));
   } else if (r.kind == MotionKind::kProfile && r.profile) {
     a.Number(Key("knots"), static_cast<double>(r.profile->t.size()));
   }
@@ -242,9 +245,10 @@ std::string SimulateBinary(const std::string&) {
   Metrics(req.params.kind(), req.scenario, res, a);
   JoinTexts(a);
   const SampleStore& st = Store();
-  a.header = {Address(st.data.data()), static_cast<double>(st.count), Address(a.num.data()),
-              Address(a.kind.data()),  Address(a.events.data()),     static_cast<double>(res.events.size()),
-              Address(a.text.data()),  static_cast<double>(a.text.size())};
+  a.header = {Address(st.data.data()),  static_cast<double>(st.count),
+              Address(a.num.data()),    Address(a.kind.data()),
+              Address(a.events.data()), static_cast<double>(res.events.size()),
+              Address(a.text.data()),   static_cast<double>(a.text.size())};
   return "";
 }
 

@@ -9,7 +9,7 @@
 
 #include "cli_common.hpp"
 #include "hrimpact/core/error.hpp"
-#include "hrimpact/assessment.hpp"
+#include "hrimpact/safety/assessment.hpp"
 #include "motion_flags.hpp"
 
 namespace hrimpact::wasm {
