@@ -136,16 +136,19 @@ try {
   // 4. A control change re-simulates and redraws the plot.
   const change = await tab.evaluate(() => {
     const v = window.hrimpactViewer;
-    const before = { sims: v.simulations, redraws: v.plots.force.redraws, peak: v.run.metrics.peak_force };
+    const before = { sims: v.simulations, redraws: v.plots.force.redraws, peak: v.run.metrics.peak_force,
+      binary: window.hrimpact.paths.binary };
     const kr = document.getElementById('p_Kr');
     kr.value = String(Number(kr.value) * 1.5);
     kr.dispatchEvent(new Event('change', { bubbles: true }));
+    const binary = window.hrimpact.paths.binary;
     const direct = window.hrimpact.simulate(v.request).metrics.peak_force;
-    return { before, sims: v.simulations, redraws: v.plots.force.redraws, peak: v.run.metrics.peak_force, direct };
+    return { before, sims: v.simulations, redraws: v.plots.force.redraws, peak: v.run.metrics.peak_force, direct, binary };
   });
   check('control change re-simulates', change.sims === change.before.sims + 1 && change.peak !== change.before.peak &&
     change.peak === change.direct, JSON.stringify(change));
   check('control change redraws the plot', change.redraws > change.before.redraws, JSON.stringify(change));
+  check('the controls\' request takes the binary path', change.binary === change.before.binary + 1, JSON.stringify(change));
 
   // 5. The verdict badge shows the library's assessment, the CLI's `assess` verdict.
   const badge = await tab.evaluate(() => document.getElementById('badge').textContent);

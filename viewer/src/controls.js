@@ -29,7 +29,7 @@ function number(id, value, step = 'any') {
 
 // Motion fields: [id, label, default, unit, request key, display -> request value].
 const DECEL_FIELDS = [
-  ['depth', 'stop depth h', 20, 'mm', (v) => `${v}mm`],
+  ['depth', 'stop depth h', 20, 'mm', (v) => v / 1000],  // SI numbers: the binary path
   ['decel', 'deceleration a', 3, 'm/s²', (v) => v],
 ];
 const REACTIVE_FIELDS = [
