@@ -74,9 +74,9 @@ try {
   const sim = await timeCalls('simulate', REQUEST);
   const simJson = await timeCalls('simulateJson', REQUEST);
   // The page's own request (every parameter of the controls given, as a control change
-  // sends it).
+  // sends it), over the native run's window.
   const pageRequest = await tab.evaluate(() => window.hrimpactViewer.request);
-  const simPage = await timeCalls('simulate', { ...pageRequest, rtol: 1e-6 });
+  const simPage = await timeCalls('simulate', { ...pageRequest, rtol: 1e-6, t_end: 0.5 });
   // Playback: frames per second and scene renders per second while playing at 1/50.
   const fps = await tab.evaluate(async () => {
     const v = window.hrimpactViewer;
