@@ -12,6 +12,7 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <random>
 #include <set>
 
 #include "hrimpact/core/error.hpp"
@@ -138,6 +139,19 @@ std::string ReadFileBounded(const std::string& path, std::size_t max_bytes, std:
 AtomicFile::AtomicFile(const std::string& path) : path_(path) {
   fs::path dir;
   const mode_t old_mode = CheckTarget(path, dir);
+  const mode_t mode = old_mode ? old_mode : (0666 & ~Umask());
+  // First choice: an unnamed file in the target's folder (O_TMPFILE). It has no name
+  // until Commit() links it, so a process killed by any signal, SIGKILL included, leaves
+  // nothing behind: the kernel frees it with the last descriptor.
+#ifdef O_TMPFILE
+  fd_ = ::open(dir.c_str(), O_TMPFILE | O_WRONLY | O_CLOEXEC, mode);
+  if (fd_ >= 0) {
+    dir_ = dir.string();
+    ::fchmod(fd_, mode);  // O_TMPFILE's mode is filtered by the umask; keep the old one
+    return;
+  }
+#endif
+  // A file system without O_TMPFILE: a named temp file, removed at exit or signal.
   // The temp name: hidden, the target's name (cut to fit NAME_MAX), random suffix.
   std::string name = fs::path(path).filename().string().substr(0, 200);
   std::string tmpl = (dir / ("." + name + ".tmp.XXXXXX")).string();
@@ -148,7 +162,30 @@ AtomicFile::AtomicFile(const std::string& path) : path_(path) {
                                  Shown(dir.string()), std::strerror(errno)));
   tmp_ = tmpl;
   temps::Add(tmp_);
-  ::fchmod(fd_, old_mode ? old_mode : (0666 & ~Umask()));
+  ::fchmod(fd_, mode);
+}
+
+// Gives the unnamed file a hidden temp name beside the target (linkat of its /proc
+// descriptor, which needs no privilege), so that Commit() can rename it into place.
+// The name exists only between this call and that rename.
+bool AtomicFile::LinkAnonymous() {
+  const std::string proc = fmt::format("/proc/self/fd/{}", fd_);
+  const std::string name = fs::path(path_).filename().string().substr(0, 200);
+  static constexpr char kAlphabet[] = "abcdefghijklmnopqrstuvwxyz0123456789";
+  std::random_device random;
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    std::string suffix(8, 'x');
+    for (char& c : suffix) c = kAlphabet[random() % (sizeof kAlphabet - 1)];
+    const std::string tmpl = (fs::path(dir_) / ("." + name + ".tmp." + suffix)).string();
+    std::lock_guard<std::mutex> lock(temps::Mutex());
+    if (::linkat(AT_FDCWD, proc.c_str(), AT_FDCWD, tmpl.c_str(), AT_SYMLINK_FOLLOW) == 0) {
+      tmp_ = tmpl;
+      temps::Add(tmp_);
+      return true;
+    }
+    if (errno != EEXIST) return false;
+  }
+  return false;
 }
 
 AtomicFile::~AtomicFile() {
@@ -166,9 +203,11 @@ void AtomicFile::Fail(const std::string& why) {
     std::lock_guard<std::mutex> lock(temps::Mutex());
     if (fd_ >= 0) ::close(fd_);
     fd_ = -1;
-    ::unlink(tmp_.c_str());
-    temps::Forget(tmp_);
-    tmp_.clear();
+    if (!tmp_.empty()) {
+      ::unlink(tmp_.c_str());
+      temps::Forget(tmp_);
+      tmp_.clear();
+    }
   }
   throw InputError(fmt::format("{}: {}", Shown(path_), why));
 }
@@ -200,6 +239,9 @@ void AtomicFile::Commit() {
   if (fd_ < 0) return;
   WriteAll(buf_.data(), buf_.size());
   buf_.clear();
+  if (tmp_.empty() && !LinkAnonymous())
+    Fail(fmt::format("cannot name the new file in folder '{}' ({})", Shown(dir_),
+                     std::strerror(errno)));
   if (::close(fd_) != 0) {
     fd_ = -1;
     Fail(fmt::format("write failed ({})", std::strerror(errno)));

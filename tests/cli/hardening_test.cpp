@@ -35,6 +35,7 @@ namespace fs = std::filesystem;
 using testing::CliResult;
 using testing::RunCli;
 using testing::RunShell;
+using testing::SomeoneWritesIn;
 using testing::TempDir;
 using testing::WriteText;
 
@@ -329,10 +330,10 @@ pid_t Start(const std::string& args, const fs::path& err) {
   return pid;
 }
 
-// Waits until a temp entry appears in `dir` (the run is writing), at most 60 s.
+// Waits until the run writes in `dir` (a temp entry, or an unnamed file open), at most 60 s.
 bool WaitForTemp(const fs::path& dir, pid_t pid) {
   for (int i = 0; i < 6000; ++i) {
-    if (!Temps(dir).empty()) return true;
+    if (!Temps(dir).empty() || SomeoneWritesIn(dir)) return true;
     int st = 0;
     if (waitpid(pid, &st, WNOHANG) == pid) return false;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));

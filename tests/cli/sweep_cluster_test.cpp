@@ -164,11 +164,11 @@ int KillMidway(const std::string& launch, const fs::path& dir, int victim, int s
     ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
   }
-  // The temporary file appears once the sweep runs.
+  // The output is open once the sweep runs.
   pid_t target = 0;
   for (int i = 0; i < 400 && target == 0; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(25));
-    if (Entries(dir).empty()) continue;
+    if (!testing::SomeoneWritesIn(dir)) continue;
     target = victim < 0 ? mpirun : RankPid(mpirun, victim);
   }
   EXPECT_NE(target, 0) << "the sweep did not start";
@@ -181,13 +181,18 @@ int KillMidway(const std::string& launch, const fs::path& dir, int victim, int s
   return st;
 }
 
-// A sweep interrupted by SIGTERM or SIGINT leaves neither output nor temporary file.
+// A sweep interrupted by SIGTERM or SIGINT leaves neither output nor temporary file;
+// killed outright (SIGKILL: no handler runs) neither, as its output has no name yet.
 TEST(SweepParts, ASignalMidwayLeavesNoFile) {
   const fs::path dir = testing::TempDir("sweep_signal");
-  for (const int sig : {SIGTERM, SIGINT}) {
+  for (const int sig : {SIGTERM, SIGINT, SIGKILL}) {
     const int st = KillMidway("", dir, -1, sig);
-    // The tool's signal exit: temps removed, then exit 128 + signal (docs/robustness.md).
-    EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 128 + sig) << st;
+    if (sig == SIGKILL) {
+      EXPECT_TRUE(WIFSIGNALED(st) && WTERMSIG(st) == SIGKILL) << st;
+    } else {
+      // The tool's signal exit: temps removed, then exit 128 + signal (docs/robustness.md).
+      EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 128 + sig) << st;
+    }
     EXPECT_EQ(Entries(dir), std::vector<std::string>{}) << "signal " << sig;
   }
   fs::remove_all(dir);
@@ -279,7 +284,7 @@ TEST(SweepMpi, AKilledOrTerminatedRankLeavesNoOutputAndFails) {
   struct Case {
     int victim, sig;
   };
-  for (const Case c : {Case{1, SIGKILL}, Case{0, SIGTERM}, Case{-1, SIGTERM}}) {
+  for (const Case c : {Case{1, SIGKILL}, Case{0, SIGKILL}, Case{0, SIGTERM}, Case{-1, SIGTERM}}) {
     const int st = KillMidway(Mpirun("-n 2 "), dir, c.victim, c.sig);
     EXPECT_FALSE(WIFEXITED(st) && WEXITSTATUS(st) == 0)
         << "rank " << c.victim << " signal " << c.sig << ": exit 0";

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <string_view>
 
 namespace hrimpact::testing {
 
@@ -55,6 +56,29 @@ inline std::filesystem::path TempDir(const std::string& name) {
 
 inline void WriteText(const std::filesystem::path& p, const std::string& text) {
   std::ofstream(p, std::ios::binary) << text;
+}
+
+/// Whether some process writes an unnamed file in `dir`: an output in progress, which has
+/// no name until it is complete (an O_TMPFILE shows in /proc/PID/fd as
+/// "DIR/#INODE (deleted)"). Files open under a name (a redirected stderr) do not count.
+inline bool SomeoneWritesIn(const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const std::string prefix = fs::canonical(dir, ec).string() + "/";
+  for (const auto& proc : fs::directory_iterator("/proc", ec)) {
+    const std::string pid = proc.path().filename().string();
+    if (pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::error_code ec_fd;
+    for (const auto& fd : fs::directory_iterator(proc.path() / "fd", ec_fd)) {
+      std::error_code ec_link;
+      const std::string target = fs::read_symlink(fd.path(), ec_link).string();
+      const std::string_view unnamed = " (deleted)";
+      if (!ec_link && target.rfind(prefix, 0) == 0 && target.size() > unnamed.size() &&
+          target.compare(target.size() - unnamed.size(), unnamed.size(), unnamed) == 0)
+        return true;
+    }
+  }
+  return false;
 }
 
 }  // namespace hrimpact::testing

@@ -39,9 +39,11 @@ std::string ReadFileBounded(const std::string& path, std::size_t max_bytes, std:
 /// path on failure; the target is then as it was and no temp file remains.
 void WriteFileAtomic(const std::string& path, std::string_view content);
 
-/// A file written in pieces and published whole: the data go to a temp file beside
-/// `path` (mkstemp), Commit() renames it over `path`; destroyed without Commit() (an
-/// exception) or at a signal exit, the temp file is removed. Throws InputError.
+/// A file written in pieces and published whole: the data go to an unnamed file in the
+/// folder of `path` (O_TMPFILE; where the file system lacks it, a hidden temp file),
+/// Commit() names it and renames it over `path`. Destroyed without Commit() (an
+/// exception), at a signal exit or when the process is killed (SIGKILL too, with
+/// O_TMPFILE), no file remains and `path` is as it was. Throws InputError.
 class AtomicFile {
  public:
   explicit AtomicFile(const std::string& path);
@@ -55,7 +57,8 @@ class AtomicFile {
  private:
   [[noreturn]] void Fail(const std::string& why);
   void WriteAll(const char* p, std::size_t n);
-  std::string path_, tmp_;
+  bool LinkAnonymous();
+  std::string path_, tmp_, dir_;
   int fd_ = -1;
   std::vector<char> buf_;
 };
