@@ -76,6 +76,7 @@ add_library(hrimpact
   src/report/report.cpp
   src/report/report_figures.cpp
   src/report/report_html.cpp
+  src/report/report_motion.cpp
   src/safety/assessment.cpp
   src/safety/iso_data.cpp
   src/safety/iso_formulas.cpp

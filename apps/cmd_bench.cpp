@@ -66,7 +66,7 @@ ModelFigures MeasureModel(ModelKind kind, int reps) {
   ModelFigures f;
   f.model = std::string(ModelName(kind));
   const ModelParams params(kind);
-  const Scenario sc{.robot = {.depth = 0.02, .decel = 3.0}};
+  const Scenario sc{.robot = RobotMotion::Decel(0.02, 3.0)};
   SimOptions opt;
   opt.rtol = 1e-6;
   opt.output_dt = 1e-3;

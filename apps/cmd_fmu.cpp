@@ -10,6 +10,7 @@
 #include "hrimpact/core/units.hpp"
 #include "hrimpact/fmu/fmu.hpp"
 #include "hrimpact/util/file_io.hpp"
+#include "motion_flags.hpp"
 
 namespace hrimpact::cli {
 namespace {
@@ -17,7 +18,8 @@ namespace {
 struct FmuArgs {
   std::string model, motion = "decel", params, contact = "bilateral", out;
   std::vector<std::string> sets;
-  std::string depth, speed, decel, detect_force, latency, brake, after = "hold", retract_speed;
+  std::string depth, decel;
+  MotionArgs m;  // the reactive flags' texts (and --speed)
   std::string haptic_scale, force_max, rtol;
 };
 
@@ -38,32 +40,17 @@ void ApplyMotionFlags(const FmuArgs& a, FmuConfig& c) {
   const auto given = [](const std::string& s) { return !s.empty(); };
   if (c.motion == FmuMotion::kDecel) {
     if (given(a.decel)) c.robot.decel = ParseDecel(a.decel, "--decel");
-    if (given(a.depth) || given(a.speed))
-      c.robot.depth = ResolveDepth(a.depth, a.speed, c.robot.decel);
+    if (given(a.depth) || given(a.m.speed))
+      c.robot.depth = ResolveDepth(a.depth, a.m.speed, c.robot.decel);
   } else if (c.motion == FmuMotion::kReactive) {
-    if (given(a.speed))
-      c.robot.reactive.speed = RequirePositive(ParseNumber(a.speed, "--speed", "m/s"), "--speed");
-    if (given(a.detect_force))
-      c.robot.reactive.detect_force =
-          RequirePositive(ParseNumber(a.detect_force, "--detect-force", "N"), "--detect-force");
-    if (given(a.latency)) {
-      c.robot.reactive.latency = ParseNumber(a.latency, "--latency", "s");
-      if (c.robot.reactive.latency < 0) throw InputError("--latency: must be >= 0");
-    }
-    if (given(a.brake)) c.robot.reactive.brake = ParseDecel(a.brake, "--brake");
-    const auto after = ParseAfterStop(a.after);
-    if (!after) throw InputError(fmt::format("--after: '{}' is not hold or retract", a.after));
-    c.robot.reactive.after = *after;
-    if (given(a.retract_speed))
-      c.robot.reactive.retract_speed = RequirePositive(
-          ParseNumber(a.retract_speed, "--retract-speed", "m/s"), "--retract-speed");
+    c.robot.reactive = ParseReactiveFlags(a.m, &c.robot.reactive);
   }
   const bool decel_flags = given(a.depth) || given(a.decel);
-  const bool reactive_flags = given(a.detect_force) || given(a.latency) || given(a.brake) ||
-                              given(a.retract_speed) || a.after != "hold";
+  const bool reactive_flags = given(a.m.detect_force) || given(a.m.latency) || given(a.m.brake) ||
+                              given(a.m.retract_speed) || a.m.after != "hold";
   if ((c.motion != FmuMotion::kDecel && decel_flags) ||
       (c.motion != FmuMotion::kReactive && reactive_flags) ||
-      (c.motion == FmuMotion::kDriven && given(a.speed)))
+      (c.motion == FmuMotion::kDriven && given(a.m.speed)))
     throw InputError(
         fmt::format("--motion {}: a flag of another motion was given", FmuMotionName(c.motion)));
 }
@@ -81,13 +68,13 @@ void RegisterFmu(CLI::App& app) {
   cmd->add_option("--contact", a->contact, "bilateral (default, the paper's) | unilateral");
   cmd->add_option("--depth", a->depth, "decel: stop depth h (20mm, 0.02 [m])");
   cmd->add_option("--decel", a->decel, "decel: deceleration a [m/s^2]");
-  cmd->add_option("--speed", a->speed,
+  cmd->add_option("--speed", a->m.speed,
                   "decel: contact speed instead of --depth; reactive: speed [m/s]");
-  cmd->add_option("--detect-force", a->detect_force, "reactive: detection threshold [N]");
-  cmd->add_option("--latency", a->latency, "reactive: reaction latency [s] (10ms)");
-  cmd->add_option("--brake", a->brake, "reactive: braking deceleration [m/s^2]");
-  cmd->add_option("--after", a->after, "reactive: hold (default) | retract");
-  cmd->add_option("--retract-speed", a->retract_speed, "reactive: retract speed [m/s]");
+  cmd->add_option("--detect-force", a->m.detect_force, "reactive: detection threshold [N]");
+  cmd->add_option("--latency", a->m.latency, "reactive: reaction latency [s] (10ms)");
+  cmd->add_option("--brake", a->m.brake, "reactive: braking deceleration [m/s^2]");
+  cmd->add_option("--after", a->m.after, "reactive: hold (default) | retract");
+  cmd->add_option("--retract-speed", a->m.retract_speed, "reactive: retract speed [m/s]");
   cmd->add_option("--haptic-scale", a->haptic_scale, "render force scale in (0, 1] (default 1)");
   cmd->add_option("--force-max", a->force_max, "render force limit [N] (default 1e6)");
   cmd->add_option("--rtol", a->rtol, "relative tolerance (default 1e-8)");

@@ -10,6 +10,7 @@
 #include "hrimpact/core/error.hpp"
 #include "hrimpact/report/report.hpp"
 #include "hrimpact/util/file_io.hpp"
+#include "motion_flags.hpp"
 #include "util/message_text.hpp"
 
 namespace hrimpact::cli {
@@ -23,6 +24,10 @@ struct ReportArgs {
   std::string out, title = "hrimpact report", intro, commands_file, gnuplot, iso_file;
   std::string region = "lower-arm", area, site;
   bool no_png = false;
+  // The robot motion judged with each section's parameters (none unless given).
+  MotionArgs motion;
+  std::string depth, decel, contact = "bilateral";
+  const CLI::Option* motion_flag = nullptr;
 };
 
 // Shell-quotes a word when needed (for the printed reproduce command).
@@ -59,6 +64,177 @@ std::vector<std::string> SplitList(const std::string& s) {
   return out;
 }
 
+void AddReportFlags(CLI::App* cmd, ReportArgs& a) {
+  cmd->add_option("--campaign", a.campaigns, "campaign folder (with campaign.toml); repeatable")
+      ->required();
+  cmd->add_option("--params", a.params, "parameter file for the campaign (e.g. fit --output)")
+      ->required();
+  cmd->add_option("--fit", a.fits,
+                  "the `hrimpact fit --json` output: fit statistics (per section)");
+  cmd->add_option("--true-params", a.truths,
+                  "generating parameters of a synthetic campaign, shown beside the fitted ones");
+  cmd->add_option("--subject", a.subjects, "only this subject's experiments (per section)");
+  cmd->add_option("--train", a.trains,
+                  "training experiments NAME,NAME (per section; default: those of --fit)");
+  cmd->add_option("--section-title", a.titles, "heading of the section (per section)");
+  cmd->add_option("--figures", a.figures,
+                  "yes | bars | no: the section's figures (yes: the paper's + validation bars; "
+                  "bars: only the validation bar chart) (per section)");
+  cmd->add_option("--sweep", a.sweeps,
+                  "sweep CSV (hrimpact sweep --output) for a peak-force heat map; repeatable "
+                  "(default: a map computed from each model's parameters)");
+  cmd->add_option("--out", a.out, "output folder (created; report.html and figures/)")->required();
+  cmd->add_option("--title", a.title, "report title");
+  cmd->add_option("--intro", a.intro, "a paragraph under the title");
+  cmd->add_option("--link", a.links, "TEXT=HREF: a link in the navigation bar (repeatable)");
+  cmd->add_option("--commands", a.commands_file,
+                  "text file of the commands that produced the inputs (shown in the report)");
+  cmd->add_option("--iso-data", a.iso_file, "ISO/TS 15066 body-model file (default: bundled)");
+  cmd->add_option("--region", a.region,
+                  "ISO/TS 15066 body region of the maps' limit contours (default lower-arm)");
+  cmd->add_option("--area", a.area,
+                  "contact area [cm^2]: the maps also draw the pressure limit's force p*A");
+  cmd->add_option("--site", a.site, "specific area of the region (default: lowest pressure)");
+  cmd->add_option("--gnuplot", a.gnuplot,
+                  "gnuplot executable (default: $HRIMPACT_GNUPLOT or gnuplot)");
+  cmd->add_flag("--no-png", a.no_png, "write SVG figures only");
+  // The robot motion of the "Robot motion" table (docs/motions.md): present when --motion
+  // or a decel flag is given.
+  AddMotionFlags(cmd, a.motion);
+  a.motion_flag = cmd->get_option("--motion");
+  cmd->add_option("--depth", a.depth, "decel: stop depth h of the judged motion (20mm)");
+  cmd->add_option("--decel", a.decel, "decel: deceleration a of the judged motion [m/s^2]");
+  cmd->add_option("--speed", a.motion.speed,
+                  "contact speed V [m/s] of the judged motion (decel: instead of --depth)");
+  cmd->add_option("--contact", a.contact,
+                  "contact law of the judged motion: bilateral (default) | unilateral");
+}
+
+// The report command itself, as it was given (the last line of "Reproduce").
+std::string ReproduceCommand(const ReportArgs& a) {
+  std::string self = "hrimpact report";
+  auto add = [&](const char* flag, const std::vector<std::string>& v) {
+    for (const std::string& x : v) self += fmt::format(" {} {}", flag, ShellWord(x));
+  };
+  auto add_given = [&](const char* flag, const std::string& v, const std::string& dflt = "") {
+    if (v != dflt) add(flag, {v});
+  };
+  add("--campaign", a.campaigns);
+  add("--params", a.params);
+  add("--fit", a.fits);
+  add("--true-params", a.truths);
+  add("--subject", a.subjects);
+  add("--train", a.trains);
+  add("--section-title", a.titles);
+  add("--figures", a.figures);
+  add("--sweep", a.sweeps);
+  add_given("--title", a.title, "hrimpact report");
+  add_given("--intro", a.intro);
+  add("--link", a.links);
+  add_given("--commands", a.commands_file);
+  add_given("--iso-data", a.iso_file);
+  add_given("--region", a.region, "lower-arm");
+  add_given("--area", a.area);
+  add_given("--site", a.site);
+  if (a.motion_flag->count() > 0) add("--motion", {a.motion.motion});
+  const MotionArgs& m = a.motion;
+  add_given("--depth", a.depth);
+  add_given("--decel", a.decel);
+  add_given("--speed", m.speed);
+  add_given("--detect-force", m.detect_force);
+  add_given("--latency", m.latency);
+  add_given("--brake", m.brake);
+  add_given("--after", m.after, "hold");
+  add_given("--retract-speed", m.retract_speed);
+  add_given("--profile", m.profile);
+  add_given("--profile-columns", m.profile_columns);
+  add_given("--profile-scale", m.profile_scale);
+  add_given("--contact", a.contact, "bilateral");
+  if (a.no_png) self += " --no-png";
+  add("--out", {a.out});
+  return self;
+}
+
+// The sections of the flags (per-section options once per --campaign).
+std::vector<report::Section> Sections(const ReportArgs& a) {
+  if (a.params.size() != a.campaigns.size())
+    throw InputError(fmt::format("--params: give one per --campaign ({} campaigns, {} params)",
+                                 a.campaigns.size(), a.params.size()));
+  std::vector<report::Section> out;
+  const std::size_t n = a.campaigns.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    report::Section s;
+    s.campaign_dir = a.campaigns[i];
+    s.params_file = a.params[i];
+    s.fit_json = PerSection(a.fits, i, n, "--fit");
+    s.true_params_file = PerSection(a.truths, i, n, "--true-params");
+    s.subject = PerSection(a.subjects, i, n, "--subject");
+    s.title = PerSection(a.titles, i, n, "--section-title");
+    s.train = SplitList(PerSection(a.trains, i, n, "--train"));
+    const std::string fig = PerSection(a.figures, i, n, "--figures");
+    if (!fig.empty() && fig != "yes" && fig != "no" && fig != "bars")
+      throw InputError(fmt::format("--figures: expected yes, no or bars (got '{}')", fig));
+    s.figures = fig.empty() || fig == "yes";
+    s.validation_chart = fig != "no";
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+void RunReport(const ReportArgs& a) {
+  report::ReportInput in;
+  in.sections = Sections(a);
+  for (const std::string& s : a.sweeps) in.sweeps.push_back({s, ""});
+  in.out_dir = a.out;
+  in.title = a.title;
+  in.intro = a.intro;
+  for (const std::string& l : a.links) {
+    const auto eq = l.find('=');
+    if (eq == 0 || eq == std::string::npos || eq + 1 == l.size())
+      throw InputError(fmt::format("--link: expected TEXT=HREF (got '{}')", l));
+    in.links.emplace_back(l.substr(0, eq), l.substr(eq + 1));
+  }
+  in.iso_file = a.iso_file;
+  in.iso_region = a.region;
+  in.iso_area = ParseArea(a.area);
+  in.iso_site = a.site;
+  if (a.motion_flag->count() > 0 || !a.depth.empty() || !a.decel.empty() ||
+      !a.motion.speed.empty()) {
+    in.motion = ParseMotionFlags(a.motion, a.depth, a.decel);
+    in.motion_text = DescribeMotion(*in.motion);
+  } else {
+    RefuseOtherMotionFlags(a.motion, MotionKind::kDecel);
+  }
+  in.motion_contact = ParseContactFlag(a.contact);
+  in.render.gnuplot = a.gnuplot;
+  in.render.png = !a.no_png;
+  if (!a.commands_file.empty()) {
+    std::istringstream f(ReadFileBounded(a.commands_file, kMaxSmallFileBytes, "a commands file"));
+    for (std::string line; std::getline(f, line);)
+      if (!line.empty()) in.commands.push_back(line);
+  }
+  in.commands.push_back(ReproduceCommand(a));
+
+  report::ReportOutput out;
+  try {
+    out = report::BuildReport(in);
+  } catch (const plot::PlotError& e) {
+    throw CliExit(5, e.what());
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    throw CliExit(3, e.what());
+  }
+  std::printf("report: %s\n", out.html.c_str());
+  for (const report::SectionOut& s : out.sections)
+    std::printf("  %-40s %3zu experiments, held-out max |peak F err| %s %%, max |disp err| %s %%\n",
+                detail::ShownInMessage(s.title, 200, true).c_str(), s.rows.size(),
+                fmt::format("{:.2f}", s.held_out_max_abs_force_err).c_str(),
+                fmt::format("{:.2f}", s.held_out_max_abs_disp_err).c_str());
+  std::printf("figures (%zu, %s): %s/figures/\n", out.figures.size(),
+              a.no_png ? "SVG" : "SVG + PNG", a.out.c_str());
+}
+
 }  // namespace
 
 void RegisterReport(CLI::App& app) {
@@ -68,131 +244,11 @@ void RegisterReport(CLI::App& app) {
       "judged by parameter files: parameter and validation tables, the paper's figures,\n"
       "peak-force maps with the ISO/TS 15066 limit, and the commands that reproduce it.\n"
       "Repeat --campaign/--params for several sections; per-section options are then given\n"
-      "once per --campaign, in the same order ('-' for none).");
+      "once per --campaign, in the same order ('-' for none). With --motion (or --depth/\n"
+      "--decel) it also judges that robot motion with each section's parameters.");
   auto a = std::make_shared<ReportArgs>();
-  cmd->add_option("--campaign", a->campaigns, "campaign folder (with campaign.toml); repeatable")
-      ->required();
-  cmd->add_option("--params", a->params, "parameter file for the campaign (e.g. fit --output)")
-      ->required();
-  cmd->add_option("--fit", a->fits,
-                  "the `hrimpact fit --json` output: fit statistics (per section)");
-  cmd->add_option("--true-params", a->truths,
-                  "generating parameters of a synthetic campaign, shown beside the fitted ones");
-  cmd->add_option("--subject", a->subjects, "only this subject's experiments (per section)");
-  cmd->add_option("--train", a->trains,
-                  "training experiments NAME,NAME (per section; default: those of --fit)");
-  cmd->add_option("--section-title", a->titles, "heading of the section (per section)");
-  cmd->add_option("--figures", a->figures,
-                  "yes | bars | no: the section's figures (yes: the paper's + validation bars; "
-                  "bars: only the validation bar chart) (per section)");
-  cmd->add_option("--sweep", a->sweeps,
-                  "sweep CSV (hrimpact sweep --output) for a peak-force heat map; repeatable "
-                  "(default: a map computed from each model's parameters)");
-  cmd->add_option("--out", a->out, "output folder (created; report.html and figures/)")->required();
-  cmd->add_option("--title", a->title, "report title");
-  cmd->add_option("--intro", a->intro, "a paragraph under the title");
-  cmd->add_option("--link", a->links, "TEXT=HREF: a link in the navigation bar (repeatable)");
-  cmd->add_option("--commands", a->commands_file,
-                  "text file of the commands that produced the inputs (shown in the report)");
-  cmd->add_option("--iso-data", a->iso_file, "ISO/TS 15066 body-model file (default: bundled)");
-  cmd->add_option("--region", a->region,
-                  "ISO/TS 15066 body region of the maps' limit contours (default lower-arm)");
-  cmd->add_option("--area", a->area,
-                  "contact area [cm^2]: the maps also draw the pressure limit's force p*A");
-  cmd->add_option("--site", a->site, "specific area of the region (default: lowest pressure)");
-  cmd->add_option("--gnuplot", a->gnuplot,
-                  "gnuplot executable (default: $HRIMPACT_GNUPLOT or gnuplot)");
-  cmd->add_flag("--no-png", a->no_png, "write SVG figures only");
-  cmd->callback([a] {
-    if (a->params.size() != a->campaigns.size())
-      throw InputError(fmt::format("--params: give one per --campaign ({} campaigns, {} params)",
-                                   a->campaigns.size(), a->params.size()));
-    report::ReportInput in;
-    const std::size_t n = a->campaigns.size();
-    for (std::size_t i = 0; i < n; ++i) {
-      report::Section s;
-      s.campaign_dir = a->campaigns[i];
-      s.params_file = a->params[i];
-      s.fit_json = PerSection(a->fits, i, n, "--fit");
-      s.true_params_file = PerSection(a->truths, i, n, "--true-params");
-      s.subject = PerSection(a->subjects, i, n, "--subject");
-      s.title = PerSection(a->titles, i, n, "--section-title");
-      s.train = SplitList(PerSection(a->trains, i, n, "--train"));
-      const std::string fig = PerSection(a->figures, i, n, "--figures");
-      if (!fig.empty() && fig != "yes" && fig != "no" && fig != "bars")
-        throw InputError(fmt::format("--figures: expected yes, no or bars (got '{}')", fig));
-      s.figures = fig.empty() || fig == "yes";
-      s.validation_chart = fig != "no";
-      in.sections.push_back(std::move(s));
-    }
-    for (const std::string& s : a->sweeps) in.sweeps.push_back({s, ""});
-    in.out_dir = a->out;
-    in.title = a->title;
-    in.intro = a->intro;
-    for (const std::string& l : a->links) {
-      const auto eq = l.find('=');
-      if (eq == 0 || eq == std::string::npos || eq + 1 == l.size())
-        throw InputError(fmt::format("--link: expected TEXT=HREF (got '{}')", l));
-      in.links.emplace_back(l.substr(0, eq), l.substr(eq + 1));
-    }
-    in.iso_file = a->iso_file;
-    in.iso_region = a->region;
-    in.iso_area = ParseArea(a->area);
-    in.iso_site = a->site;
-    in.render.gnuplot = a->gnuplot;
-    in.render.png = !a->no_png;
-    if (!a->commands_file.empty()) {
-      std::istringstream f(
-          ReadFileBounded(a->commands_file, kMaxSmallFileBytes, "a commands file"));
-      for (std::string line; std::getline(f, line);)
-        if (!line.empty()) in.commands.push_back(line);
-    }
-    // The report command itself, as it was given.
-    std::string self = "hrimpact report";
-    auto add = [&](const char* flag, const std::vector<std::string>& v) {
-      for (const std::string& x : v) self += fmt::format(" {} {}", flag, ShellWord(x));
-    };
-    add("--campaign", a->campaigns);
-    add("--params", a->params);
-    add("--fit", a->fits);
-    add("--true-params", a->truths);
-    add("--subject", a->subjects);
-    add("--train", a->trains);
-    add("--section-title", a->titles);
-    add("--figures", a->figures);
-    add("--sweep", a->sweeps);
-    if (a->title != "hrimpact report") add("--title", {a->title});
-    if (!a->intro.empty()) add("--intro", {a->intro});
-    add("--link", a->links);
-    if (!a->commands_file.empty()) add("--commands", {a->commands_file});
-    if (!a->iso_file.empty()) add("--iso-data", {a->iso_file});
-    if (a->region != "lower-arm") add("--region", {a->region});
-    if (!a->area.empty()) add("--area", {a->area});
-    if (!a->site.empty()) add("--site", {a->site});
-    if (a->no_png) self += " --no-png";
-    add("--out", {a->out});
-    in.commands.push_back(self);
-
-    report::ReportOutput out;
-    try {
-      out = report::BuildReport(in);
-    } catch (const plot::PlotError& e) {
-      throw CliExit(5, e.what());
-    } catch (const InputError&) {
-      throw;
-    } catch (const std::runtime_error& e) {
-      throw CliExit(3, e.what());
-    }
-    std::printf("report: %s\n", out.html.c_str());
-    for (const report::SectionOut& s : out.sections)
-      std::printf(
-          "  %-40s %3zu experiments, held-out max |peak F err| %s %%, max |disp err| %s %%\n",
-          detail::ShownInMessage(s.title, 200, true).c_str(), s.rows.size(),
-          fmt::format("{:.2f}", s.held_out_max_abs_force_err).c_str(),
-          fmt::format("{:.2f}", s.held_out_max_abs_disp_err).c_str());
-    std::printf("figures (%zu, %s): %s/figures/\n", out.figures.size(),
-                a->no_png ? "SVG" : "SVG + PNG", a->out.c_str());
-  });
+  AddReportFlags(cmd, *a);
+  cmd->callback([a] { RunReport(*a); });
 }
 
 }  // namespace hrimpact::cli

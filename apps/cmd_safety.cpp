@@ -16,6 +16,7 @@
 #include "hrimpact/core/error.hpp"
 #include "hrimpact/core/units.hpp"
 #include "hrimpact/safety/assessment.hpp"
+#include "motion_flags.hpp"
 
 namespace hrimpact::cli {
 namespace {
@@ -30,7 +31,8 @@ std::string Pct(double margin) { return fmt::format("{:+.1f} %", margin); }
 
 // Flags shared by assess and limit.
 struct ModelArgs {
-  std::string model, decel, region, area, site, params, iso_data;
+  std::string model, decel, region, area, site, params, iso_data, contact = "bilateral";
+  MotionArgs motion;
   std::vector<std::string> sets;
   std::string t_end;
   const CLI::Option* t_end_flag = nullptr;
@@ -48,7 +50,9 @@ struct ModelArgs {
 
 void AddModelFlags(CLI::App* cmd, ModelArgs& a) {
   cmd->add_option("--model", a.model, "pmla | human")->required();
-  cmd->add_option("--decel", a.decel, "deceleration a after contact [m/s^2]")->required();
+  cmd->add_option("--decel", a.decel, "decel: deceleration a after contact [m/s^2]");
+  AddMotionFlags(cmd, a.motion);
+  cmd->add_option("--contact", a.contact, "bilateral (default, the paper's) | unilateral");
   cmd->add_option("--region", a.region, "ISO/TS 15066 body region (see `hrimpact iso regions`)")
       ->required();
   cmd->add_option("--area", a.area, "contact area A [cm^2] (adds the pressure limits)");
@@ -213,7 +217,7 @@ void RunIsoRegions(const std::string& path, bool as_json) {
 
 // ------------------------------------------------------------------------------ assess
 struct AssessArgs : ModelArgs {
-  std::string depth, speed;
+  std::string depth;
 };
 
 // "ISO/TS 15066:2016 Table A.2 (also in ISO 10218-2:2025, ...)".
@@ -247,11 +251,23 @@ std::string CriteriaText(const Assessment& a) {
   return out;
 }
 
+// What a motion other than decel did: its detection and the depth it reached.
+std::string MotionText(const RobotMotion& robot, const Metrics& m) {
+  std::string out;
+  if (robot.kind == MotionKind::kReactive)
+    out += m.t_detect ? fmt::format("  detected at {:.5g} ms, braking from {:.5g} ms\n",
+                                    *m.t_detect * 1e3, *m.t_react * 1e3)
+                      : std::string("  not detected before t_end\n");
+  if (robot.kind != MotionKind::kDecel)
+    out += fmt::format("  depth reached {:.5g} mm\n", m.stop_depth * 1e3);
+  return out;
+}
+
 void RunAssess(const AssessArgs& a) {
   const ModelKind kind = ParseModelFlag(a.model);
   Scenario sc;
-  sc.robot.decel = ParseDecel(a.decel, "--decel");
-  sc.robot.depth = ResolveDepth(a.depth, a.speed, sc.robot.decel);
+  sc.robot = ParseMotionFlags(a.motion, a.depth, a.decel);
+  sc.contact = ParseContactFlag(a.contact);
   sc.t_end = EndTimeOrSettled(a.t_end_flag->count() > 0, a.t_end, sc.robot);
   const AssessOptions opt = a.Options();
   const IsoData iso = LoadIso(a.iso_data);
@@ -274,14 +290,15 @@ void RunAssess(const AssessArgs& a) {
   }
   const Metrics& m = as.metrics;
   std::string out = fmt::format(
-      "{} impact on {} ({}), h = {:.4g} mm, a = {:.4g} m/s^2, contact speed {:.4g} m/s\n"
+      "{} impact on {} ({}), {}, contact speed {:.4g} m/s\n"
       "  limits: {}, site {}{}\n",
-      ModelName(kind), as.region_name, as.region, sc.robot.depth * 1e3, sc.robot.decel, m.v_init,
-      Source(as), as.site, as.area ? fmt::format(", contact area {:.4g} cm^2", *as.area) : "");
+      ModelName(kind), as.region_name, as.region, DescribeMotion(sc.robot), m.v_init, Source(as),
+      as.site, as.area ? fmt::format(", contact area {:.4g} cm^2", *as.area) : "");
   out += fmt::format(
       "  peak force {:.5g} N at {:.4g} ms; robot stops at {:.4g} ms; force at t_end = "
       "{:.4g} s: {:.5g} N\n",
       m.peak_force, m.t_peak_force * 1e3, m.t_imp * 1e3, sc.t_end, m.final_force);
+  out += MotionText(sc.robot, m);
   out += CriteriaText(as);
   out += fmt::format(
       "  effective mass at the impact point: model {:.4g} kg ({}), ISO {:.4g} kg "
@@ -302,13 +319,31 @@ struct LimitArgs : ModelArgs {
   std::string max_depth, max_speed;
 };
 
-void RunLimit(const LimitArgs& a) {
-  const ModelKind kind = ParseModelFlag(a.model);
-  Scenario sc;
-  sc.robot.decel = ParseDecel(a.decel, "--decel");
-  LimitOptions lim;
+// The scenario and the search's options of limit's flags: decel searches the stop depth
+// (--max-depth or --max-speed as its upper end), reactive the contact speed (--max-speed).
+void LimitSetup(const LimitArgs& a, MotionKind motion, Scenario& sc, LimitOptions& lim) {
+  sc.contact = ParseContactFlag(a.contact);
   lim.settled_window = a.t_end_flag->count() == 0;
   if (!lim.settled_window) sc.t_end = ParseEndTime(a.t_end, "--t-end");
+  if (motion == MotionKind::kReactive) {
+    if (!a.decel.empty()) throw InputError("--decel: not used by --motion reactive (use --brake)");
+    if (!a.max_depth.empty())
+      throw InputError(
+          "--max-depth: not used by --motion reactive (the search is over the contact speed: "
+          "--max-speed)");
+    if (!a.max_speed.empty())
+      lim.max_speed = RequirePositive(ParseQuantity(a.max_speed, Quantity::kSpeed, "--max-speed"),
+                                      "--max-speed");
+    if (lim.max_speed > kMaxSpeed)
+      throw InputError(
+          fmt::format("--max-speed: must be at most {} m/s (got {})", kMaxSpeed, lim.max_speed));
+    MotionArgs m = a.motion;  // the searched speed starts at the upper end
+    m.speed = fmt::format("{}", lim.max_speed);
+    sc.robot = RobotMotion::Reactive(ParseReactiveFlags(m));
+    return;
+  }
+  if (a.decel.empty()) throw InputError("--decel is required (by --motion decel)");
+  sc.robot.decel = ParseDecel(a.decel, "--decel");
   if (!a.max_depth.empty() && !a.max_speed.empty())
     throw InputError("--max-depth and --max-speed are mutually exclusive");
   if (!a.max_depth.empty())
@@ -317,13 +352,82 @@ void RunLimit(const LimitArgs& a) {
     const double v = RequirePositive(ParseNumber(a.max_speed, "--max-speed", "m/s"), "--max-speed");
     lim.max_depth = v * v / (2 * sc.robot.decel);
   }
+}
+
+// "a hair beyond" / "no verdict beyond" line of a search's bound; `x` formats a value.
+template <class X>
+std::string BeyondText(const LimitResult& lr, X x) {
+  const Assessment& b = *lr.beyond;
+  if (lr.bound == "fail")
+    return fmt::format("  a hair beyond, at {}: FAIL ({})\n", x(b),
+                       b.reasons.empty() ? "" : b.reasons.front());
+  return fmt::format(
+      "  beyond {} the models give no verdict ({}): this bounds the models' answer, not a "
+      "safety limit beyond it\n",
+      x(lr.at), b.reasons.empty() ? "" : FieldsToFlags(b.reasons.front()));
+}
+
+std::string LimitDepthText(const LimitResult& lr, double decel) {
+  const Assessment& at = lr.at;
+  if (lr.bound == "range")
+    return fmt::format(
+        "  every stop depth up to {:.4g} mm (contact speed {:.4f} m/s) passes; at "
+        "{:.4g} mm:\n",
+        lr.max_depth * 1e3, std::sqrt(2 * decel * lr.max_depth), lr.max_depth * 1e3);
+  if (lr.bound == "none")
+    return fmt::format(
+        "  no stop depth in (0, {:.4g} mm] passes; at the smallest tried, {:.4g} mm:\n",
+        lr.max_depth * 1e3, at.scenario.robot.depth * 1e3);
+  return fmt::format(
+             "  largest stop depth within (0, {:.4g} mm]: {:.4f} mm (contact speed {:.4f} "
+             "m/s), peak force {:.5g} N\n",
+             lr.max_depth * 1e3, *lr.depth * 1e3, *lr.speed, at.metrics.peak_force) +
+         BeyondText(lr, [](const Assessment& a) {
+           return fmt::format("{:.4f} mm", a.scenario.robot.depth * 1e3);
+         });
+}
+
+std::string LimitSpeedText(const LimitResult& lr) {
+  const Assessment& at = lr.at;
+  const Metrics& m = at.metrics;
+  const std::string detected =
+      m.t_detect ? fmt::format("detected at {:.4g} ms", *m.t_detect * 1e3) : "not detected";
+  if (lr.bound == "range")
+    return fmt::format("  every contact speed up to {:.4g} m/s passes; at {:.4g} m/s ({}):\n",
+                       lr.max_speed, lr.max_speed, detected);
+  if (lr.bound == "none")
+    return fmt::format(
+        "  no contact speed in (0, {:.4g} m/s] passes; at the smallest tried, {:.4g} m/s:\n",
+        lr.max_speed, at.scenario.robot.reactive.speed);
+  return fmt::format(
+             "  largest contact speed within (0, {:.4g} m/s]: {:.4f} m/s ({}, depth reached "
+             "{:.4g} mm), peak force {:.5g} N\n",
+             lr.max_speed, *lr.speed, detected, m.stop_depth * 1e3, m.peak_force) +
+         BeyondText(lr, [](const Assessment& a) {
+           return fmt::format("{:.4f} m/s", a.scenario.robot.reactive.speed);
+         });
+}
+
+void RunLimit(const LimitArgs& a) {
+  const ModelKind kind = ParseModelFlag(a.model);
+  const MotionKind motion = ParseMotionKindFlag(a.motion.motion);
+  RefuseOtherMotionFlags(a.motion, motion);
+  if (motion == MotionKind::kProfile)
+    throw InputError(
+        "--motion profile: limit has nothing to search (a profile is one fixed trajectory, "
+        "with no speed or depth to scale); judge it with `hrimpact assess --motion profile`");
+  Scenario sc;
+  LimitOptions lim;
+  LimitSetup(a, motion, sc, lim);
   const AssessOptions opt = a.Options();
   const IsoData iso = LoadIso(a.iso_data);
   (void)ResolveRegion(iso, opt);
   const ModelParams params = LoadModelParams(kind, a.params, a.sets);
 
   Workspace ws;
-  const LimitResult lr = LimitDepth(params, sc, iso, opt, lim, {}, ws);
+  const bool by_speed = motion == MotionKind::kReactive;
+  const LimitResult lr = by_speed ? LimitSpeed(params, sc, iso, opt, lim, {}, ws)
+                                  : LimitDepth(params, sc, iso, opt, lim, {}, ws);
   if (lr.status != SimStatus::kOk)
     throw CliExit(
         3, fmt::format("limit search failed ({}): {}", SimStatusName(lr.status), lr.message));
@@ -335,37 +439,19 @@ void RunLimit(const LimitArgs& a) {
   }
   const Assessment& at = lr.at;
   const ForceLimit& fl = lr.force_limit;
+  const ReactiveParams& r = sc.robot.reactive;
+  const std::string what =
+      by_speed ? fmt::format(
+                     "reactive (F_det = {:.4g} N, latency {:.4g} ms, a_b = {:.4g} m/s^2, {}): the "
+                     "largest contact speed",
+                     r.detect_force, r.latency * 1e3, r.brake, AfterStopName(r.after))
+               : fmt::format("a = {:.4g} m/s^2: the largest stop depth", sc.robot.decel);
   std::string out = fmt::format(
-      "{} model, {} ({}), a = {:.4g} m/s^2: the largest stop depth whose full verdict (transient "
-      "and quasi-static) is PASS\n  limits: {}, site {}{}; transient F_lim = {:.5g} N "
-      "({}-governed)\n",
-      ModelName(kind), at.region_name, at.region, sc.robot.decel, Source(at), at.site,
+      "{} model, {} ({}), {} whose full verdict (transient and quasi-static) is PASS\n"
+      "  limits: {}, site {}{}; transient F_lim = {:.5g} N ({}-governed)\n",
+      ModelName(kind), at.region_name, at.region, what, Source(at), at.site,
       at.area ? fmt::format(", contact area {:.4g} cm^2", *at.area) : "", fl.value, fl.governing);
-  if (lr.bound == "range") {
-    out += fmt::format(
-        "  every stop depth up to {:.4g} mm (contact speed {:.4f} m/s) passes; at "
-        "{:.4g} mm:\n",
-        lr.max_depth * 1e3, std::sqrt(2 * sc.robot.decel * lr.max_depth), lr.max_depth * 1e3);
-  } else if (lr.bound == "none") {
-    out +=
-        fmt::format("  no stop depth in (0, {:.4g} mm] passes; at the smallest tried, {:.4g} mm:\n",
-                    lr.max_depth * 1e3, at.scenario.robot.depth * 1e3);
-  } else {
-    out += fmt::format(
-        "  largest stop depth within (0, {:.4g} mm]: {:.4f} mm (contact speed {:.4f} "
-        "m/s), peak force {:.5g} N\n",
-        lr.max_depth * 1e3, *lr.depth * 1e3, *lr.speed, at.metrics.peak_force);
-    if (lr.bound == "fail")
-      out += fmt::format("  a hair beyond, at {:.4f} mm: FAIL ({})\n",
-                         lr.beyond->scenario.robot.depth * 1e3,
-                         lr.beyond->reasons.empty() ? "" : lr.beyond->reasons.front());
-    else
-      out += fmt::format(
-          "  beyond {:.4f} mm the models give no verdict ({}): this depth bounds the "
-          "models' answer, not a safety limit beyond it\n",
-          *lr.depth * 1e3,
-          lr.beyond->reasons.empty() ? "" : FieldsToFlags(lr.beyond->reasons.front()));
-  }
+  out += by_speed ? LimitSpeedText(lr) : LimitDepthText(lr, sc.robot.decel);
   out += CriteriaText(at);
   out += fmt::format(
       "  (bracketing search to {:.2g} %, {} simulations; ISO spring-mass speed for "
@@ -411,18 +497,21 @@ void RegisterSafety(CLI::App& app) {
     auto a = std::make_shared<AssessArgs>();
     AddModelFlags(cmd, *a);
     cmd->add_option("--depth", a->depth, "stop depth h (20mm, 2cm, 0.02m or 0.02 [m])");
-    cmd->add_option("--speed", a->speed, "contact speed V [m/s] instead of --depth: h = V^2/(2a)");
+    cmd->add_option("--speed", a->motion.speed,
+                    "contact speed V [m/s] (decel: instead of --depth, h = V^2/(2a); reactive)");
     cmd->callback([a] { WithFlags([&] { RunAssess(*a); }); });
   }
   {
     auto* cmd = app.add_subcommand(
         "limit",
-        "Largest stop depth whose full ISO/TS 15066 verdict (transient and quasi-static) is PASS");
+        "Largest stop depth (decel) or contact speed (reactive) whose full ISO/TS 15066 verdict "
+        "(transient and quasi-static) is PASS");
     auto a = std::make_shared<LimitArgs>();
     AddModelFlags(cmd, *a);
     cmd->add_option("--max-depth", a->max_depth, "upper end of the search (default 50mm)");
     cmd->add_option("--max-speed", a->max_speed,
-                    "upper end as a contact speed V [m/s] instead: h = V^2/(2a)");
+                    "decel: upper end as a contact speed V [m/s] instead, h = V^2/(2a); "
+                    "reactive: upper end of the speed search (default 1 m/s)");
     cmd->callback([a] { WithFlags([&] { RunLimit(*a); }); });
   }
 }

@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+#include <string_view>
+
 #include "cli_common.hpp"
 #include "hrimpact/core/error.hpp"
 #include "hrimpact/core/units.hpp"
@@ -19,54 +22,141 @@ void AddMotionFlags(CLI::App* cmd, MotionArgs& a) {
                   "reactive retract: retract speed (100mm/s or 0.1 [m/s])");
   cmd->add_option("--profile", a.profile,
                   "profile: CSV with columns t [s], s [m] and optionally v [m/s]");
+  cmd->add_option("--profile-columns", a.profile_columns,
+                  "profile: the CSV columns of t, s, v (t=time_ms,s=pos_mm[,v=vel])");
+  cmd->add_option("--profile-scale", a.profile_scale,
+                  "profile: factors to SI per column, numbers or units (t=ms,s=mm or t=1e-3)");
 }
 
 namespace {
-double Positive(const std::string& text, Quantity q, const std::string& flag) {
-  if (text.empty()) throw InputError(fmt::format("{}: required by --motion reactive", flag));
+double Positive(const std::string& text, Quantity q, const std::string& flag, bool required,
+                double fallback) {
+  if (text.empty()) {
+    if (required) throw InputError(fmt::format("{}: required by --motion reactive", flag));
+    return fallback;
+  }
   return RequirePositive(ParseQuantity(text, q, flag), flag);
 }
 }  // namespace
 
-ReactiveParams ParseReactiveFlags(const MotionArgs& a) {
-  ReactiveParams r;
-  r.speed = Positive(a.speed, Quantity::kSpeed, "--speed");
-  r.detect_force = Positive(a.detect_force, Quantity::kForce, "--detect-force");
-  r.latency = a.latency.empty() ? 0.0 : ParseQuantity(a.latency, Quantity::kTime, "--latency");
+ReactiveParams ParseReactiveFlags(const MotionArgs& a, const ReactiveParams* defaults) {
+  const bool req = defaults == nullptr;
+  const ReactiveParams d = defaults ? *defaults : ReactiveParams{};
+  ReactiveParams r = d;
+  r.speed = Positive(a.speed, Quantity::kSpeed, "--speed", req, d.speed);
+  r.detect_force =
+      Positive(a.detect_force, Quantity::kForce, "--detect-force", req, d.detect_force);
+  r.latency =
+      a.latency.empty() ? d.latency : ParseQuantity(a.latency, Quantity::kTime, "--latency");
   if (r.latency < 0) throw InputError(fmt::format("--latency: must be >= 0 (got {})", r.latency));
-  r.brake = Positive(a.brake, Quantity::kAcceleration, "--brake");
+  r.brake = Positive(a.brake, Quantity::kAcceleration, "--brake", req, d.brake);
   const auto after = ParseAfterStop(a.after);
   if (!after) throw InputError(fmt::format("--after: '{}' is not hold or retract", a.after));
   r.after = *after;
-  if (r.after == AfterStop::kRetract)
-    r.retract_speed = a.retract_speed.empty()
-                          ? throw InputError("--retract-speed: required by --after retract")
-                          : Positive(a.retract_speed, Quantity::kSpeed, "--retract-speed");
-  else if (!a.retract_speed.empty())
+  if (r.after == AfterStop::kRetract || !req)
+    r.retract_speed =
+        Positive(a.retract_speed, Quantity::kSpeed, "--retract-speed", false, d.retract_speed);
+  if (req && r.after == AfterStop::kRetract && a.retract_speed.empty())
+    throw InputError("--retract-speed: required by --after retract");
+  if (req && r.after == AfterStop::kHold && !a.retract_speed.empty())
     throw InputError("--retract-speed: only with --after retract");
   const RobotMotion m = RobotMotion::Reactive(r);
   if (std::string why = m.Validate(); !why.empty()) throw InputError(why);
   return r;
 }
 
-RobotMotion ParseMotionFlags(const MotionArgs& a, const std::string& depth,
-                             const std::string& decel) {
-  const auto kind = ParseMotionKind(a.motion);
+MotionKind ParseMotionKindFlag(const std::string& text) {
+  const auto kind = ParseMotionKind(text);
   if (!kind)
-    throw InputError(fmt::format(
-        "--motion: unknown motion '{}' (expected decel, reactive or profile)", a.motion));
+    throw InputError(
+        fmt::format("--motion: unknown motion '{}' (expected decel, reactive or profile)", text));
+  return *kind;
+}
+
+void RefuseOtherMotionFlags(const MotionArgs& a, MotionKind kind) {
   auto refuse = [&](const std::string& text, const char* flag) {
-    if (!text.empty()) throw InputError(fmt::format("{}: not used by --motion {}", flag, a.motion));
+    if (!text.empty())
+      throw InputError(fmt::format("{}: not used by --motion {}", flag, MotionKindName(kind)));
   };
-  if (*kind != MotionKind::kReactive) {
+  if (kind != MotionKind::kReactive) {
     refuse(a.detect_force, "--detect-force");
     refuse(a.latency, "--latency");
     refuse(a.brake, "--brake");
     refuse(a.retract_speed, "--retract-speed");
     if (a.after != "hold") refuse(a.after, "--after");
   }
-  if (*kind != MotionKind::kProfile) refuse(a.profile, "--profile");
-  switch (*kind) {
+  if (kind != MotionKind::kProfile) {
+    refuse(a.profile, "--profile");
+    refuse(a.profile_columns, "--profile-columns");
+    refuse(a.profile_scale, "--profile-scale");
+  }
+}
+
+namespace {
+
+// "t=a,s=b" -> calls f(channel, value) for each item; names the flag and the item.
+template <class F>
+void ForEachChannel(const std::string& text, const char* flag, F&& f) {
+  bool seen[3] = {false, false, false};
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', start), text.size());
+    const std::string item = text.substr(start, comma - start);
+    const std::size_t eq = item.find('=');
+    if (eq == std::string::npos || eq + 1 == item.size())
+      throw InputError(fmt::format("{}: '{}' is not CHANNEL=VALUE (channels t, s, v)", flag, item));
+    const std::string ch = item.substr(0, eq);
+    const int i = ch == "t" ? 0 : ch == "s" ? 1 : ch == "v" ? 2 : -1;
+    if (i < 0)
+      throw InputError(fmt::format("{}: unknown channel '{}' (expected t, s or v)", flag, ch));
+    if (seen[i]) throw InputError(fmt::format("{}: channel '{}' given twice", flag, ch));
+    seen[i] = true;
+    f(i, item.substr(eq + 1));
+    start = comma + 1;
+  }
+}
+
+// A factor to SI: a nonzero finite number, or a unit of the channel's quantity ("ms").
+double ChannelFactor(const std::string& value, Quantity q, const std::string& what) {
+  if (const auto u = FindUnit(value, q); u && u->quantity == q) return u->to_si;
+  double f = 0;
+  try {
+    f = ParseNumber(value, what);
+  } catch (const InputError&) {
+    throw InputError(
+        fmt::format("{}: '{}' is neither a number nor a unit of {}", what, value, QuantityName(q)));
+  }
+  if (!(std::isfinite(f) && f != 0))
+    throw InputError(fmt::format("{}: the factor must be finite and nonzero (got {})", what, f));
+  return f;
+}
+
+}  // namespace
+
+ProfileColumns ParseProfileColumnFlags(const MotionArgs& a) {
+  ProfileColumns c;
+  if (!a.profile_columns.empty())
+    ForEachChannel(a.profile_columns, "--profile-columns", [&](int i, const std::string& col) {
+      (i == 0 ? c.t_column : i == 1 ? c.s_column : c.v_column) = col;
+    });
+  if (!a.profile_scale.empty())
+    ForEachChannel(a.profile_scale, "--profile-scale", [&](int i, const std::string& v) {
+      static constexpr Quantity kQ[] = {Quantity::kTime, Quantity::kLength, Quantity::kSpeed};
+      static constexpr const char* kName[] = {"t", "s", "v"};
+      const double f = ChannelFactor(v, kQ[i], fmt::format("--profile-scale {}", kName[i]));
+      (i == 0 ? c.t_scale : i == 1 ? c.s_scale : c.v_scale) = f;
+    });
+  return c;
+}
+
+RobotMotion ParseMotionFlags(const MotionArgs& a, const std::string& depth,
+                             const std::string& decel) {
+  const MotionKind kind = ParseMotionKindFlag(a.motion);
+  RefuseOtherMotionFlags(a, kind);
+  auto refuse = [&](const std::string& text, const char* flag) {
+    if (!text.empty()) throw InputError(fmt::format("{}: not used by --motion {}", flag, a.motion));
+  };
+  switch (kind) {
     case MotionKind::kDecel: {
       if (decel.empty()) throw InputError("--decel is required (by --motion decel)");
       const double acc = ParseDecel(decel, "--decel");
@@ -81,7 +171,7 @@ RobotMotion ParseMotionFlags(const MotionArgs& a, const std::string& depth,
       refuse(decel, "--decel");
       refuse(a.speed, "--speed");
       if (a.profile.empty()) throw InputError("--profile: required by --motion profile");
-      return RobotMotion::Profile(LoadProfileCsv(a.profile));
+      return RobotMotion::Profile(LoadProfileCsv(a.profile, ParseProfileColumnFlags(a)));
   }
   throw InputError("--motion: unknown motion");
 }

@@ -13,15 +13,32 @@ namespace hrimpact::cli {
 struct MotionArgs {
   std::string motion = "decel";
   std::string speed, detect_force, latency, brake, after = "hold", retract_speed, profile;
+  std::string profile_columns, profile_scale;
 };
 
-/// Adds --motion, --detect-force, --latency, --brake, --after, --retract-speed and
-/// --profile (the command already has --speed, --depth and --decel).
+/// Adds --motion, --detect-force, --latency, --brake, --after, --retract-speed,
+/// --profile, --profile-columns and --profile-scale (the command adds --speed, --depth
+/// and --decel itself).
 void AddMotionFlags(CLI::App* cmd, MotionArgs& a);
 
 /// The reactive motion of the flags (speed taken from --speed); throws InputError naming
+/// the flag. `defaults` null: --speed, --detect-force and --brake are required; otherwise
+/// a flag not given keeps its value there, and --retract-speed is accepted with --after
+/// hold (a start value: the FMU's `after` can be changed by its importer).
+ReactiveParams ParseReactiveFlags(const MotionArgs& a, const ReactiveParams* defaults = nullptr);
+
+/// --motion's kind; throws InputError naming the flag for an unknown one.
+MotionKind ParseMotionKindFlag(const std::string& text);
+
+/// Throws InputError "FLAG: not used by --motion KIND" for the first flag of another
+/// motion among the motion flags.
+void RefuseOtherMotionFlags(const MotionArgs& a, MotionKind kind);
+
+/// --profile-columns CH=COLUMN,... and --profile-scale CH=FACTOR,... (CH: t, s, v; a
+/// factor is a nonzero number or a unit of the channel's quantity: ms, mm, mm/s), the
+/// way a campaign's [channels] map and scale its CSV columns. Throws InputError naming
 /// the flag.
-ReactiveParams ParseReactiveFlags(const MotionArgs& a);
+ProfileColumns ParseProfileColumnFlags(const MotionArgs& a);
 
 /// The motion of the flags; `depth`/`decel` are --depth/--decel's texts (decel only).
 /// Throws InputError naming the flag (a profile's file errors as FILE:LINE:COL).

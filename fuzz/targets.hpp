@@ -21,6 +21,10 @@
 
 #include "hrimpact/core/error.hpp"
 #include "hrimpact/core/units.hpp"
+#if __has_include("hrimpact/core/motion.hpp")
+#include "hrimpact/core/motion.hpp"
+#define HRIMPACT_FUZZ_HAVE_PROFILE 1
+#endif
 #include "hrimpact/data/params_io.hpp"
 #if __has_include("hrimpact/safety/iso.hpp")
 #include "hrimpact/safety/iso.hpp"
@@ -216,6 +220,44 @@ inline int GnuplotLabel(const uint8_t* data, size_t size) {
   const bool clean = detail::ShownInMessage(label, label.size() + 1, true) == label &&
                      label.find('\\') == std::string_view::npos;
   if (!enhanced && clean) Check(back == label, "plain text does not read back as itself");
+  return 0;
+}
+#endif
+
+#ifdef HRIMPACT_FUZZ_HAVE_PROFILE
+/// Profile CSV (a robot motion's knots). First byte: the column mapping (even: the
+/// default t, s[, v]; odd: time_ms, pos_mm[, vel] scaled to SI); rest: the file. Accepted
+/// knots are what the engine relies on: t strictly increasing from 0, s_0 = 0, at least
+/// 2 knots, every value finite, and the motion between them (each cubic piece) finite.
+inline int Profile(const uint8_t* data, size_t size) {
+  if (size == 0) return 0;
+  ProfileColumns cols;
+  if (data[0] & 1) {
+    cols.t_column = "time_ms";
+    cols.s_column = "pos_mm";
+    cols.v_column = data[0] & 2 ? "vel" : "";
+    cols.t_scale = 1e-3;
+    cols.s_scale = 1e-3;
+  }
+  const std::string_view text(reinterpret_cast<const char*>(data + 1), size - 1);
+  ProfileKnots k;
+  try {
+    k = ParseProfileCsv(text, "fuzz.csv", cols);
+  } catch (const InputError& e) {
+    CheckMessage(e, "fuzz.csv");
+    return 0;
+  }
+  const std::size_t n = k.t.size();
+  Check(n >= 2 && k.s.size() == n && k.v.size() == n, "knot arrays of different lengths");
+  Check(k.t[0] == 0 && k.s[0] == 0, "profile does not start at t = 0, s = 0");
+  for (std::size_t i = 0; i < n; ++i) {
+    Check(std::isfinite(k.t[i]) && std::isfinite(k.s[i]) && std::isfinite(k.v[i]),
+          "non-finite knot");
+    if (i > 0) Check(k.t[i] > k.t[i - 1], "times not strictly increasing");
+  }
+  const RobotMotion m = RobotMotion::Profile(std::move(k));
+  Check(m.Validate().empty(), "accepted profile does not validate");
+  Check(m.StopTime() == m.profile->t.back(), "stop time is not the last knot");
   return 0;
 }
 #endif

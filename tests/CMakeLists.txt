@@ -34,6 +34,7 @@ add_executable(hrimpact_tests
   unit/report/report_test.cpp
   unit/safety/assessment_test.cpp
   unit/safety/iso_test.cpp
+  unit/safety/limit_speed_test.cpp
   unit/sweep/sweep_test.cpp
   unit/util/units_test.cpp)
 target_include_directories(hrimpact_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/apps

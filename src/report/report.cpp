@@ -273,6 +273,7 @@ ReportOutput BuildReport(const ReportInput& input) {
   if (!input.intro.empty()) h << "<p>" << HtmlEscape(input.intro) << "</p>\n";
   h << "<nav>";
   for (const Loaded& L : secs) h << "<a href=\"#" << L.id << "\">" << HtmlEscape(L.title) << "</a>";
+  if (input.motion) h << "<a href=\"#motion\">Robot motion</a>";
   h << "<a href=\"#heatmaps\">Peak-force maps</a><a href=\"#reproduce\">Reproduce</a>";
   for (const auto& [text, href] : input.links)
     h << "<a href=\"" << HtmlEscape(href) << "\">" << HtmlEscape(text) << "</a>";
@@ -334,6 +335,7 @@ ReportOutput BuildReport(const ReportInput& input) {
       for (std::size_t i : sec_figs[L.id]) h << FigureHtml(out.figures[i], svg_of(i), out_dir);
     }
   }
+  if (input.motion) h << MotionHtml(input, secs, iso);
   h << "<h2 id=heatmaps>Peak-force maps and the ISO/TS 15066 limit</h2>\n<p>Transient "
        "contact limit of the body region <i>"
     << HtmlEscape(region.name) << "</i>: F = " << Fmt(lim.force) << " N ("

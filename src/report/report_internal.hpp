@@ -100,6 +100,9 @@ std::string JsonScalar(const json& v);
 std::string FitBlock(const Loaded& L);
 std::string IdentifiabilityNotes(const Loaded& L);
 std::string ValidationTable(const SectionOut& s);
+/// The "Robot motion" section: input.motion judged with each section's parameters.
+std::string MotionHtml(const ReportInput& input, const std::vector<Loaded>& secs,
+                       const IsoData& iso);
 std::string FigureHtml(const FigureOut& f, const std::string& svg_text, const fs::path& out_dir);
 
 }  // namespace hrimpact::report::detail

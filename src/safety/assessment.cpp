@@ -271,6 +271,8 @@ std::string AssessmentJson(const Assessment& a, int indent) { return ToJson(a).d
 
 std::string LimitJson(const LimitResult& r, int indent) {
   const Assessment& a = r.at;
+  const RobotMotion& m = a.scenario.robot;
+  const bool by_depth = r.searched == LimitSearched::kDepth;
   json j{{"verdict", std::string(VerdictName(r.verdict))},
          {"reasons", a.reasons},
          {"bound", r.bound},
@@ -279,8 +281,11 @@ std::string LimitJson(const LimitResult& r, int indent) {
          {"region", a.region},
          {"site", a.site},
          {"area", Opt(a.area)},
-         {"decel", a.scenario.robot.decel},
-         {"max_depth", r.max_depth},
+         {"motion", std::string(MotionKindName(m.kind))},
+         {"searched", std::string(LimitSearchedName(r.searched))},
+         {"decel", by_depth ? json(m.decel) : json(nullptr)},
+         {"max_depth", by_depth ? json(r.max_depth) : json(nullptr)},
+         {"max_speed", r.max_speed},
          {"depth", Opt(r.depth)},
          {"speed", Opt(r.speed)},
          {"force_limit", r.force_limit.value},
@@ -288,7 +293,7 @@ std::string LimitJson(const LimitResult& r, int indent) {
          {"transient_force_limit", r.force_limit.force},
          {"transient_pressure_force_limit", Opt(r.force_limit.pressure_force)},
          {"peak_force", a.metrics.peak_force},
-         {"peak_force_depth", a.scenario.robot.depth},
+         {"peak_force_depth", by_depth ? m.depth : a.metrics.stop_depth},
          {"governing", a.governing >= 0 ? json(a.criteria[a.governing].quantity) : json(nullptr)},
          {"max_rotation", a.metrics.max_rotation},
          {"rel_tol", r.rel_tol},
@@ -297,6 +302,18 @@ std::string LimitJson(const LimitResult& r, int indent) {
          {"warnings", a.warnings},
          {"assessment", ToJson(a)},
          {"beyond", r.beyond ? ToJson(*r.beyond) : json(nullptr)}};
+  if (m.kind == MotionKind::kReactive) {
+    // The fixed inputs of the speed search (the reaction the limit holds for).
+    const ReactiveParams& p = m.reactive;
+    j["reactive"] = {
+        {"detect_force", p.detect_force},
+        {"latency", p.latency},
+        {"brake", p.brake},
+        {"after", std::string(AfterStopName(p.after))},
+        {"retract_speed", p.after == AfterStop::kRetract ? json(p.retract_speed) : json(nullptr)},
+        {"t_detect", Opt(a.metrics.t_detect)},
+        {"t_stop", Opt(a.metrics.t_stop)}};
+  }
   return j.dump(indent);
 }
 

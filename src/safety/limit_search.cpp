@@ -1,4 +1,5 @@
-// The permissible stop depth: the largest depth whose full verdict is PASS (assessment.hpp).
+// The permissible stop depth (decel) or contact speed (reactive): the largest value whose
+// full verdict is PASS (assessment.hpp).
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -12,8 +13,8 @@ namespace hrimpact {
 
 namespace {
 
-// One candidate depth: its assessment and, when it has a verdict, the search function
-// g = -(smallest margin) [%] (<= 0: PASS, > 0: FAIL).
+// One candidate value of the searched input (depth or speed): its assessment and, when
+// it has a verdict, the search function g = -(smallest margin) [%] (<= 0: PASS, > 0: FAIL).
 struct Probe {
   double h = 0;
   Assessment a;
@@ -31,13 +32,18 @@ class Search {
 
   // False when the simulation failed numerically (the search stops, out_ says why).
   bool Eval(double h, Probe& p) {
-    sc_.robot.depth = h;
+    if (out_.searched == LimitSearched::kSpeed)
+      sc_.robot.reactive.speed = h;
+    else
+      sc_.robot.depth = h;
     if (lim_.settled_window) sc_.t_end = SettledEndTime(sc_.robot);
     const SimResult& r = Simulate(params_, sc_, sim_, ws_);
     ++out_.simulations;
     if (r.status != SimStatus::kOk) {
       out_.status = r.status;
-      out_.message = fmt::format("at depth {:.6g} mm: {}", h * 1e3, r.message);
+      out_.message = out_.searched == LimitSearched::kSpeed
+                         ? fmt::format("at speed {:.6g} m/s: {}", h, r.message)
+                         : fmt::format("at depth {:.6g} mm: {}", h * 1e3, r.message);
       return false;
     }
     p.h = h;
@@ -69,18 +75,15 @@ double NextTrial(const Probe& lo, const Probe& hi, double g_lo, double g_hi, int
   return std::clamp(h, lo.h + 0.02 * w, hi.h - 0.02 * w);
 }
 
-}  // namespace
-
-LimitResult LimitDepth(const ModelParams& params, const Scenario& scenario, const IsoData& iso,
-                       const AssessOptions& options, const LimitOptions& lim, const SimOptions& sim,
-                       Workspace& ws) {
-  if (!std::isfinite(lim.max_depth) || lim.max_depth <= 0)
-    throw InputError(fmt::format("max_depth: must be a finite number > 0 (got {})", lim.max_depth));
+// The largest x in (0, x_max] whose verdict is PASS (out.searched says what x is):
+// fills out.bound, verdict, at, beyond; returns the PASS value found (nullopt otherwise).
+std::optional<double> LargestPass(const ModelParams& params, const Scenario& scenario,
+                                  const IsoData& iso, const AssessOptions& options,
+                                  const LimitOptions& lim, const SimOptions& sim, Workspace& ws,
+                                  double x_max, LimitResult& out) {
   if (!(lim.rel_tol > 0 && lim.rel_tol < 1))
     throw InputError(fmt::format("rel_tol: must be in (0, 1) (got {})", lim.rel_tol));
   const BodyRegion& region = ResolveRegion(iso, options);
-  LimitResult out;
-  out.max_depth = lim.max_depth;
   out.rel_tol = lim.rel_tol;
   out.force_limit = TransientForceLimit(region, options.site, options.area);
   // ISO's spring-mass answer for a robot of unlimited mass (the models' forced motion):
@@ -89,25 +92,25 @@ LimitResult LimitDepth(const ModelParams& params, const Scenario& scenario, cons
   Search s(params, scenario, iso, options, lim, sim, ws, out);
 
   Probe hi, lo;
-  if (!s.Eval(lim.max_depth, hi)) return out;
+  if (!s.Eval(x_max, hi)) return std::nullopt;
   if (hi.pass()) {  // the whole range passes
     out.bound = "range";
     out.verdict = Verdict::kPass;
     out.at = std::move(hi.a);
-    return out;
+    return std::nullopt;
   }
-  // The highest PASS: scan down from max_depth on 8 points, then halve.
+  // The highest PASS: scan down from x_max on 8 points, then halve.
   bool found = false;
   constexpr int kGrid = 8;
   for (int k = kGrid - 1; k >= 1 && !found; --k) {
     Probe p;
-    if (!s.Eval(lim.max_depth * k / kGrid, p)) return out;
+    if (!s.Eval(x_max * k / kGrid, p)) return std::nullopt;
     (p.pass() ? lo : hi) = std::move(p);
     found = lo.h > 0;
   }
   for (int i = 0; i < 60 && !found; ++i) {
     Probe p;
-    if (!s.Eval(hi.h / 2, p)) return out;
+    if (!s.Eval(hi.h / 2, p)) return std::nullopt;
     (p.pass() ? lo : hi) = std::move(p);
     found = lo.h > 0;
   }
@@ -115,14 +118,14 @@ LimitResult LimitDepth(const ModelParams& params, const Scenario& scenario, cons
     out.bound = "none";
     out.verdict = hi.a.verdict;
     out.at = std::move(hi.a);
-    return out;
+    return std::nullopt;
   }
   // Narrow [lo (PASS), hi (not PASS)].
   double g_lo = lo.g.value_or(0), g_hi = hi.g.value_or(0);
   int side = 0;
   for (int it = 0; it < 200 && hi.h - lo.h > lim.rel_tol * lo.h; ++it) {
     Probe p;
-    if (!s.Eval(NextTrial(lo, hi, g_lo, g_hi, it), p)) return out;
+    if (!s.Eval(NextTrial(lo, hi, g_lo, g_hi, it), p)) return std::nullopt;
     if (p.pass()) {
       g_lo = p.g.value_or(0);
       lo = std::move(p);
@@ -135,12 +138,60 @@ LimitResult LimitDepth(const ModelParams& params, const Scenario& scenario, cons
       side = +1;
     }
   }
-  out.depth = lo.h;
-  out.speed = std::sqrt(2 * scenario.robot.decel * lo.h);
   out.bound = hi.a.verdict == Verdict::kFail ? "fail" : "invalid";
   out.verdict = Verdict::kPass;
   out.at = std::move(lo.a);
   out.beyond = std::move(hi.a);
+  return lo.h;
+}
+
+}  // namespace
+
+std::string_view LimitSearchedName(LimitSearched s) {
+  return s == LimitSearched::kSpeed ? "speed" : "depth";
+}
+
+LimitResult LimitDepth(const ModelParams& params, const Scenario& scenario, const IsoData& iso,
+                       const AssessOptions& options, const LimitOptions& lim, const SimOptions& sim,
+                       Workspace& ws) {
+  if (!std::isfinite(lim.max_depth) || lim.max_depth <= 0)
+    throw InputError(fmt::format("max_depth: must be a finite number > 0 (got {})", lim.max_depth));
+  if (scenario.robot.kind != MotionKind::kDecel)
+    throw InputError(fmt::format("motion: the depth search needs the decel motion (got {})",
+                                 MotionKindName(scenario.robot.kind)));
+  LimitResult out;
+  out.searched = LimitSearched::kDepth;
+  out.max_depth = lim.max_depth;
+  out.max_speed = std::sqrt(2 * scenario.robot.decel * lim.max_depth);
+  const std::optional<double> h =
+      LargestPass(params, scenario, iso, options, lim, sim, ws, lim.max_depth, out);
+  if (h) {
+    out.depth = *h;
+    out.speed = std::sqrt(2 * scenario.robot.decel * *h);
+  }
+  return out;
+}
+
+LimitResult LimitSpeed(const ModelParams& params, const Scenario& scenario, const IsoData& iso,
+                       const AssessOptions& options, const LimitOptions& lim, const SimOptions& sim,
+                       Workspace& ws) {
+  if (!std::isfinite(lim.max_speed) || lim.max_speed <= 0 || lim.max_speed > kMaxSpeed)
+    throw InputError(fmt::format("max_speed: must be a finite number in (0, {}] m/s (got {})",
+                                 kMaxSpeed, lim.max_speed));
+  if (scenario.robot.kind != MotionKind::kReactive)
+    throw InputError(fmt::format("motion: the speed search needs the reactive motion (got {})",
+                                 MotionKindName(scenario.robot.kind)));
+  if (!lim.settled_window && !(scenario.t_end > 0))
+    throw InputError(fmt::format("t_end: must be > 0 (got {})", scenario.t_end));
+  LimitResult out;
+  out.searched = LimitSearched::kSpeed;
+  out.max_speed = lim.max_speed;
+  const std::optional<double> v =
+      LargestPass(params, scenario, iso, options, lim, sim, ws, lim.max_speed, out);
+  if (v) {
+    out.speed = *v;
+    out.depth = out.at.metrics.stop_depth;
+  }
   return out;
 }
 

@@ -63,6 +63,9 @@ TEST(FuzzRegression, Campaign) { Replay("campaign", fuzz::CampaignFiles, 2); }
 #ifdef HRIMPACT_FUZZ_HAVE_PLOT
 TEST(FuzzRegression, GnuplotLabel) { Replay("gnuplot", fuzz::GnuplotLabel, 4); }
 #endif
+#ifdef HRIMPACT_FUZZ_HAVE_PROFILE
+TEST(FuzzRegression, Profile) { Replay("profile", fuzz::Profile, 6); }
+#endif
 
 // The checks themselves can fail: a multi-line message is caught.
 TEST(FuzzRegression, ContractDetectsAMultiLineMessage) {

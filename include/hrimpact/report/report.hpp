@@ -18,7 +18,9 @@
 #include <utility>
 #include <vector>
 
+#include "hrimpact/core/motion.hpp"
 #include "hrimpact/core/params.hpp"
+#include "hrimpact/core/simulate.hpp"
 #include "hrimpact/report/plot.hpp"
 
 namespace hrimpact::report {
@@ -69,6 +71,12 @@ struct ReportInput {
   /// governs); none: the force limit only.
   std::optional<double> iso_area;
   std::string iso_site;  ///< specific area of the region (empty: lowest pressure)
+  /// A robot motion judged with each section's parameters against the ISO/TS 15066
+  /// limits of iso_region (over the settled window SettledEndTime): the report gets a
+  /// "Robot motion" table of the verdicts. None: no such table.
+  std::optional<RobotMotion> motion;
+  std::string motion_text;  ///< the motion in words, as its heading says it
+  Contact motion_contact = Contact::kBilateral;
   plot::RenderOptions render;
 };
 

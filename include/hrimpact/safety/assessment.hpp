@@ -165,11 +165,22 @@ VerdictSummary JudgeSummary(ModelKind kind, const BodyRegion& region, const Spec
 
 // ---------------------------------------------------------------------- limit search
 
-/// Result of LimitDepth.
+/// What a limit search varies: the decel motion's stop depth (LimitDepth) or the
+/// reactive motion's contact speed (LimitSpeed).
+enum class LimitSearched { kDepth, kSpeed };
+/// "depth" / "speed".
+std::string_view LimitSearchedName(LimitSearched s);
+
+/// Result of LimitDepth and LimitSpeed.
 struct LimitResult {
-  std::optional<double> depth;  ///< largest stop depth [m] whose verdict is PASS; nullopt:
-                                ///< none found (see verdict) or max_depth passes (bound)
-  std::optional<double> speed;  ///< sqrt(2 a depth) [m/s]
+  LimitSearched searched = LimitSearched::kDepth;
+  /// LimitDepth: the largest stop depth [m] whose verdict is PASS; LimitSpeed: the depth
+  /// reached (stop_depth) at `speed`. nullopt: none found (see verdict) or the upper end
+  /// of the search passes (bound).
+  std::optional<double> depth;
+  /// LimitDepth: sqrt(2 a depth) [m/s]; LimitSpeed: the largest contact speed whose
+  /// verdict is PASS [m/s].
+  std::optional<double> speed;
   /// What lies beyond `depth`: "fail" (a FAIL a hair beyond), "invalid" (no verdict
   /// beyond: truncated window or the geometry left), "range" (max_depth itself passes),
   /// "none" (no depth passes).
@@ -178,7 +189,8 @@ struct LimitResult {
                                         ///< at the smallest depth tried for "none")
   std::optional<Assessment> beyond;     ///< the assessment just beyond `depth`
   Verdict verdict = Verdict::kInvalid;  ///< the verdict of `at`
-  double max_depth = 0;                 ///< [m]
+  double max_depth = 0;                 ///< LimitDepth: upper end of the search [m]
+  double max_speed = 0;                 ///< upper end as a contact speed [m/s]
   double rel_tol = 0;                   ///< the search's relative tolerance
   ForceLimit force_limit;               ///< the transient force limit F_lim (for reference)
   double iso_speed_rigid_robot = 0;     ///< ISO's v = F_lim / sqrt(m_H k) for mu = m_H [m/s]
@@ -187,11 +199,12 @@ struct LimitResult {
   std::string message;
 };
 
-/// Options of LimitDepth.
+/// Options of LimitDepth and LimitSpeed.
 struct LimitOptions {
-  double max_depth = 0.05;  ///< upper end of the search [m] (field "max_depth")
-  double rel_tol = 1e-3;    ///< bracket width relative to the depth
-  /// true: each candidate depth gets the window SettledEndTime(its motion); false: the
+  double max_depth = 0.05;  ///< LimitDepth: upper end of the search [m] (field "max_depth")
+  double max_speed = 1.0;   ///< LimitSpeed: upper end of the search [m/s] (field "max_speed")
+  double rel_tol = 1e-3;    ///< bracket width relative to the depth (speed)
+  /// true: each candidate gets the window SettledEndTime(its motion); false: the
   /// scenario's t_end for every depth.
   bool settled_window = false;
 };
@@ -203,6 +216,15 @@ struct LimitOptions {
 /// bracket [PASS, not PASS] by regula falsi on the smallest margin (bisection where an
 /// end has no verdict) until its width is <= rel_tol x depth.
 LimitResult LimitDepth(const ModelParams& params, const Scenario& scenario, const IsoData& iso,
+                       const AssessOptions& options, const LimitOptions& limit,
+                       const SimOptions& sim, Workspace& ws);
+
+/// The largest contact speed v in (0, max_speed] of the scenario's reactive motion whose
+/// full verdict (as LimitDepth's) is PASS, for its detection threshold, latency, braking
+/// and after-stop behaviour (its speed is ignored). Same search as LimitDepth; with
+/// settled_window each candidate speed gets SettledEndTime(its motion). Throws
+/// InputError ("motion: ...") unless the motion is reactive.
+LimitResult LimitSpeed(const ModelParams& params, const Scenario& scenario, const IsoData& iso,
                        const AssessOptions& options, const LimitOptions& limit,
                        const SimOptions& sim, Workspace& ws);
 
