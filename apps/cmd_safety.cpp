@@ -452,6 +452,10 @@ void RunLimit(const LimitArgs& a) {
       ModelName(kind), at.region_name, at.region, what, Source(at), at.site,
       at.area ? fmt::format(", contact area {:.4g} cm^2", *at.area) : "", fl.value, fl.governing);
   out += by_speed ? LimitSpeedText(lr) : LimitDepthText(lr, sc.robot.decel);
+  if (lr.below)
+    out += fmt::format("  NOT every slower speed passes: at {:.4f} m/s the verdict is {} ({})\n",
+                       lr.below->scenario.robot.reactive.speed, VerdictName(lr.below->verdict),
+                       lr.below->reasons.empty() ? "" : FieldsToFlags(lr.below->reasons.front()));
   out += CriteriaText(at);
   out += fmt::format(
       "  (bracketing search to {:.2g} %, {} simulations; ISO spring-mass speed for "

@@ -9,6 +9,7 @@ add_executable(hrimpact_tests
   cli/fmu_archive_test.cpp
   cli/fmu_motion_test.cpp
   cli/hardening_test.cpp
+  cli/motion_verdict_cli_test.cpp
   cli/rt_cli_test.cpp
   cli/safety_cli_test.cpp
   cli/sweep_cluster_test.cpp

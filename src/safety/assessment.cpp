@@ -301,7 +301,8 @@ std::string LimitJson(const LimitResult& r, int indent) {
          {"iso_speed_rigid_robot", r.iso_speed_rigid_robot},
          {"warnings", a.warnings},
          {"assessment", ToJson(a)},
-         {"beyond", r.beyond ? ToJson(*r.beyond) : json(nullptr)}};
+         {"beyond", r.beyond ? ToJson(*r.beyond) : json(nullptr)},
+         {"below", r.below ? ToJson(*r.below) : json(nullptr)}};
   if (m.kind == MotionKind::kReactive) {
     // The fixed inputs of the speed search (the reaction the limit holds for).
     const ReactiveParams& p = m.reactive;

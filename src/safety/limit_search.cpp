@@ -102,11 +102,20 @@ std::optional<double> LargestPass(const ModelParams& params, const Scenario& sce
   // The highest PASS: scan down from x_max on 8 points, then halve.
   bool found = false;
   constexpr int kGrid = 8;
+  int k_found = 0;
   for (int k = kGrid - 1; k >= 1 && !found; --k) {
     Probe p;
     if (!s.Eval(x_max * k / kGrid, p)) return std::nullopt;
     (p.pass() ? lo : hi) = std::move(p);
     found = lo.h > 0;
+    k_found = k;
+  }
+  // A reactive robot's verdict need not be monotone in speed (slower, it may detect the
+  // contact late or never): the rest of the scan says whether slower speeds pass too.
+  for (int k = k_found - 1; found && lim.check_below && k >= 1 && !out.below; --k) {
+    Probe p;
+    if (!s.Eval(x_max * k / kGrid, p)) return std::nullopt;
+    if (!p.pass()) out.below = std::move(p.a);
   }
   for (int i = 0; i < 60 && !found; ++i) {
     Probe p;
@@ -186,8 +195,10 @@ LimitResult LimitSpeed(const ModelParams& params, const Scenario& scenario, cons
   LimitResult out;
   out.searched = LimitSearched::kSpeed;
   out.max_speed = lim.max_speed;
+  LimitOptions checked = lim;
+  checked.check_below = true;
   const std::optional<double> v =
-      LargestPass(params, scenario, iso, options, lim, sim, ws, lim.max_speed, out);
+      LargestPass(params, scenario, iso, options, checked, sim, ws, lim.max_speed, out);
   if (v) {
     out.speed = *v;
     out.depth = out.at.metrics.stop_depth;

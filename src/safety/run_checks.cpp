@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include "hrimpact/safety/assessment.hpp"
 
@@ -57,22 +58,36 @@ bool ForceRising(const Metrics& m) {
   return std::max(0.0, later) - std::max(0.0, m.final_force) > 1e-3 * scale;
 }
 
+// Where a run lies on the validated grid: decel its stop depth, deceleration and contact
+// speed; the other motions the depth they reached, their contact speed and (reactive)
+// their braking (a profile's deceleration varies: not checked).
+struct DomainPoint {
+  double depth = 0, speed = 0;
+  std::optional<double> decel;
+};
+DomainPoint PointOf(const Scenario& sc, const Metrics& m) {
+  const RobotMotion& r = sc.robot;
+  if (r.kind == MotionKind::kDecel) return {r.depth, r.ContactSpeed(), r.decel};
+  DomainPoint p{m.stop_depth, r.ContactSpeed(), std::nullopt};
+  if (r.kind == MotionKind::kReactive) p.decel = r.reactive.brake;
+  return p;
+}
+
 }  // namespace
 
 std::uint32_t RunFlags(ModelKind kind, const Scenario& sc, const Metrics& m) {
   std::uint32_t f = 0;
   // The robot's stop time as the simulation reports it (t_imp), so that a motion whose
-  // stop is only known from the run is judged the same way.
-  if (m.t_imp > sc.t_end * (1 + 1e-12)) f |= kRunRobotMoving;
+  // stop is only known from the run is judged the same way; NaN: it never stopped (a
+  // reactive robot that did not detect the contact moves on).
+  if (!(m.t_imp <= sc.t_end * (1 + 1e-12))) f |= kRunRobotMoving;
   if (ForceRising(m)) f |= kRunForceRising;
   if (!(m.max_rotation <= kMaxGeometricRotation)) f |= kRunBadGeometry;
   const ValidatedDomain d = DomainOf(kind);
-  // The other motions' reached depth, speed and braking: ResultWarnings (metrics_json).
-  if (sc.robot.kind == MotionKind::kDecel) {
-    if (Outside(sc.robot.depth, d.depth_min, d.depth_max)) f |= kRunDepthOutside;
-    if (Outside(sc.robot.decel, d.decel_min, d.decel_max)) f |= kRunDecelOutside;
-    if (Outside(sc.robot.ContactSpeed(), d.speed_min, d.speed_max)) f |= kRunSpeedOutside;
-  }
+  const DomainPoint p = PointOf(sc, m);
+  if (Outside(p.depth, d.depth_min, d.depth_max)) f |= kRunDepthOutside;
+  if (p.decel && Outside(*p.decel, d.decel_min, d.decel_max)) f |= kRunDecelOutside;
+  if (Outside(p.speed, d.speed_min, d.speed_max)) f |= kRunSpeedOutside;
   if (m.max_rotation > d.rotation_max) f |= kRunRotationOutside;
   return f;
 }
@@ -90,7 +105,12 @@ std::string RangeText(std::string_view what, double v, double lo, double hi, dou
 RunChecks CheckRun(ModelKind kind, const Scenario& sc, const Metrics& m) {
   RunChecks c;
   c.flags = RunFlags(kind, sc, m);
-  if (c.flags & kRunRobotMoving)
+  if ((c.flags & kRunRobotMoving) && !std::isfinite(m.t_imp))
+    c.invalid.push_back(fmt::format(
+        "truncated window: the robot is still moving at t_end = {:.4g} s (it never stopped: "
+        "the contact was not detected)",
+        sc.t_end));
+  else if (c.flags & kRunRobotMoving)
     c.invalid.push_back(fmt::format(
         "truncated window: the robot is still moving at t_end = {:.4g} s (it stops at {:.4g} s); "
         "a window of t_end >= {:.4g} s reaches the stop and the settling",
@@ -105,15 +125,16 @@ RunChecks CheckRun(ModelKind kind, const Scenario& sc, const Metrics& m) {
         "joint rotation {:.4g} deg exceeds 90 deg: the impact leaves the models' geometry",
         m.max_rotation * 180 / std::numbers::pi));
   const ValidatedDomain d = DomainOf(kind);
+  const DomainPoint p = PointOf(sc, m);
+  const bool decel = sc.robot.kind == MotionKind::kDecel;
   if (c.flags & kRunDepthOutside)
-    c.domain.push_back(
-        RangeText("stop depth", sc.robot.depth, d.depth_min, d.depth_max, 1e3, "mm"));
+    c.domain.push_back(RangeText(decel ? "stop depth" : "reached depth", p.depth, d.depth_min,
+                                 d.depth_max, 1e3, "mm"));
   if (c.flags & kRunDecelOutside)
-    c.domain.push_back(
-        RangeText("deceleration", sc.robot.decel, d.decel_min, d.decel_max, 1, "m/s^2"));
+    c.domain.push_back(RangeText(decel ? "deceleration" : "braking", *p.decel, d.decel_min,
+                                 d.decel_max, 1, "m/s^2"));
   if (c.flags & kRunSpeedOutside)
-    c.domain.push_back(
-        RangeText("contact speed", sc.robot.ContactSpeed(), d.speed_min, d.speed_max, 1, "m/s"));
+    c.domain.push_back(RangeText("contact speed", p.speed, d.speed_min, d.speed_max, 1, "m/s"));
   if (c.flags & kRunRotationOutside)
     c.domain.push_back(fmt::format("joint rotation {:.3g} deg exceeds 45 deg",
                                    m.max_rotation * 180 / std::numbers::pi));

@@ -185,9 +185,13 @@ struct LimitResult {
   /// beyond: truncated window or the geometry left), "range" (max_depth itself passes),
   /// "none" (no depth passes).
   std::string bound;
-  Assessment at;                        ///< the assessment at `depth` (at max_depth for "range",
-                                        ///< at the smallest depth tried for "none")
-  std::optional<Assessment> beyond;     ///< the assessment just beyond `depth`
+  Assessment at;                     ///< the assessment at `depth` (at max_depth for "range",
+                                     ///< at the smallest depth tried for "none")
+  std::optional<Assessment> beyond;  ///< the assessment just beyond `depth`
+  /// LimitSpeed: the first slower speed of the scan (max_speed·k/8) whose verdict is not
+  /// PASS, when there is one: below the limit not every speed passes (a slow reactive
+  /// robot may detect the contact late or never). None: every scanned slower speed passes.
+  std::optional<Assessment> below;
   Verdict verdict = Verdict::kInvalid;  ///< the verdict of `at`
   double max_depth = 0;                 ///< LimitDepth: upper end of the search [m]
   double max_speed = 0;                 ///< upper end as a contact speed [m/s]
@@ -207,6 +211,8 @@ struct LimitOptions {
   /// true: each candidate gets the window SettledEndTime(its motion); false: the
   /// scenario's t_end for every depth.
   bool settled_window = false;
+  /// Scan on below the first PASS (LimitResult::below); LimitSpeed always does.
+  bool check_below = false;
 };
 
 /// The largest stop depth h in (0, max_depth] whose full verdict (JudgeRun: every

@@ -77,28 +77,40 @@ TEST_P(LimitSpeedCases, PassAtTheLimitFailAHairBeyond) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Cases, LimitSpeedCases,
-                         ::testing::Values(SpeedCase{ModelKind::kPmla, 50, 0.01, 0.03},
-                                           SpeedCase{ModelKind::kHuman, 50, 0.02, 0.2},
-                                           SpeedCase{ModelKind::kPmla, 30, 0.0, std::nullopt}));
+                         ::testing::Values(SpeedCase{ModelKind::kPmla, 50, 0.01, 0.2},
+                                           SpeedCase{ModelKind::kHuman, 50, 0.02, 0.2}));
 
 // A later detection (a higher threshold or a longer latency) never allows a faster robot.
 TEST(LimitSpeedMonotone, DetectionThresholdAndLatency) {
   double last = 1e9;
-  for (double f : {20.0, 50.0, 100.0}) {
-    const LimitResult lr = Search(ModelKind::kPmla, Reaction(f, 0.01), 0.03);
+  for (double f : {20.0, 35.0, 50.0}) {
+    const LimitResult lr = Search(ModelKind::kPmla, Reaction(f, 0.01), 0.2);
     ASSERT_TRUE(lr.speed.has_value()) << "F_det " << f << ": " << lr.bound;
     EXPECT_LE(*lr.speed, last * (1 + 2e-3)) << "F_det " << f;
     last = *lr.speed;
   }
-  const LimitResult first = Search(ModelKind::kPmla, Reaction(50, 0.0), 0.03);
+  const LimitResult first = Search(ModelKind::kPmla, Reaction(50, 0.0), 0.2);
   last = 1e9;
   for (double lat : {0.0, 0.01, 0.03}) {
-    const LimitResult lr = Search(ModelKind::kPmla, Reaction(50, lat), 0.03);
+    const LimitResult lr = Search(ModelKind::kPmla, Reaction(50, lat), 0.2);
     ASSERT_TRUE(lr.speed.has_value()) << "latency " << lat << ": " << lr.bound;
     EXPECT_LE(*lr.speed, last * (1 + 2e-3)) << "latency " << lat;
     last = *lr.speed;
   }
   EXPECT_LT(last, *first.speed);  // 30 ms of latency costs speed
+}
+
+// A reactive robot that never detects the contact moves on: no verdict, however slowly it
+// presses (its force may rise too slowly to count as rising).
+TEST(LimitSpeedRun, UndetectedRobotIsNeverJudged) {
+  for (double v : {1e-6, 0.02}) {
+    const Assessment a = AssessAt(ModelKind::kPmla, Reaction(50, 0.01), v, std::nullopt);
+    EXPECT_FALSE(a.metrics.t_detect.has_value()) << v;
+    EXPECT_EQ(a.verdict, Verdict::kInvalid) << v;
+    EXPECT_TRUE(a.run.flags & kRunRobotMoving) << v;
+    ASSERT_FALSE(a.reasons.empty()) << v;
+    EXPECT_NE(a.reasons.front().find("not detected"), std::string::npos) << a.reasons.front();
+  }
 }
 
 TEST(LimitSpeedInput, RefusesOtherMotionsAndBadRanges) {
@@ -120,7 +132,7 @@ TEST(LimitSpeedInput, RefusesOtherMotionsAndBadRanges) {
 }
 
 TEST(LimitSpeedJson, SaysWhatWasSearched) {
-  const LimitResult lr = Search(ModelKind::kPmla, Reaction(50, 0.01), 0.03);
+  const LimitResult lr = Search(ModelKind::kPmla, Reaction(50, 0.01), 0.2);
   const nlohmann::json j = nlohmann::json::parse(LimitJson(lr));
   EXPECT_EQ(j["searched"], "speed");
   EXPECT_EQ(j["motion"], "reactive");
@@ -134,6 +146,11 @@ TEST(LimitSpeedJson, SaysWhatWasSearched) {
   EXPECT_EQ(j["verdict"], "PASS");
   EXPECT_EQ(j["assessment"]["verdict"], "PASS");
   EXPECT_EQ(j["beyond"]["verdict"], "FAIL");
+  // Slower, this PMLA swings away before the threshold is reached: not every slower
+  // speed passes, and the result says so.
+  ASSERT_TRUE(lr.below.has_value());
+  EXPECT_LT(lr.below->scenario.robot.reactive.speed, *lr.speed);
+  EXPECT_NE(j["below"]["verdict"], "PASS");
   for (const char* k : {"bound", "force_limit", "peak_force", "rel_tol", "simulations"})
     EXPECT_TRUE(j.contains(k)) << k;
 }
