@@ -30,7 +30,7 @@ json Parse(const CliResult& r) {
 // assess --motion reactive judges the motion simulate --motion reactive runs, over the
 // settled window by default.
 TEST(MotionAssess, ReactiveVerdictOfTheSimulatedMotion) {
-  const json a = Parse(RunCli("assess " + kReaction + " --speed 700mm/s " + kRegion + " --json"));
+  const json a = Parse(RunCli("assess " + kReaction + " --speed 0.7 " + kRegion + " --json"));
   const json s = Parse(RunCli("simulate " + kReaction + " --speed 0.7 --metrics-json"));
   ASSERT_TRUE(a.contains("peak_force") && s.contains("peak_force"));
   EXPECT_EQ(a["peak_force"], s["peak_force"]);
