@@ -378,5 +378,31 @@ TEST(ReportCli, BuildsAndReportsErrors) {
   EXPECT_NE(r.err.find("h99_a9"), std::string::npos) << r.err;
 }
 
+// --motion on report: a "Robot motion" table judging that motion with the section's
+// parameters, and the flags in the reproduce command; a bad motion flag is exit 2.
+TEST(ReportCli, JudgesTheRobotMotionWithEachSection) {
+  const Fixture fx = MakeFixture("report_motion");
+  CleanUp cleanup{fx.root};
+  const std::string out = (fx.root / "out").string();
+  auto r = RunCli(
+      fmt::format("report --campaign {} --params {} --out {} --no-png --figures no --area 0.2 "
+                  "--motion reactive --speed 0.7 --detect-force 50N --latency 10ms --brake 3",
+                  fx.pmla.string(), fx.pmla_params.string(), out));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string html = Slurp(fs::path(out) / "report.html");
+  EXPECT_NE(html.find("<h2 id=motion>Robot motion</h2>"), std::string::npos);
+  EXPECT_NE(html.find("reactive: v = 0.7 m/s, F_det = 50 N"), std::string::npos);
+  const std::string table = html.substr(html.find("<h2 id=motion>"));
+  EXPECT_TRUE(table.find("<b>PASS</b>") != std::string::npos ||
+              table.find("<b>FAIL</b>") != std::string::npos ||
+              table.find("<b>INVALID</b>") != std::string::npos);
+  EXPECT_NE(html.find("--motion reactive --speed 0.7 --detect-force 50N"), std::string::npos);
+  r = RunCli(fmt::format("report --campaign {} --params {} --out {} --latency 10ms",
+                         fx.pmla.string(), fx.pmla_params.string(), out + "2"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--latency: not used by --motion decel"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out + "2"));
+}
+
 }  // namespace
 }  // namespace hrimpact
