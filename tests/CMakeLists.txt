@@ -9,6 +9,7 @@ add_executable(hrimpact_tests
   cli/fmu_archive_test.cpp
   cli/fmu_motion_test.cpp
   cli/hardening_test.cpp
+  cli/motion_verdict_cli_test.cpp
   cli/rt_cli_test.cpp
   cli/safety_cli_test.cpp
   cli/sweep_cluster_test.cpp
@@ -34,6 +35,7 @@ add_executable(hrimpact_tests
   unit/report/report_test.cpp
   unit/safety/assessment_test.cpp
   unit/safety/iso_test.cpp
+  unit/safety/limit_speed_test.cpp
   unit/sweep/sweep_test.cpp
   unit/util/units_test.cpp)
 target_include_directories(hrimpact_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/apps
