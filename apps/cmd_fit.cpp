@@ -84,6 +84,89 @@ nlohmann::json IdentJson(const Identifiability& id) {
   return j;
 }
 
+// The search's options from the flags, each refused by its flag's name.
+FitOptions FitOptionsFromArgs(const FitArgs& a) {
+  FitOptions o;
+  o.method = ParseFitMethod(a.method, "--method");
+  o.criterion = PresetCriterion(ParseCriterionKind(a.criterion, "--criterion"));
+  if (!a.weights.empty()) o.criterion.weights = ParseWeights(a.weights, "--weights");
+  if (a.space != "log" && a.space != "linear")
+    throw InputError(fmt::format("--space: '{}' (expected log or linear)", a.space));
+  o.log_space = a.space == "log";
+  o.contact = ParseContactFlag(a.contact);
+  if (a.max_evals < 0) throw InputError("--max-evals: must be > 0");
+  o.max_evals = a.max_evals;
+  o.seed = a.seed;
+  o.fit_names = SplitNames(a.fit);
+  if (!a.fit.empty() && o.fit_names.empty()) throw InputError("--fit: empty list");
+  return o;
+}
+
+nlohmann::json FitJson(const FitArgs& a, const Campaign& c, const FitOptions& o,
+                       const FitResult& r) {
+  nlohmann::json j;
+  j["model"] = std::string(ModelName(c.model));
+  j["campaign"] = a.campaign;
+  j["method"] = r.method;
+  j["criterion"] = std::string(CriterionName(r.criterion.kind));
+  const Weights& w = r.criterion.weights;
+  j["weights"] = {w.w_vel, w.w_force, w.w_disp, w.rho_vel, w.rho_force, w.rho_disp};
+  j["log_space"] = o.log_space;
+  j["train"] = r.train;
+  j["criterion_start"] = r.criterion_start;
+  j["criterion_value"] = r.criterion_value;
+  j["iterations"] = r.iterations;
+  j["evaluations"] = r.evaluations;
+  j["simulations"] = r.simulations;
+  j["failed_simulations"] = r.failed_simulations;
+  j["warnings"] = c.warnings;
+  j["seconds"] = r.seconds;
+  j["converged"] = r.converged;
+  j["message"] = r.message;
+  nlohmann::json ps = nlohmann::json::array();
+  for (const auto& e : r.estimates)
+    ps.push_back({{"name", e.name},
+                  {"unit", e.unit},
+                  {"start", e.start},
+                  {"value", e.value},
+                  {"lower", e.lower},
+                  {"upper", e.upper},
+                  {"at_bound", e.at_bound}});
+  j["parameters"] = ps;
+  j["time_shifts"] = r.time_shifts;
+  j["identifiability"] = IdentJson(r.identifiability);
+  if (!a.output.empty()) j["output"] = a.output;
+  return j;
+}
+
+std::string FitText(const FitArgs& a, const Campaign& c, const FitResult& r) {
+  std::string t = fmt::format(
+      "fit {} on {}: method {}, criterion {}, {} space\n"
+      "  training: {} ({} experiment{})\n"
+      "  {} iterations, {} criterion evaluations, {} simulations ({} failed), {:.2f} s\n"
+      "  criterion {:.6g} -> {:.6g}\n"
+      "  {}: {}\n",
+      ModelName(c.model), a.campaign, r.method, CriterionName(r.criterion.kind), a.space,
+      fmt::join(r.train, ","), r.train.size(), r.train.size() == 1 ? "" : "s", r.iterations,
+      r.evaluations, r.simulations, r.failed_simulations, r.seconds, r.criterion_start,
+      r.criterion_value,
+      r.converged ? "converged (tolerances met)"
+                  : "NOT CONVERGED (stopped by the budget, not the tolerances; raise --max-evals)",
+      r.message);
+  t += fmt::format("  {:<8} {:>13} {:>13}  {:<10} {}\n", "param", "start", "fitted", "unit",
+                   "bounds");
+  for (const auto& e : r.estimates)
+    t += fmt::format("  {:<8} {:>13.6g} {:>13.6g}  {:<10} [{:g}, {:g}]{}\n", e.name, e.start,
+                     e.value, e.unit, e.lower, e.upper, e.at_bound ? "  AT BOUND" : "");
+  t += "  contact after the detected onset [ms]:";
+  for (std::size_t k = 0; k < r.train.size(); ++k)
+    t += fmt::format(" {} {:+.3f}", r.train[k], r.time_shifts[k] * 1e3);
+  t += "\n";
+  for (const auto& line : IdentifiabilitySummary(r.identifiability)) t += line + "\n";
+  if (!a.output.empty()) t += fmt::format("wrote {}\n", a.output);
+  return t;
+}
+
 }  // namespace
 
 void RegisterFit(CLI::App& app) {
@@ -116,19 +199,7 @@ void RegisterFit(CLI::App& app) {
       inputs.push_back(a->start);
       RefuseOutputIsInput(a->output, "--output", inputs);
     }
-    FitOptions o;
-    o.method = ParseFitMethod(a->method, "--method");
-    o.criterion = PresetCriterion(ParseCriterionKind(a->criterion, "--criterion"));
-    if (!a->weights.empty()) o.criterion.weights = ParseWeights(a->weights, "--weights");
-    if (a->space != "log" && a->space != "linear")
-      throw InputError(fmt::format("--space: '{}' (expected log or linear)", a->space));
-    o.log_space = a->space == "log";
-    o.contact = ParseContactFlag(a->contact);
-    if (a->max_evals < 0) throw InputError("--max-evals: must be > 0");
-    o.max_evals = a->max_evals;
-    o.seed = a->seed;
-    o.fit_names = SplitNames(a->fit);
-    if (!a->fit.empty() && o.fit_names.empty()) throw InputError("--fit: empty list");
+    FitOptions o = FitOptionsFromArgs(*a);
     ModelParams start(c.model);
     ParamBounds bounds;
     if (!a->start.empty()) {
@@ -163,68 +234,10 @@ void RegisterFit(CLI::App& app) {
                    "rejected)\n",
                    r.failed_simulations, r.simulations);
     if (!a->output.empty()) WriteFileAtomic(a->output, FormatFitResult(r, bounds, a->campaign));
-    if (a->json) {
-      nlohmann::json j;
-      j["model"] = std::string(ModelName(c.model));
-      j["campaign"] = a->campaign;
-      j["method"] = r.method;
-      j["criterion"] = std::string(CriterionName(r.criterion.kind));
-      const Weights& w = r.criterion.weights;
-      j["weights"] = {w.w_vel, w.w_force, w.w_disp, w.rho_vel, w.rho_force, w.rho_disp};
-      j["log_space"] = o.log_space;
-      j["train"] = r.train;
-      j["criterion_start"] = r.criterion_start;
-      j["criterion_value"] = r.criterion_value;
-      j["iterations"] = r.iterations;
-      j["evaluations"] = r.evaluations;
-      j["simulations"] = r.simulations;
-      j["failed_simulations"] = r.failed_simulations;
-      j["warnings"] = c.warnings;
-      j["seconds"] = r.seconds;
-      j["converged"] = r.converged;
-      j["message"] = r.message;
-      nlohmann::json ps = nlohmann::json::array();
-      for (const auto& e : r.estimates)
-        ps.push_back({{"name", e.name},
-                      {"unit", e.unit},
-                      {"start", e.start},
-                      {"value", e.value},
-                      {"lower", e.lower},
-                      {"upper", e.upper},
-                      {"at_bound", e.at_bound}});
-      j["parameters"] = ps;
-      j["time_shifts"] = r.time_shifts;
-      j["identifiability"] = IdentJson(r.identifiability);
-      if (!a->output.empty()) j["output"] = a->output;
-      std::puts(j.dump(2).c_str());
-      return;
-    }
-    std::string t = fmt::format(
-        "fit {} on {}: method {}, criterion {}, {} space\n"
-        "  training: {} ({} experiment{})\n"
-        "  {} iterations, {} criterion evaluations, {} simulations ({} failed), {:.2f} s\n"
-        "  criterion {:.6g} -> {:.6g}\n"
-        "  {}: {}\n",
-        ModelName(c.model), a->campaign, r.method, CriterionName(r.criterion.kind), a->space,
-        fmt::join(r.train, ","), r.train.size(), r.train.size() == 1 ? "" : "s", r.iterations,
-        r.evaluations, r.simulations, r.failed_simulations, r.seconds, r.criterion_start,
-        r.criterion_value,
-        r.converged
-            ? "converged (tolerances met)"
-            : "NOT CONVERGED (stopped by the budget, not the tolerances; raise --max-evals)",
-        r.message);
-    t += fmt::format("  {:<8} {:>13} {:>13}  {:<10} {}\n", "param", "start", "fitted", "unit",
-                     "bounds");
-    for (const auto& e : r.estimates)
-      t += fmt::format("  {:<8} {:>13.6g} {:>13.6g}  {:<10} [{:g}, {:g}]{}\n", e.name, e.start,
-                       e.value, e.unit, e.lower, e.upper, e.at_bound ? "  AT BOUND" : "");
-    t += "  contact after the detected onset [ms]:";
-    for (std::size_t k = 0; k < r.train.size(); ++k)
-      t += fmt::format(" {} {:+.3f}", r.train[k], r.time_shifts[k] * 1e3);
-    t += "\n";
-    for (const auto& line : IdentifiabilitySummary(r.identifiability)) t += line + "\n";
-    if (!a->output.empty()) t += fmt::format("wrote {}\n", a->output);
-    std::fputs(t.c_str(), stdout);
+    if (a->json)
+      std::puts(FitJson(*a, c, o, r).dump(2).c_str());
+    else
+      std::fputs(FitText(*a, c, r).c_str(), stdout);
   });
 }
 

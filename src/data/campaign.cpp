@@ -260,20 +260,21 @@ std::vector<double> LowPassZeroPhase(std::span<const double> x, double fs, doubl
                              y.begin() + static_cast<std::ptrdiff_t>(pad + n));
 }
 
-Campaign LoadCampaign(const std::string& dir, const CampaignOptions& opt) {
+namespace {
+
+toml::table ParseCampaignToml(const std::string& dir, std::string& path) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (!fs::is_directory(dir, ec))
     throw InputError(fmt::format("{}: not a campaign folder (no such folder)", dir));
-  const std::string path = (fs::path(dir) / "campaign.toml").string();
+  path = (fs::path(dir) / "campaign.toml").string();
   if (!fs::exists(path, ec))
     throw InputError(fmt::format("{}: no such file (a campaign folder holds campaign.toml)", path));
   const std::string text = ReadFileBounded(path, kMaxSmallFileBytes, "a campaign.toml");
   if (text.find_first_not_of(" \t\r\n") == std::string::npos)
     throw InputError(fmt::format("{}:1:1: empty file", path));
-  toml::table tbl;
   try {
-    tbl = toml::parse(text, path);
+    return toml::parse(text, path);
   } catch (const toml::parse_error& e) {
     throw InputError(
         fmt::format("{}: malformed TOML: {}", Where(path, e.source()),
@@ -284,8 +285,12 @@ Campaign LoadCampaign(const std::string& dir, const CampaignOptions& opt) {
                       return s;
                     }()));
   }
-  Campaign c;
-  c.dir = dir;
+}
+
+// The top level of campaign.toml: the model, the flags, the common [channels]; returns
+// the [[experiment]] array (never empty).
+const toml::array& ReadCampaignTop(const toml::table& tbl, const std::string& path, Campaign& c,
+                                   ChannelMapping& common) {
   const toml::node* mnode = tbl.get("model");
   if (!mnode)
     throw InputError(fmt::format("{}:1:1: missing key 'model' (\"pmla\" or \"human\")", path));
@@ -297,7 +302,6 @@ Campaign LoadCampaign(const std::string& dir, const CampaignOptions& opt) {
           fmt::format("{}: model must be \"pmla\" or \"human\"", Where(path, mnode->source())));
     c.model = *k;
   }
-  ChannelMapping common;
   const toml::array* exps = nullptr;
   const toml::node* exps_node = nullptr;
   for (auto&& [key, node] : tbl) {
@@ -329,150 +333,181 @@ Campaign LoadCampaign(const std::string& dir, const CampaignOptions& opt) {
   if (!exps || exps->empty())
     throw InputError(fmt::format("{}: no [[experiment]] entries",
                                  exps_node ? Where(path, exps_node->source()) : path + ":1:1"));
+  return *exps;
+}
 
-  for (auto&& enode : *exps) {
+// One [[experiment]] table's keys into `e` and its channel mapping `map`.
+void ReadExperimentKeys(const toml::table& et, const std::string& path, const std::string& here,
+                        const Campaign& c, Experiment& e, ChannelMapping& map) {
+  namespace fs = std::filesystem;
+  bool have_depth = false, have_decel = false;
+  for (auto&& [key, node] : et) {
+    const std::string_view k = key.str();
+    if (k == "name")
+      e.name = TomlString(node, path, "name");
+    else if (k == "file")
+      e.file = TomlString(node, path, "file");
+    else if (k == "subject")
+      e.subject = TomlString(node, path, "subject");
+    else if (k == "depth") {
+      e.robot.depth = TomlNumber(node, path, "depth", "m");
+      have_depth = true;
+      if (!(e.robot.depth > 0 && std::isfinite(e.robot.depth)))
+        throw InputError(fmt::format("{}: depth must be > 0", Where(path, node.source())));
+      if (e.robot.depth > kMaxStopDepth)
+        throw InputError(fmt::format("{}: depth {:g} m is implausible (at most {:g} m)",
+                                     Where(path, node.source()), e.robot.depth, kMaxStopDepth));
+    } else if (k == "decel") {
+      e.robot.decel = TomlNumber(node, path, "decel", "m/s^2");
+      have_decel = true;
+      if (!(e.robot.decel > 0 && std::isfinite(e.robot.decel)))
+        throw InputError(fmt::format("{}: decel must be > 0", Where(path, node.source())));
+      if (e.robot.decel > kMaxDeceleration)
+        throw InputError(fmt::format("{}: decel {:g} m/s^2 is implausible (at most {:g})",
+                                     Where(path, node.source()), e.robot.decel, kMaxDeceleration));
+    } else if (k == "channels") {
+      ReadMapping(node, path, map);
+    } else if (k == "meta") {
+      continue;  // free-form metadata
+    } else if ((node.is_table() || node.is_array()) ||
+               (k != "note" && k != "comment" && k != "description" && k != "date" &&
+                k != "operator" && k != "trial")) {
+      // A misspelt key or table would silently be ignored: refuse it.
+      throw InputError(
+          fmt::format("{}: unknown experiment key '{}' (expected name, file, depth, "
+                      "decel, subject, channels, note, comment, description, date, "
+                      "operator, trial; free-form data go in meta = {{ ... }})",
+                      Where(path, key.source()), Shown(k)));
+    }
+  }
+  if (e.name.empty()) throw InputError(fmt::format("{}: experiment without a name", here));
+  if (c.Find(e.name))
+    throw InputError(fmt::format("{}: duplicate experiment name '{}'", here, e.name));
+  if (e.file.empty()) e.file = e.name + ".csv";
+  // Measurements live in the campaign folder: no absolute path, no '..' (a campaign
+  // from elsewhere cannot make the tool read files outside it).
+  {
+    const fs::path f(e.file);
+    const bool up = std::any_of(f.begin(), f.end(), [](const fs::path& p) { return p == ".."; });
+    if (f.is_absolute() || up)
+      throw InputError(
+          fmt::format("{}: experiment '{}': file '{}' must be a path inside the "
+                      "campaign folder (no absolute path, no '..')",
+                      here, e.name, detail::ShownInMessage(e.file, 60, true)));
+  }
+  if (!have_depth) throw InputError(fmt::format("{}: experiment '{}' has no depth", here, e.name));
+  if (!have_decel) throw InputError(fmt::format("{}: experiment '{}' has no decel", here, e.name));
+}
+
+// A channel's source: its mapping, or the column of the channel's own name.
+Source SourceOf(const ChannelMapping& map, std::string_view ch) {
+  auto it = map.find(ch);
+  return it != map.end() ? it->second : Source{std::string(ch), 1.0, false};
+}
+
+// The experiment's CSV: time and channels in SI; returns the raw (unshifted) time.
+std::vector<double> ReadExperimentChannels(const CsvTable& tab, const std::string& csv_path,
+                                           const ChannelMapping& map, Experiment& e) {
+  auto source_of = [&](std::string_view ch) { return SourceOf(map, ch); };
+  // Time.
+  const Source ts = source_of("t");
+  const std::vector<double>& traw = tab.Column(ts.column);
+  const int tcol = tab.Find(ts.column);
+  std::vector<double> t(traw.size());
+  for (std::size_t i = 0; i < t.size(); ++i) t[i] = traw[i] * ts.factor;
+  for (std::size_t i = 1; i < t.size(); ++i)
+    if (!(t[i] > t[i - 1])) {
+      const auto pl = tab.CellPlace(i, static_cast<std::size_t>(tcol));
+      throw InputError(fmt::format("{}:{}:{}: time not strictly increasing ({} after {})", csv_path,
+                                   pl.line, pl.column, traw[i], traw[i - 1]));
+    }
+  // Channels.
+  for (int ci = 0; ci < kNumChannels; ++ci) {
+    const auto ch = static_cast<Channel>(ci);
+    const Source s = source_of(ChannelName(ch));
+    if (!s.explicit_map && tab.Find(s.column) < 0) {
+      if (ch == Channel::kForce) tab.Column("force");  // throws: missing column
+      continue;
+    }
+    const std::vector<double>& raw = tab.Column(s.column);
+    auto& v = e.q[ci];
+    v.resize(raw.size());
+    for (std::size_t i = 0; i < raw.size(); ++i) v[i] = raw[i] * s.factor;
+  }
+  if (t.size() < 3)
+    throw InputError(fmt::format("{}:{}:1: too few samples ({}; at least 3)", csv_path,
+                                 tab.row_line.back() + 1, t.size()));
+  return t;
+}
+
+// The measurements: channels, onset, alignment on the onset, optional filter and baseline.
+void LoadExperimentData(const std::string& dir, const ChannelMapping& map,
+                        const CampaignOptions& opt, Campaign& c, Experiment& e) {
+  namespace fs = std::filesystem;
+  const std::string csv_path = (fs::path(dir) / e.file).string();
+  const CsvTable tab = LoadCsv(csv_path);
+  const std::vector<double> t = ReadExperimentChannels(tab, csv_path, map, e);
+  {
+    std::vector<double> d(t.size() - 1);
+    for (std::size_t i = 1; i < t.size(); ++i) d[i - 1] = t[i] - t[i - 1];
+    e.dt = Median(d);
+  }
+  // The human model has no single gyroscope channel: it compares vel [m/s].
+  if (c.model == ModelKind::kHuman) e.q[static_cast<int>(Channel::kOmega)].clear();
+  // Onset on the raw force, then alignment.
+  const int fcol = tab.Find(SourceOf(map, "force").column);
+  const auto fplace = tab.header_place[static_cast<std::size_t>(fcol)];
+  const std::string fwhere = fmt::format("{}:{}:{}", csv_path, fplace.line, fplace.column);
+  const Onset on =
+      DetectOnsetChecked(e.Get(Channel::kForce), fwhere, opt.onset_threshold, c.warnings);
+  if (const double fs = 1.0 / e.dt; fs < kMinSampleRate)
+    c.warnings.push_back(fmt::format(
+        "{}: sample rate {:.4g} Hz is below {:g} Hz: an impact's force peak (a few ms) is not "
+        "resolved (time in ms read as s? check the t channel's scale)",
+        csv_path, fs, kMinSampleRate));
+  e.onset = on.index;
+  e.clock_onset = t[on.index];
+  e.t.resize(t.size());
+  for (std::size_t i = 0; i < t.size(); ++i) e.t[i] = t[i] - e.clock_onset;
+  e.t[on.index] = 0.0;
+  if (opt.filter_hz > 0) {
+    const double fs = 1.0 / e.dt;
+    if (!(opt.filter_hz < 0.5 * fs))
+      throw InputError(
+          fmt::format("--filter-hz: {} Hz must be below half the sample rate of {} "
+                      "({:.6g} Hz)",
+                      opt.filter_hz, csv_path, 0.5 * fs));
+    for (auto& v : e.q)
+      if (!v.empty()) v = LowPassZeroPhase(v, fs, opt.filter_hz);
+  }
+  if (opt.zero_baseline && e.onset > 0) {
+    for (auto& v : e.q) {
+      if (v.empty()) continue;
+      double m = 0;
+      for (std::size_t i = 0; i < e.onset; ++i) m += v[i];
+      m /= static_cast<double>(e.onset);
+      for (double& x : v) x -= m;
+    }
+  }
+}
+
+}  // namespace
+
+Campaign LoadCampaign(const std::string& dir, const CampaignOptions& opt) {
+  std::string path;
+  const toml::table tbl = ParseCampaignToml(dir, path);
+  Campaign c;
+  c.dir = dir;
+  ChannelMapping common;
+  const toml::array& exps = ReadCampaignTop(tbl, path, c, common);
+  for (auto&& enode : exps) {
     const toml::table* et = enode.as_table();
     const std::string here = Where(path, enode.source());
     if (!et) throw InputError(fmt::format("{}: each experiment must be a table", here));
     Experiment e;
     ChannelMapping map = common;
-    bool have_depth = false, have_decel = false;
-    for (auto&& [key, node] : *et) {
-      const std::string_view k = key.str();
-      if (k == "name")
-        e.name = TomlString(node, path, "name");
-      else if (k == "file")
-        e.file = TomlString(node, path, "file");
-      else if (k == "subject")
-        e.subject = TomlString(node, path, "subject");
-      else if (k == "depth") {
-        e.robot.depth = TomlNumber(node, path, "depth", "m");
-        have_depth = true;
-        if (!(e.robot.depth > 0 && std::isfinite(e.robot.depth)))
-          throw InputError(fmt::format("{}: depth must be > 0", Where(path, node.source())));
-        if (e.robot.depth > kMaxStopDepth)
-          throw InputError(fmt::format("{}: depth {:g} m is implausible (at most {:g} m)",
-                                       Where(path, node.source()), e.robot.depth, kMaxStopDepth));
-      } else if (k == "decel") {
-        e.robot.decel = TomlNumber(node, path, "decel", "m/s^2");
-        have_decel = true;
-        if (!(e.robot.decel > 0 && std::isfinite(e.robot.decel)))
-          throw InputError(fmt::format("{}: decel must be > 0", Where(path, node.source())));
-        if (e.robot.decel > kMaxDeceleration)
-          throw InputError(fmt::format("{}: decel {:g} m/s^2 is implausible (at most {:g})",
-                                       Where(path, node.source()), e.robot.decel,
-                                       kMaxDeceleration));
-      } else if (k == "channels") {
-        ReadMapping(node, path, map);
-      } else if (k == "meta") {
-        continue;  // free-form metadata
-      } else if ((node.is_table() || node.is_array()) ||
-                 (k != "note" && k != "comment" && k != "description" && k != "date" &&
-                  k != "operator" && k != "trial")) {
-        // A misspelt key or table would silently be ignored: refuse it.
-        throw InputError(
-            fmt::format("{}: unknown experiment key '{}' (expected name, file, depth, "
-                        "decel, subject, channels, note, comment, description, date, "
-                        "operator, trial; free-form data go in meta = {{ ... }})",
-                        Where(path, key.source()), Shown(k)));
-      }
-    }
-    if (e.name.empty()) throw InputError(fmt::format("{}: experiment without a name", here));
-    if (c.Find(e.name))
-      throw InputError(fmt::format("{}: duplicate experiment name '{}'", here, e.name));
-    if (e.file.empty()) e.file = e.name + ".csv";
-    // Measurements live in the campaign folder: no absolute path, no '..' (a campaign
-    // from elsewhere cannot make the tool read files outside it).
-    {
-      const fs::path f(e.file);
-      const bool up = std::any_of(f.begin(), f.end(), [](const fs::path& p) { return p == ".."; });
-      if (f.is_absolute() || up)
-        throw InputError(
-            fmt::format("{}: experiment '{}': file '{}' must be a path inside the "
-                        "campaign folder (no absolute path, no '..')",
-                        here, e.name, detail::ShownInMessage(e.file, 60, true)));
-    }
-    if (!have_depth)
-      throw InputError(fmt::format("{}: experiment '{}' has no depth", here, e.name));
-    if (!have_decel)
-      throw InputError(fmt::format("{}: experiment '{}' has no decel", here, e.name));
-
-    const std::string csv_path = (fs::path(dir) / e.file).string();
-    const CsvTable tab = LoadCsv(csv_path);
-    auto source_of = [&](std::string_view ch) {
-      auto it = map.find(ch);
-      return it != map.end() ? it->second : Source{std::string(ch), 1.0, false};
-    };
-    // Time.
-    const Source ts = source_of("t");
-    const std::vector<double>& traw = tab.Column(ts.column);
-    const int tcol = tab.Find(ts.column);
-    std::vector<double> t(traw.size());
-    for (std::size_t i = 0; i < t.size(); ++i) t[i] = traw[i] * ts.factor;
-    for (std::size_t i = 1; i < t.size(); ++i)
-      if (!(t[i] > t[i - 1])) {
-        const auto pl = tab.CellPlace(i, static_cast<std::size_t>(tcol));
-        throw InputError(fmt::format("{}:{}:{}: time not strictly increasing ({} after {})",
-                                     csv_path, pl.line, pl.column, traw[i], traw[i - 1]));
-      }
-    // Channels.
-    for (int ci = 0; ci < kNumChannels; ++ci) {
-      const auto ch = static_cast<Channel>(ci);
-      const Source s = source_of(ChannelName(ch));
-      if (!s.explicit_map && tab.Find(s.column) < 0) {
-        if (ch == Channel::kForce) tab.Column("force");  // throws: missing column
-        continue;
-      }
-      const std::vector<double>& raw = tab.Column(s.column);
-      auto& v = e.q[ci];
-      v.resize(raw.size());
-      for (std::size_t i = 0; i < raw.size(); ++i) v[i] = raw[i] * s.factor;
-    }
-    if (t.size() < 3)
-      throw InputError(fmt::format("{}:{}:1: too few samples ({}; at least 3)", csv_path,
-                                   tab.row_line.back() + 1, t.size()));
-    {
-      std::vector<double> d(t.size() - 1);
-      for (std::size_t i = 1; i < t.size(); ++i) d[i - 1] = t[i] - t[i - 1];
-      e.dt = Median(d);
-    }
-    // The human model has no single gyroscope channel: it compares vel [m/s].
-    if (c.model == ModelKind::kHuman) e.q[static_cast<int>(Channel::kOmega)].clear();
-    // Onset on the raw force, then alignment.
-    const int fcol = tab.Find(source_of("force").column);
-    const auto fplace = tab.header_place[static_cast<std::size_t>(fcol)];
-    const std::string fwhere = fmt::format("{}:{}:{}", csv_path, fplace.line, fplace.column);
-    const Onset on =
-        DetectOnsetChecked(e.Get(Channel::kForce), fwhere, opt.onset_threshold, c.warnings);
-    if (const double fs = 1.0 / e.dt; fs < kMinSampleRate)
-      c.warnings.push_back(fmt::format(
-          "{}: sample rate {:.4g} Hz is below {:g} Hz: an impact's force peak (a few ms) is not "
-          "resolved (time in ms read as s? check the t channel's scale)",
-          csv_path, fs, kMinSampleRate));
-    e.onset = on.index;
-    e.clock_onset = t[on.index];
-    e.t.resize(t.size());
-    for (std::size_t i = 0; i < t.size(); ++i) e.t[i] = t[i] - e.clock_onset;
-    e.t[on.index] = 0.0;
-    if (opt.filter_hz > 0) {
-      const double fs = 1.0 / e.dt;
-      if (!(opt.filter_hz < 0.5 * fs))
-        throw InputError(
-            fmt::format("--filter-hz: {} Hz must be below half the sample rate of {} "
-                        "({:.6g} Hz)",
-                        opt.filter_hz, csv_path, 0.5 * fs));
-      for (auto& v : e.q)
-        if (!v.empty()) v = LowPassZeroPhase(v, fs, opt.filter_hz);
-    }
-    if (opt.zero_baseline && e.onset > 0) {
-      for (auto& v : e.q) {
-        if (v.empty()) continue;
-        double m = 0;
-        for (std::size_t i = 0; i < e.onset; ++i) m += v[i];
-        m /= static_cast<double>(e.onset);
-        for (double& x : v) x -= m;
-      }
-    }
+    ReadExperimentKeys(*et, path, here, c, e, map);
+    LoadExperimentData(dir, map, opt, c, e);
     c.experiments.push_back(std::move(e));
   }
   return c;

@@ -161,6 +161,144 @@ unsigned ThreadCount(unsigned requested) {
   return std::min(2u, hw);
 }
 
+// The fitted coordinates: which parameters, their bounds and start values (refused by the
+// field they came from), and the estimates' table.
+void SetUpProblem(const ModelParams& start, const FitOptions& opt, Problem& pb, FitResult& out) {
+  pb.base = start;
+  pb.log = opt.log_space;
+  std::vector<std::string> names = opt.fit_names;
+  if (names.empty())
+    for (auto n : start.FittedNames()) names.emplace_back(n);
+  for (const auto& [bn, b] : opt.bounds)
+    if (start.IndexOf(bn) < 0) throw InputError(fmt::format("bounds: unknown parameter '{}'", bn));
+  for (const auto& n : names) {
+    const int i = start.IndexOf(n);
+    if (i < 0) {
+      std::string known;
+      for (const auto& inf : start.Info())
+        known += (known.empty() ? "" : ", ") + std::string(inf.name);
+      throw InputError(fmt::format("--fit: unknown {} parameter '{}' (expected one of {})",
+                                   ModelName(start.kind()), n, known));
+    }
+    const auto ui = static_cast<std::size_t>(i);
+    if (std::find(pb.idx.begin(), pb.idx.end(), ui) != pb.idx.end()) continue;
+    const ParamInfo& info = start.Info()[ui];
+    double lo = info.lower, hi = info.upper;
+    if (auto it = opt.bounds.find(n); it != opt.bounds.end()) std::tie(lo, hi) = it->second;
+    double v = start.Get(ui);
+    if (v == 0 && info.allow_zero) v = lo;
+    if (!(v >= lo && v <= hi))
+      throw InputError(
+          fmt::format("--start: {} = {} is outside its bounds [{}, {}]", n, v, lo, hi));
+    pb.idx.push_back(ui);
+    pb.zlo.push_back(opt.log_space ? std::log(lo) : lo);
+    pb.zhi.push_back(opt.log_space ? std::log(hi) : hi);
+    pb.base.Set(ui, v);
+    out.estimates.push_back({n, std::string(info.unit), v, v, lo, hi, false});
+  }
+}
+
+// The robust method: a parallel multi-start Nelder–Mead, then alignment and polish.
+OptimResult Robust(const Problem& pb, const std::vector<double>& z0, const FitOptions& opt,
+                   std::vector<CriterionScratch>& scratch, Tracker& tr, Criterion& crit,
+                   unsigned threads) {
+  const std::size_t n = z0.size();
+  OptimResult best;
+  // Phase 1 (parallel): Nelder–Mead with restarts from the start and from seeded
+  // points in a box of a factor 3 around it.
+  const long total = opt.max_evals > 0 ? opt.max_evals : 1500L * static_cast<long>(n);
+  const int n_starts = 6;
+  const long per_start = std::max<long>(50, total / (2 * n_starts));
+  std::vector<std::vector<double>> starts{z0};
+  std::mt19937_64 rng(opt.seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int s = 1; s < n_starts; ++s) {
+    std::vector<double> z = z0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double span = opt.log_space ? std::log(3.0) : 0.5 * std::abs(z0[i]);
+      z[i] = std::clamp(z0[i] + span * u(rng), pb.zlo[i], pb.zhi[i]);
+    }
+    starts.push_back(z);
+  }
+  std::vector<OptimResult> results(starts.size());
+  std::atomic<std::size_t> next{0};
+  auto work = [&](unsigned t) {
+    const Objective f = MakeObjective(pb, scratch[t], tr);
+    for (std::size_t k; (k = next++) < starts.size();)
+      results[k] = LocalWithRestarts(f, starts[k], 0.1, per_start);
+  };
+  {
+    std::vector<std::thread> pool;
+    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work, t);
+    work(0);
+    for (auto& th : pool) th.join();
+  }
+  std::size_t kb = 0;
+  long iters = 0;
+  for (std::size_t k = 0; k < results.size(); ++k) {
+    iters += results[k].iterations;
+    if (results[k].fval < results[kb].fval) kb = k;
+  }
+  // Phase 2: sub-sample alignment of each training experiment on the model (the onset
+  // is only known to a sample), then polish; twice.
+  best = results[kb];
+  const Objective f0 = MakeObjective(pb, scratch[0], tr);
+  for (int round = 0; round < 2; ++round) {
+    RefineShifts(crit, pb.At(best.x), scratch[0]);
+    const long left = std::max<long>(100, (total - tr.evals.load()) / (2 - round));
+    OptimResult pol = LocalWithRestarts(f0, best.x, round == 0 ? 0.05 : 0.02, left);
+    iters += pol.iterations;
+    best.x = pol.x;
+    best.fval = pol.fval;
+    best.converged = pol.converged;
+    best.message = pol.message;
+  }
+  tr.Reset(best.x, best.fval);
+  best.iterations = iters;
+  best.message = fmt::format(
+      "best of {} starts (start {}), aligned, polished; the polish "
+      "stopped: {}",
+      starts.size(), kb, best.message);
+  return best;
+}
+
+OptimResult Optimize(const Problem& pb, const std::vector<double>& z0, const FitOptions& opt,
+                     std::vector<CriterionScratch>& scratch, Tracker& tr, Criterion& crit,
+                     unsigned threads) {
+  const std::size_t n = z0.size();
+  OptimResult best;
+  switch (opt.method) {
+    case FitMethod::kFminsearch: {
+      FminsearchOptions o;  // MATLAB's defaults
+      if (opt.max_evals > 0) o.max_evals = o.max_iter = opt.max_evals;
+      // In log space "5 % of each parameter" is a step of log(1.05) in every coordinate.
+      if (opt.log_space) o.initial_step.assign(n, std::log(1.05));
+      best = Fminsearch(MakeObjective(pb, scratch[0], tr), z0, o);
+      break;
+    }
+    case FitMethod::kSbplx:
+    case FitMethod::kMlsl: {
+      NloptOptions o;
+      o.lower = pb.zlo;
+      o.upper = pb.zhi;
+      o.max_evals = opt.max_evals > 0                 ? opt.max_evals
+                    : opt.method == FitMethod::kSbplx ? 20000
+                                                      : 500L * static_cast<long>(n);
+      o.seed = opt.seed;
+      o.xtol_rel = 1e-7;
+      o.ftol_rel = 1e-10;
+      const Objective f = MakeObjective(pb, scratch[0], tr);
+      best = opt.method == FitMethod::kSbplx ? NloptSbplx(f, z0, o) : NloptMlsl(f, z0, o);
+      break;
+    }
+    case FitMethod::kRobust: {
+      best = Robust(pb, z0, opt, scratch, tr, crit, threads);
+      break;
+    }
+  }
+  return best;
+}
+
 }  // namespace
 
 std::string_view FitMethodName(FitMethod m) {
@@ -194,39 +332,8 @@ FitResult Fit(const Campaign& campaign, const std::vector<std::size_t>& train,
     throw InputError(fmt::format("--start: parameters are for '{}' but the campaign is '{}'",
                                  ModelName(start.kind()), ModelName(campaign.model)));
   Problem pb;
-  pb.base = start;
-  pb.log = opt.log_space;
-  std::vector<std::string> names = opt.fit_names;
-  if (names.empty())
-    for (auto n : start.FittedNames()) names.emplace_back(n);
-  for (const auto& [bn, b] : opt.bounds)
-    if (start.IndexOf(bn) < 0) throw InputError(fmt::format("bounds: unknown parameter '{}'", bn));
   FitResult out;
-  for (const auto& n : names) {
-    const int i = start.IndexOf(n);
-    if (i < 0) {
-      std::string known;
-      for (const auto& inf : start.Info())
-        known += (known.empty() ? "" : ", ") + std::string(inf.name);
-      throw InputError(fmt::format("--fit: unknown {} parameter '{}' (expected one of {})",
-                                   ModelName(start.kind()), n, known));
-    }
-    const auto ui = static_cast<std::size_t>(i);
-    if (std::find(pb.idx.begin(), pb.idx.end(), ui) != pb.idx.end()) continue;
-    const ParamInfo& info = start.Info()[ui];
-    double lo = info.lower, hi = info.upper;
-    if (auto it = opt.bounds.find(n); it != opt.bounds.end()) std::tie(lo, hi) = it->second;
-    double v = start.Get(ui);
-    if (v == 0 && info.allow_zero) v = lo;
-    if (!(v >= lo && v <= hi))
-      throw InputError(
-          fmt::format("--start: {} = {} is outside its bounds [{}, {}]", n, v, lo, hi));
-    pb.idx.push_back(ui);
-    pb.zlo.push_back(opt.log_space ? std::log(lo) : lo);
-    pb.zhi.push_back(opt.log_space ? std::log(hi) : hi);
-    pb.base.Set(ui, v);
-    out.estimates.push_back({n, std::string(info.unit), v, v, lo, hi, false});
-  }
+  SetUpProblem(start, opt, pb, out);
   const std::size_t n = pb.idx.size();
   if (n == 0) throw InputError("--fit: no parameters to fit");
   Criterion crit(campaign, train, opt.criterion, opt.contact);
@@ -246,90 +353,7 @@ FitResult Fit(const Campaign& campaign, const std::vector<std::size_t>& train,
     out.simulations += s.simulations;
   }
 
-  OptimResult best;
-  switch (opt.method) {
-    case FitMethod::kFminsearch: {
-      FminsearchOptions o;  // MATLAB's defaults
-      if (opt.max_evals > 0) o.max_evals = o.max_iter = opt.max_evals;
-      // In log space "5 % of each parameter" is a step of log(1.05) in every coordinate.
-      if (opt.log_space) o.initial_step.assign(n, std::log(1.05));
-      best = Fminsearch(MakeObjective(pb, scratch[0], tr), z0, o);
-      break;
-    }
-    case FitMethod::kSbplx:
-    case FitMethod::kMlsl: {
-      NloptOptions o;
-      o.lower = pb.zlo;
-      o.upper = pb.zhi;
-      o.max_evals = opt.max_evals > 0                 ? opt.max_evals
-                    : opt.method == FitMethod::kSbplx ? 20000
-                                                      : 500L * static_cast<long>(n);
-      o.seed = opt.seed;
-      o.xtol_rel = 1e-7;
-      o.ftol_rel = 1e-10;
-      const Objective f = MakeObjective(pb, scratch[0], tr);
-      best = opt.method == FitMethod::kSbplx ? NloptSbplx(f, z0, o) : NloptMlsl(f, z0, o);
-      break;
-    }
-    case FitMethod::kRobust: {
-      // Phase 1 (parallel): Nelder–Mead with restarts from the start and from seeded
-      // points in a box of a factor 3 around it.
-      const long total = opt.max_evals > 0 ? opt.max_evals : 1500L * static_cast<long>(n);
-      const int n_starts = 6;
-      const long per_start = std::max<long>(50, total / (2 * n_starts));
-      std::vector<std::vector<double>> starts{z0};
-      std::mt19937_64 rng(opt.seed);
-      std::uniform_real_distribution<double> u(-1.0, 1.0);
-      for (int s = 1; s < n_starts; ++s) {
-        std::vector<double> z = z0;
-        for (std::size_t i = 0; i < n; ++i) {
-          const double span = opt.log_space ? std::log(3.0) : 0.5 * std::abs(z0[i]);
-          z[i] = std::clamp(z0[i] + span * u(rng), pb.zlo[i], pb.zhi[i]);
-        }
-        starts.push_back(z);
-      }
-      std::vector<OptimResult> results(starts.size());
-      std::atomic<std::size_t> next{0};
-      auto work = [&](unsigned t) {
-        const Objective f = MakeObjective(pb, scratch[t], tr);
-        for (std::size_t k; (k = next++) < starts.size();)
-          results[k] = LocalWithRestarts(f, starts[k], 0.1, per_start);
-      };
-      {
-        std::vector<std::thread> pool;
-        for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work, t);
-        work(0);
-        for (auto& th : pool) th.join();
-      }
-      std::size_t kb = 0;
-      long iters = 0;
-      for (std::size_t k = 0; k < results.size(); ++k) {
-        iters += results[k].iterations;
-        if (results[k].fval < results[kb].fval) kb = k;
-      }
-      // Phase 2: sub-sample alignment of each training experiment on the model (the onset
-      // is only known to a sample), then polish; twice.
-      best = results[kb];
-      const Objective f0 = MakeObjective(pb, scratch[0], tr);
-      for (int round = 0; round < 2; ++round) {
-        RefineShifts(crit, pb.At(best.x), scratch[0]);
-        const long left = std::max<long>(100, (total - tr.evals.load()) / (2 - round));
-        OptimResult pol = LocalWithRestarts(f0, best.x, round == 0 ? 0.05 : 0.02, left);
-        iters += pol.iterations;
-        best.x = pol.x;
-        best.fval = pol.fval;
-        best.converged = pol.converged;
-        best.message = pol.message;
-      }
-      tr.Reset(best.x, best.fval);
-      best.iterations = iters;
-      best.message = fmt::format(
-          "best of {} starts (start {}), aligned, polished; the polish "
-          "stopped: {}",
-          starts.size(), kb, best.message);
-      break;
-    }
-  }
+  const OptimResult best = Optimize(pb, z0, opt, scratch, tr, crit, threads);
   // The tracker's best (never worse than the optimizer's answer).
   std::vector<double> zb = best.x;
   double fb = best.fval;

@@ -17,6 +17,13 @@ double Eps(double x) {
   return std::nextafter(x, std::numeric_limits<double>::infinity()) - x;
 }
 
+// Why the search stopped, in MATLAB's terms.
+const char* StopMessage(bool converged, bool out_of_evaluations) {
+  if (converged) return "TolX and TolFun met";
+  if (out_of_evaluations) return "maximum number of function evaluations reached (MaxFunEvals)";
+  return "maximum number of iterations reached (MaxIter)";
+}
+
 }  // namespace
 
 OptimResult Fminsearch(const Objective& fun, std::span<const double> x0,
@@ -135,12 +142,7 @@ OptimResult Fminsearch(const Objective& fun, std::span<const double> x0,
   r.iterations = itercount;
   r.evaluations = func_evals;
   r.converged = converged;
-  if (converged)
-    r.message = "TolX and TolFun met";
-  else if (func_evals >= maxfun)
-    r.message = "maximum number of function evaluations reached (MaxFunEvals)";
-  else
-    r.message = "maximum number of iterations reached (MaxIter)";
+  r.message = StopMessage(converged, func_evals >= maxfun);
   return r;
 }
 

@@ -57,6 +57,39 @@ std::string SectionSubjectForFigures(const Loaded& L) {
   return "";
 }
 
+// Validation bar chart: peak-force error per experiment, train vs held-out.
+FigureJob ValidationFigure(const Loaded& L, bool several_subjects, const std::string& model_name) {
+  plot::BarChart bars;
+  bars.xlabel = "experiment";
+  bars.ylabel = "peak force error (model − measured) [%]";
+  plot::BarGroup tr, ho;
+  tr.label = "training";
+  tr.color = 1;
+  ho.label = "held-out";
+  ho.color = 0;
+  for (const ValidationRow& r : L.out.rows) {
+    bars.categories.push_back(several_subjects && !r.subject.empty() &&
+                                      r.name.rfind(r.subject, 0) != 0
+                                  ? r.subject + " " + r.name
+                                  : r.name);
+    tr.values.push_back(r.train ? r.peak_force_err : kNaN);
+    ho.values.push_back(r.train ? kNaN : r.peak_force_err);
+  }
+  bars.groups = {tr, ho};
+  bars.reference_lines = {3.0, -3.0};
+  bars.reference_label = "±3 %";
+  FigureJob vb;
+  vb.fig.name = fmt::format("{}_{}_validation", L.id, model_name);
+  vb.fig.title = fmt::format("{}: peak force error per experiment", L.title);
+  vb.fig.width = std::max(860, static_cast<int>(bars.categories.size()) * 16 + 160);
+  vb.fig.body = std::move(bars);
+  vb.caption = fmt::format(
+      "{} — peak-force error of the model per experiment in % of the measured peak, "
+      "training experiments vs held-out ones; dashed lines at ±3 %.",
+      L.title);
+  return vb;
+}
+
 }  // namespace
 
 std::vector<FigureJob> SectionFigures(const Loaded& L) {
@@ -157,36 +190,7 @@ std::vector<FigureJob> SectionFigures(const Loaded& L) {
     jobs.push_back(std::move(job));
   }
   if (!L.in.validation_chart) return jobs;
-  // Validation bar chart: peak-force error per experiment, train vs held-out.
-  plot::BarChart bars;
-  bars.xlabel = "experiment";
-  bars.ylabel = "peak force error (model − measured) [%]";
-  plot::BarGroup tr, ho;
-  tr.label = "training";
-  tr.color = 1;
-  ho.label = "held-out";
-  ho.color = 0;
-  const bool prefix = several_subjects;
-  for (const ValidationRow& r : L.out.rows) {
-    bars.categories.push_back(prefix && !r.subject.empty() && r.name.rfind(r.subject, 0) != 0
-                                  ? r.subject + " " + r.name
-                                  : r.name);
-    tr.values.push_back(r.train ? r.peak_force_err : kNaN);
-    ho.values.push_back(r.train ? kNaN : r.peak_force_err);
-  }
-  bars.groups = {tr, ho};
-  bars.reference_lines = {3.0, -3.0};
-  bars.reference_label = "±3 %";
-  FigureJob vb;
-  vb.fig.name = fmt::format("{}_{}_validation", L.id, model_name);
-  vb.fig.title = fmt::format("{}: peak force error per experiment", L.title);
-  vb.fig.width = std::max(860, static_cast<int>(bars.categories.size()) * 16 + 160);
-  vb.fig.body = std::move(bars);
-  vb.caption = fmt::format(
-      "{} — peak-force error of the model per experiment in % of the measured peak, "
-      "training experiments vs held-out ones; dashed lines at ±3 %.",
-      L.title);
-  jobs.push_back(std::move(vb));
+  jobs.push_back(ValidationFigure(L, several_subjects, model_name));
   return jobs;
 }
 

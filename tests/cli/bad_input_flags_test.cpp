@@ -1,0 +1,156 @@
+// The bad-input battery, command-line flags: each case one bad flag value.
+#include <gtest/gtest.h>
+
+#include "bad_input_support.hpp"
+
+namespace hrimpact::badinput {
+namespace {
+
+std::vector<BadCase> FlagCases1() {
+  return {
+      {"FlagDecelText",
+       Nothing,
+       "simulate --model pmla --depth 20mm --decel abc --output {o}",
+       {"--decel: 'abc' is not a number"}},
+      {"FlagDecelNegative",
+       Nothing,
+       "simulate --model pmla --depth 20mm --decel -3 --output {o}",
+       {"--decel: must be a finite number > 0"}},
+      {"FlagDecelZero",
+       Nothing,
+       "simulate --model pmla --depth 20mm --decel 0 --output {o}",
+       {"--decel: must be a finite number > 0"}},
+      {"FlagDecelNaN",
+       Nothing,
+       "simulate --model pmla --depth 20mm --decel nan --output {o}",
+       {"--decel: 'nan' is not finite"}},
+      {"FlagDecelOverflow",
+       Nothing,
+       "simulate --model pmla --depth 20mm --decel 1e400 --output {o}",
+       {"--decel: '1e400' is out of the range"}},
+      {"FlagDecelWrongUnit",
+       Nothing,
+       "simulate --model pmla --depth 20mm --decel 3kg --output {o}",
+       {"--decel: '3kg' has unit 'kg' of mass, not of acceleration"}},
+      {"FlagDepthUnit",
+       Nothing,
+       "simulate --model pmla --depth 20furlong --decel 3 --output {o}",
+       {"--depth: '20furlong' has unknown unit 'furlong'"}},
+      {"FlagDepthNegative",
+       Nothing,
+       "simulate --model pmla --depth -20mm --decel 3 --output {o}",
+       {"--depth: must be a finite number > 0"}},
+      {"FlagDepthInf",
+       Nothing,
+       "simulate --model pmla --depth inf --decel 3 --output {o}",
+       {"--depth: 'inf' is not finite"}},
+      {"FlagDepthNewline",
+       Nothing,
+       "simulate --model pmla --depth '20\nmm' --decel 3 --output {o}",
+       {"--depth: '20\\nmm'"}},
+      {"FlagDepthAbsurd",
+       Nothing,
+       "simulate --model pmla --depth 1e9 --decel 3 --output {o}",
+       {"--depth"}},
+      {"FlagDecelAbsurd",
+       Nothing,
+       "simulate --model pmla --depth 20mm --decel 1e12 --output {o}",
+       {"--decel"}},
+      {"FlagDepthAndSpeed",
+       Nothing,
+       "simulate --model pmla --depth 20mm --speed 1 --decel 3 --output {o}",
+       {"--depth and --speed are mutually exclusive"}},
+      {"FlagSpeedNegative",
+       Nothing,
+       "simulate --model pmla --speed -1 --decel 3 --output {o}",
+       {"--speed: must be a finite number > 0"}},
+      {"FlagNoDepth", Nothing, "simulate --model pmla --decel 3 --output {o}", {"--depth"}},
+      {"FlagMissingDecel",
+       Nothing,
+       "simulate --model pmla --depth 20mm --output {o}",
+       {"--decel is required"}},
+      {"FlagModel",
+       Nothing,
+       "simulate --model xyz --depth 20mm --decel 3 --output {o}",
+       {"--model: unknown model 'xyz'"}},
+      {"FlagContact",
+       Nothing,
+       kSim + "--contact sticky",
+       {"--contact: unknown contact law 'sticky'"}},
+      {"FlagTEndZero",
+       Nothing,
+       "simulate --model pmla --depth 20mm --decel 3 --t-end 0 --output {o}",
+       {"--t-end: must be a finite number > 0"}},
+      {"FlagTEndText",
+       Nothing,
+       "simulate --model pmla --depth 20mm --decel 3 --t-end abc --output {o}",
+       {"--t-end"}},
+      {"FlagTEndNaN",
+       Nothing,
+       "simulate --model pmla --depth 20mm --decel 3 --t-end nan --output {o}",
+       {"--t-end"}},
+      {"FlagDtZero", Nothing, kSim + "--dt 0", {"--dt: must be a finite number > 0"}},
+      {"FlagDtTooFine", Nothing, kSim + "--dt 1e-12", {"--dt:", "at most 5e7"}},
+      {"FlagRtolLarge", Nothing, kSim + "--rtol 2", {"--rtol: must be in (0, 1)"}},
+      {"FlagRtolTiny", Nothing, kSim + "--rtol 1e-20", {"--rtol:", "double precision"}},
+      {"FlagSetNoValue", Nothing, kSim + "--set Kr", {"--set 'Kr': expected NAME=VALUE"}},
+      {"FlagSetNoName", Nothing, kSim + "--set =5", {"--set '=5': expected NAME=VALUE"}},
+      {"FlagSetUnknown",
+       Nothing,
+       kSim + "--set Kx=1",
+       {"--set 'Kx=1': unknown pmla parameter 'Kx'"}},
+      {"FlagSetNegative",
+       Nothing,
+       kSim + "--set Kr=-1",
+       {"--set 'Kr=-1': parameter Kr = -1 [N/m] must be > 0"}},
+  };
+}
+
+std::vector<BadCase> FlagCases2() {
+  return {
+      {"FlagSetText", Nothing, kSim + "--set Kr=abc", {"--set Kr: 'abc' is not a number"}},
+      {"FlagSetUnit",
+       Nothing,
+       kSim + "--set r=3furlong",
+       {"--set r: '3furlong' has unknown unit 'furlong'"}},
+      {"FlagUnknown", Nothing, kSim + "--bogus", {"--bogus"}},
+      {"FlagOutputNoFolder",
+       Nothing,
+       "simulate --model pmla --depth 20mm --decel 3 --output {d}/nowhere/x.csv",
+       {"nowhere/x.csv: folder", "does not exist"}},
+      {"FlagOutputIsFolder",
+       [](const fs::path& d) { fs::create_directories(d / "dir.csv"); },
+       "simulate --model pmla --depth 20mm --decel 3 --output {d}/dir.csv",
+       {"dir.csv: is a folder"}},
+      {"FlagParamsEmptyPath", Nothing, kSim + "--params ''", {"--params: empty value"}},
+      {"FlagSweepRange",
+       Nothing,
+       "sweep --model pmla --depth 5mm:1mm:1mm --decel 3 --quiet --output {o}",
+       {"--depth: '5mm:1mm:1mm'", "below the start"}},
+      {"FlagSweepStep",
+       Nothing,
+       "sweep --model pmla --depth 5mm:10mm:0 --decel 3 --quiet --output {o}",
+       {"--depth: step must be > 0"}},
+      {"FlagIsoRegion",
+       Nothing,
+       "sweep --model pmla --depth 20mm --decel 3 --quiet --region elbow-x --output {o}",
+       {"--region: unknown body region 'elbow-x'"}},
+      {"FlagSynthRate",
+       Nothing,
+       "synth --model pmla --out {o} --rate -5",
+       {"--rate: must be a finite number > 0"}},
+  };
+}
+
+}  // namespace
+
+std::vector<BadCase> FlagCases() {
+  std::vector<BadCase> v;
+  for (auto& c : FlagCases1()) v.push_back(std::move(c));
+  for (auto& c : FlagCases2()) v.push_back(std::move(c));
+  return v;
+}
+
+INSTANTIATE_TEST_SUITE_P(Battery, BadInput, ::testing::ValuesIn(FlagCases()), CaseName);
+
+}  // namespace hrimpact::badinput
