@@ -9,18 +9,27 @@ add_executable(hrimpact_tests
   cli/bad_input_params_test.cpp
   cli/bad_input_test.cpp
   cli/bench_cli_test.cpp
+  cli/campaign_cli_test.cpp
   cli/cli_test.cpp
+  cli/fit_cli_test.cpp
   cli/fmu_archive_test.cpp
   cli/fmu_motion_test.cpp
   cli/hardening_test.cpp
+  cli/models_property_cli_test.cpp
+  cli/report_cli_test.cpp
   cli/rt_cli_test.cpp
   cli/safety_cli_test.cpp
+  cli/sweep_cli_test.cpp
   cli/sweep_cluster_test.cpp
   cli/sweep_region_test.cpp
+  cli/synth_cli_test.cpp
+  cli/units_cli_test.cpp
+  cli/validate_cli_test.cpp
   cli/verdict_cli_test.cpp
   fuzz/regression_test.cpp
   unit/data/campaign_test.cpp
   unit/data/csv_test.cpp
+  unit/data/params_io_test.cpp
   unit/data/synth_test.cpp
   unit/engine/hybrid_root_test.cpp
   unit/engine/realtime_test.cpp
@@ -30,11 +39,15 @@ add_executable(hrimpact_tests
   unit/estimation/criterion_test.cpp
   unit/estimation/fit_test.cpp
   unit/estimation/fminsearch_test.cpp
+  unit/estimation/identifiability_test.cpp
   unit/estimation/validate_test.cpp
   unit/fmu/fmu_engine_test.cpp
   unit/models/models_property_test.cpp
+  unit/models/human_test.cpp
   unit/models/motion_test.cpp
   unit/models/params_test.cpp
+  unit/models/pmla_test.cpp
+  unit/report/plot_test.cpp
   unit/report/report_test.cpp
   unit/safety/assessment_test.cpp
   unit/safety/iso_test.cpp

@@ -21,6 +21,7 @@
 #include "hrimpact/safety/iso.hpp"
 #include "hrimpact/util/file_io.hpp"
 #include "report/report_internal.hpp"
+#include "util/message_text.hpp"
 
 namespace hrimpact::report {
 namespace {
@@ -28,20 +29,6 @@ namespace {
 using namespace detail;
 
 // ---- model evaluation on an experiment's samples -----------------------------------
-
-double ChannelOf(const Sample& s, Channel c) {
-  switch (c) {
-    case Channel::kForce:
-      return s.force;
-    case Channel::kOmega:
-      return s.omega1;
-    case Channel::kVel:
-      return s.vel;
-    case Channel::kDisp:
-      return s.disp;
-  }
-  return kNaN;
-}
 
 Traces Evaluate(const ModelParams& params, const Experiment& e, Workspace& ws) {
   Traces tr;
@@ -64,7 +51,7 @@ Traces Evaluate(const ModelParams& params, const Experiment& e, Workspace& ws) {
   for (int c = 0; c < kNumChannels; ++c) {
     if (!e.Has(static_cast<Channel>(c))) continue;
     tr.model[c].reserve(out.size());
-    for (const Sample& s : out) tr.model[c].push_back(ChannelOf(s, static_cast<Channel>(c)));
+    for (const Sample& s : out) tr.model[c].push_back(ChannelValue(s, static_cast<Channel>(c)));
   }
   return tr;
 }
@@ -174,29 +161,101 @@ void Validate(Loaded& L) {
 
 }  // namespace
 
-std::string HtmlEscape(std::string_view text) {
-  std::string out;
-  out.reserve(text.size());
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
+std::string HtmlEscape(std::string_view text) { return hrimpact::detail::EscapeMarkup(text); }
+
+namespace {
+
+// The page's head: title, provenance line, introduction, navigation.
+void WritePageHead(std::ostream& h, const ReportInput& input, const std::vector<Loaded>& secs) {
+  h << "<!DOCTYPE html>\n<html lang=en><head><meta charset=utf-8>\n<title>"
+    << HtmlEscape(input.title)
+    << "</title>\n<meta name=viewport content=\"width=device-width, initial-scale=1\">\n<style>"
+    << kCss << "</style></head><body>\n<h1>" << HtmlEscape(input.title) << "</h1>\n"
+    << "<p class=small>Made by hrimpact 0.1.0 (robot end-effector / human lower-arm impact models"
+       " of "
+    << HtmlEscape(std::string(kSourcePaper))
+    << "; docs/model.md). Self-contained: no script, no network; the figures are"
+       " inlined and also saved as "
+    << (input.render.png ? "SVG and PNG" : "SVG") << " under <code>figures/</code>.</p>\n";
+  if (!input.intro.empty()) h << "<p>" << HtmlEscape(input.intro) << "</p>\n";
+  h << "<nav>";
+  for (const Loaded& L : secs) h << "<a href=\"#" << L.id << "\">" << HtmlEscape(L.title) << "</a>";
+  h << "<a href=\"#heatmaps\">Peak-force maps</a><a href=\"#reproduce\">Reproduce</a>";
+  for (const auto& [text, href] : input.links)
+    h << "<a href=\"" << HtmlEscape(href) << "\">" << HtmlEscape(text) << "</a>";
+  h << "</nav>\n";
 }
+
+// The summary table: one row per section.
+void WriteSummary(std::ostream& h, const std::vector<Loaded>& secs) {
+  h << "<h2 id=summary>Summary</h2>\n<table><tr><th class=l>section</th><th class=l>model</th>"
+       "<th class=l>campaign</th><th>experiments</th><th>training</th><th class=l>fit method</th>"
+       "<th>iterations / simulations</th><th>held-out mean / max |peak F err| [%]</th>"
+       "<th>held-out mean / max |max disp err| [%]</th></tr>\n";
+  for (const Loaded& L : secs) {
+    const int ntrain = static_cast<int>(std::count_if(
+        L.out.rows.begin(), L.out.rows.end(), [](const ValidationRow& r) { return r.train; }));
+    h << "<tr><td class=l><a href=\"#" << L.id << "\">" << HtmlEscape(L.title)
+      << "</a></td><td class=l>" << ModelName(L.campaign.model) << "</td><td class=l><code>"
+      << HtmlEscape(L.in.campaign_dir) << "</code>" << (L.campaign.synthetic ? " (synthetic)" : "")
+      << "</td><td>" << L.out.rows.size() << "</td><td>" << ntrain << "</td><td class=l>"
+      << (L.fit.is_object() && L.fit.contains("method") ? JsonScalar(L.fit["method"]) : "–")
+      << "</td><td>"
+      << (L.fit.is_object() && L.fit.contains("iterations") && L.fit.contains("simulations")
+              ? JsonScalar(L.fit["iterations"]) + " / " + JsonScalar(L.fit["simulations"])
+              : "–")
+      << "</td><td>" << Fixed2(L.out.held_out_mean_abs_force_err) << " / "
+      << Fixed2(L.out.held_out_max_abs_force_err) << "</td><td>"
+      << Fixed2(L.out.held_out_mean_abs_disp_err) << " / "
+      << Fixed2(L.out.held_out_max_abs_disp_err) << "</td></tr>\n";
+  }
+  h << "</table>\n<p class=small>The paper's fminsearch fits took 669 iterations / 1097 "
+       "simulations (PMLA, 8 parameters) and 547 / 966 (human arm, 6 parameters), each on one "
+       "experiment.</p>\n";
+}
+
+// A section's description, parameters, fit, identifiability and validation table.
+void WriteSectionText(std::ostream& h, const Loaded& L) {
+  h << "<h2 id=" << L.id << ">" << HtmlEscape(L.title) << "</h2>\n<p>Campaign <code>"
+    << HtmlEscape(L.in.campaign_dir) << "</code> (" << L.exps.size() << " experiments"
+    << (L.in.subject.empty() ? "" : ", subject " + HtmlEscape(L.in.subject)) << ")"
+    << (L.campaign.synthetic ? ", <b>synthetic</b> (made by <code>hrimpact synth</code>)" : "")
+    << "; parameters <code>" << HtmlEscape(L.in.params_file) << "</code>.</p>\n";
+  h << "<p>"
+    << (L.campaign.model == ModelKind::kPmla
+            ? "PMLA: the passive mechanical lower arm, one elbow joint with a pneumatic "
+              "damper and Stribeck friction (stick/slip), tissue as a Kelvin–Voigt "
+              "spring-damper; the robot's motion is forced (docs/model.md §1–3)."
+            : "Human arm: two joints (shoulder, elbow) with damping and stick/slip "
+              "muscle resistance, tissue as a Kelvin–Voigt spring-damper; the robot's "
+              "motion is forced (docs/model.md §1, 2, 4).")
+    << "</p>\n<h3>Parameters</h3>\n"
+    << ParamTable(L) << FitBlock(L) << "<h3>Identifiability</h3>\n"
+    << IdentifiabilityNotes(L)
+    << "<h3>Validation</h3>\n<p class=small>Model simulated on each experiment's measured "
+       "samples after contact (t ≥ 0); errors are (model − measured) in % of the measured "
+       "value; |err| &gt; 3 % in red; training rows shaded.</p>\n"
+    << ValidationTable(L.out);
+}
+
+// The heat maps' introduction: the region's transient limit and the validated domain.
+void WriteHeatmapsIntro(std::ostream& h, const ReportInput& input, const IsoData& iso,
+                        const BodyRegion& region, const ForceLimit& lim) {
+  h << "<h2 id=heatmaps>Peak-force maps and the ISO/TS 15066 limit</h2>\n<p>Transient "
+       "contact limit of the body region <i>"
+    << HtmlEscape(region.name) << "</i>: F = " << Fmt(lim.force) << " N ("
+    << HtmlEscape(iso.standard) << ", " << HtmlEscape(iso.tables) << "; twice the quasi-static "
+    << Fmt(region.force_qs) << " N)";
+  if (lim.pressure_force)
+    h << "; with the contact area A = " << Fmt(*input.iso_area) << " cm² the transient pressure "
+      << "limit of site <i>" << HtmlEscape(lim.site)
+      << "</i> allows F = p·A = " << Fmt(*lim.pressure_force) << " N, so the " << lim.governing
+      << " limit governs (" << Fmt(lim.value) << " N)";
+  h << ". The dotted box is the models' validated domain (" << kDomainDepthMin << "–"
+    << kDomainDepthMax << " mm × " << kDomainDecelMin << "–" << kDomainDecelMax << " m/s²).</p>\n";
+}
+
+}  // namespace
 
 ReportOutput BuildReport(const ReportInput& input) {
   if (input.sections.empty()) throw InputError("--campaign: at least one campaign is required");

@@ -169,12 +169,7 @@ std::vector<BadCase> CampaignCases2() {
 
 }  // namespace
 
-std::vector<BadCase> CampaignCases() {
-  std::vector<BadCase> v;
-  for (auto& c : CampaignCases1()) v.push_back(std::move(c));
-  for (auto& c : CampaignCases2()) v.push_back(std::move(c));
-  return v;
-}
+std::vector<BadCase> CampaignCases() { return Joined({CampaignCases1(), CampaignCases2()}); }
 
 INSTANTIATE_TEST_SUITE_P(Battery, BadInput, ::testing::ValuesIn(CampaignCases()), CaseName);
 

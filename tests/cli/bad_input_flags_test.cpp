@@ -144,12 +144,7 @@ std::vector<BadCase> FlagCases2() {
 
 }  // namespace
 
-std::vector<BadCase> FlagCases() {
-  std::vector<BadCase> v;
-  for (auto& c : FlagCases1()) v.push_back(std::move(c));
-  for (auto& c : FlagCases2()) v.push_back(std::move(c));
-  return v;
-}
+std::vector<BadCase> FlagCases() { return Joined({FlagCases1(), FlagCases2()}); }
 
 INSTANTIATE_TEST_SUITE_P(Battery, BadInput, ::testing::ValuesIn(FlagCases()), CaseName);
 

@@ -4,9 +4,8 @@
 #include "bad_input_support.hpp"
 
 namespace hrimpact::badinput {
-namespace {
 
-std::vector<BadCase> IsoCases1() {
+std::vector<BadCase> IsoCases() {
   return {
       {"IsoMissing", Nothing, kSweepIso, {"iso.toml: no such file"}},
       {"IsoFolder",
@@ -50,14 +49,6 @@ std::vector<BadCase> IsoCases1() {
        kSweepIso,
        {"iso.toml:7:", "malformed TOML"}},
   };
-}
-
-}  // namespace
-
-std::vector<BadCase> IsoCases() {
-  std::vector<BadCase> v;
-  for (auto& c : IsoCases1()) v.push_back(std::move(c));
-  return v;
 }
 
 INSTANTIATE_TEST_SUITE_P(Battery, BadInput, ::testing::ValuesIn(IsoCases()), CaseName);

@@ -139,12 +139,7 @@ std::vector<BadCase> ParamCases2() {
 
 }  // namespace
 
-std::vector<BadCase> ParamCases() {
-  std::vector<BadCase> v;
-  for (auto& c : ParamCases1()) v.push_back(std::move(c));
-  for (auto& c : ParamCases2()) v.push_back(std::move(c));
-  return v;
-}
+std::vector<BadCase> ParamCases() { return Joined({ParamCases1(), ParamCases2()}); }
 
 INSTANTIATE_TEST_SUITE_P(Battery, BadInput, ::testing::ValuesIn(ParamCases()), CaseName);
 

@@ -56,9 +56,7 @@ TEST_P(BadInput, ExitTwoOneLineNoOutput) {
 }
 
 TEST(BadInputBattery, HasAtLeastFortyDistinctCases) {
-  std::vector<BadCase> cases;
-  for (auto kind : {ParamCases, FlagCases, CampaignCases, IsoCases})
-    for (auto& c : kind()) cases.push_back(std::move(c));
+  const auto cases = Joined({ParamCases(), FlagCases(), CampaignCases(), IsoCases()});
   EXPECT_GE(cases.size(), 40u);
   std::map<std::string, int> names;
   for (const auto& c : cases) EXPECT_EQ(++names[c.name], 1) << c.name;

@@ -23,14 +23,8 @@ namespace hrimpact::badinput {
 
 namespace fs = std::filesystem;
 using hrimpact::testing::RunCli;
+using hrimpact::testing::Slurp;
 using hrimpact::testing::WriteText;
-
-inline std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 inline std::string Replace(std::string s, const std::string& from, const std::string& to) {
   const auto p = s.find(from);
@@ -151,6 +145,13 @@ inline auto Iso(std::string text) {
   return [text](const fs::path& d) { WriteText(d / "iso.toml", text); };
 }
 inline void Nothing(const fs::path&) {}
+
+// The cases of several tables, in order.
+inline std::vector<BadCase> Joined(std::initializer_list<std::vector<BadCase>> tables) {
+  std::vector<BadCase> v;
+  for (const auto& t : tables) v.insert(v.end(), t.begin(), t.end());
+  return v;
+}
 
 // The cases, by input kind (each defined in its tests/cli/bad_input_<kind>_test.cpp).
 std::vector<BadCase> ParamCases();

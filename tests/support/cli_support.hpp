@@ -1,4 +1,4 @@
-// Running the hrimpact CLI from tests: exit code, stdout, stderr.
+// Running the hrimpact CLI from tests: exit code, stdout, stderr (and the file helpers).
 #pragma once
 
 #include <sys/wait.h>
@@ -9,6 +9,8 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+
+#include "test_files.hpp"
 
 namespace hrimpact::testing {
 
@@ -27,13 +29,7 @@ inline CliResult RunShell(const std::string& command) {
   const auto out = dir / ("hrimpact_cli_out_" + tag), err = dir / ("hrimpact_cli_err_" + tag);
   const std::string cmd = "{ " + command + "\n} >" + out.string() + " 2>" + err.string();
   const int st = std::system(cmd.c_str());
-  auto slurp = [](const std::filesystem::path& p) {
-    std::ifstream in(p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  };
-  CliResult r{WIFEXITED(st) ? WEXITSTATUS(st) : -1, slurp(out), slurp(err)};
+  CliResult r{WIFEXITED(st) ? WEXITSTATUS(st) : -1, Slurp(out), Slurp(err)};
   std::filesystem::remove(out);
   std::filesystem::remove(err);
   return r;
@@ -42,19 +38,6 @@ inline CliResult RunShell(const std::string& command) {
 /// Runs the CLI with `args` (shell syntax: quoting and redirections allowed).
 inline CliResult RunCli(const std::string& args) {
   return RunShell(std::string(HRIMPACT_CLI) + " " + args);
-}
-
-/// A fresh empty folder for a test's files.
-inline std::filesystem::path TempDir(const std::string& name) {
-  auto d = std::filesystem::temp_directory_path() /
-           ("hrimpact_test_" + name + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(d);
-  std::filesystem::create_directories(d);
-  return d;
-}
-
-inline void WriteText(const std::filesystem::path& p, const std::string& text) {
-  std::ofstream(p, std::ios::binary) << text;
 }
 
 }  // namespace hrimpact::testing

@@ -1,4 +1,4 @@
-// Parameter tables, parameter files (TOML) and unit parsing.
+// Parameter tables and their validation, unit parsing.
 #include "hrimpact/core/params.hpp"
 
 #include <gtest/gtest.h>
@@ -8,19 +8,12 @@
 
 #include "hrimpact/core/error.hpp"
 #include "hrimpact/core/units.hpp"
-#include "hrimpact/data/params_io.hpp"
+#include "input_errors.hpp"
 
 namespace hrimpact {
 namespace {
 
-std::string ErrorOf(auto&& fn) {
-  try {
-    fn();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using testing::ErrorOf;
 
 TEST(Units, Lengths) {
   EXPECT_DOUBLE_EQ(ParseLength("20mm", "--depth"), 0.020);
@@ -74,70 +67,6 @@ TEST(Params, Validate) {
   p = ModelParams(ModelKind::kHuman);
   p.Set("r", 0.5);  // beyond the lower arm
   EXPECT_NE(p.Validate().find("l2"), std::string::npos);
-}
-
-TEST(ParamFile, RoundTrip) {
-  for (ModelKind k : {ModelKind::kPmla, ModelKind::kHuman}) {
-    ModelParams p(k);
-    p.Set("Kr", 1234.5678901234567);
-    const std::string text = FormatParamFile(p, {{"Kr", {100.0, 1e5}}}, "a header\nline two");
-    const ParamFile f = ParseParamText(text, "mem.toml");
-    EXPECT_EQ(f.params.kind(), k);
-    for (std::size_t i = 0; i < p.size(); ++i) EXPECT_EQ(f.params.Get(i), p.Get(i));
-    ASSERT_EQ(f.bounds.count("Kr"), 1u);
-    EXPECT_EQ(f.bounds.at("Kr").second, 1e5);
-  }
-}
-
-TEST(ParamFile, PartialFileKeepsDefaultsAndAcceptsUnits) {
-  const ParamFile f = ParseParamText("model = \"pmla\"\nr = \"15cm\"\nKr = 6000\n", "p.toml");
-  EXPECT_DOUBLE_EQ(f.params.Get("r"), 0.15);
-  EXPECT_DOUBLE_EQ(f.params.Get("Kr"), 6000.0);
-  EXPECT_DOUBLE_EQ(f.params.Get("J"), 0.040);
-}
-
-TEST(ParamFile, ErrorsNameFileLineColumn) {
-  struct Case {
-    const char* text;
-    const char* expect;
-  };
-  for (const Case& c : {
-           Case{"model = \"pmla\"\nKx = 3\n", "p.toml:2:1: unknown pmla parameter 'Kx'"},
-           Case{"model = \"pmla\"\nKr = \n", "p.toml:2:"},
-           Case{"model = \"pmla\"\nKr = -5\n", "p.toml:2:6: parameter Kr = -5"},
-           Case{"model = \"pmla\"\nKr = \"abc\"\n", "p.toml:2:6: Kr"},
-           Case{"model = \"pmla\"\nKr = true\n", "must be a number"},
-           Case{"model = \"pmla\"\nKr = 5\nKr = 6\n", "p.toml:3:"},
-           Case{"model = \"robot\"\n", "p.toml:1:9: model must be"},
-           Case{"Kr = 5\n", "missing key 'model'"},
-           Case{"model = \"pmla\"\nKr = nan\n", "not finite"},
-           Case{"model = \"pmla\"\n[bounds]\nKr = [5, 1]\n", "p.toml:3:6: bounds.Kr"},
-           Case{"model = \"pmla\"\n[bounds]\nZZ = [5, 10]\n", "unknown parameter 'ZZ' in [bounds]"},
-       }) {
-    const std::string e = ErrorOf([&] { ParseParamText(c.text, "p.toml"); });
-    EXPECT_NE(e.find(c.expect), std::string::npos) << "text: " << c.text << "\nerror: " << e;
-  }
-  const std::string e =
-      ErrorOf([] { ParseParamText("model = \"human\"\n", "p.toml", ModelKind::kPmla); });
-  EXPECT_NE(e.find("'human' but 'pmla'"), std::string::npos) << e;
-  EXPECT_NE(ErrorOf([] { LoadParamFile("/nonexistent/x.toml"); }).find("no such file"),
-            std::string::npos);
-}
-
-TEST(ApplySetting, OverridesAndErrors) {
-  ModelParams p(ModelKind::kPmla);
-  ApplySetting(p, "Kr=7000", "--set");
-  ApplySetting(p, "r=12cm", "--set");
-  EXPECT_DOUBLE_EQ(p.Get("Kr"), 7000.0);
-  EXPECT_DOUBLE_EQ(p.Get("r"), 0.12);
-  EXPECT_NE(ErrorOf([&] { ApplySetting(p, "Kx=1", "--set"); }).find("--set 'Kx=1': unknown"),
-            std::string::npos);
-  EXPECT_NE(ErrorOf([&] { ApplySetting(p, "Kr", "--set"); }).find("NAME=VALUE"), std::string::npos);
-  EXPECT_NE(ErrorOf([&] { ApplySetting(p, "Kr=-1", "--set"); }).find("must be > 0"),
-            std::string::npos);
-  EXPECT_NE(ErrorOf([&] { ApplySetting(p, "Kr=abc", "--set"); }).find("not a number"),
-            std::string::npos);
-  EXPECT_DOUBLE_EQ(p.Get("Kr"), 7000.0);  // failed settings leave the value untouched
 }
 
 }  // namespace

@@ -1,0 +1,59 @@
+// hrimpact report: builds a report, refuses bad flags naming them, exit 5 without gnuplot.
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "cli_support.hpp"
+#include "report_fixture.hpp"
+
+namespace hrimpact {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::RunCli;
+
+TEST(ReportCli, BuildsAndReportsErrors) {
+  const testing::Fixture fx = testing::MakeFixture("report_cli");
+  testing::CleanUp cleanup{fx.root};
+  const std::string out = (fx.root / "out").string();
+  auto r =
+      RunCli(fmt::format("report --campaign {} --params {} --out {} --no-png "
+                         "--link \"3D viewer=../viewer/index.html\"",
+                         fx.pmla.string(), fx.pmla_params.string(), out));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(fs::path(out) / "report.html"));
+  EXPECT_TRUE(fs::exists(fs::path(out) / "figures" / "s1_pmla_force.svg"));
+  EXPECT_FALSE(fs::exists(fs::path(out) / "figures" / "s1_pmla_force.png"));
+  const std::string html = testing::Slurp(fs::path(out) / "report.html");
+  EXPECT_NE(html.find("hrimpact report --campaign"), std::string::npos);  // its own command
+  EXPECT_NE(html.find("<a href=\"../viewer/index.html\">3D viewer</a></nav>"), std::string::npos);
+
+  // A link without TEXT=HREF is refused, naming the flag.
+  r = RunCli(fmt::format("report --campaign {} --params {} --out {} --link viewer",
+                         fx.pmla.string(), fx.pmla_params.string(), out + "3"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--link: expected TEXT=HREF"), std::string::npos) << r.err;
+
+  // Missing gnuplot: exit 5, one line naming the fix.
+  r = RunCli(fmt::format("report --campaign {} --params {} --out {} --gnuplot /nonexistent/gp",
+                         fx.pmla.string(), fx.pmla_params.string(), out + "2"));
+  EXPECT_EQ(r.code, 5);
+  EXPECT_NE(r.err.find("hrimpact: gnuplot not found"), std::string::npos) << r.err;
+  EXPECT_EQ(testing::Count(r.err, "\n"), 1) << r.err;
+
+  // Per-section options must be given once per campaign.
+  r = RunCli(fmt::format("report --campaign {} --campaign {} --params {} --out {}",
+                         fx.pmla.string(), fx.human.string(), fx.pmla_params.string(), out));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--params"), std::string::npos) << r.err;
+  // An unknown training experiment is named.
+  r = RunCli(fmt::format("report --campaign {} --params {} --train h99_a9 --out {}",
+                         fx.pmla.string(), fx.pmla_params.string(), out));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("h99_a9"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace hrimpact

@@ -1,0 +1,54 @@
+// hrimpact synth: byte-identical output for one seed, an existing campaign kept unless --force.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "cli_support.hpp"
+
+namespace hrimpact {
+namespace {
+
+using testing::Slurp;
+
+TEST(SynthTest, SameSeedIsByteIdenticalViaCli) {
+  const auto a = testing::TempDir("synth_a"), b = testing::TempDir("synth_b"),
+             c = testing::TempDir("synth_c");
+  const std::string args =
+      "synth --model human --set Kr=8000 --ringing 120,0.05,2 --decels 1,3 --seed 7 --out ";
+  ASSERT_EQ(testing::RunCli(args + a.string()).code, 0);
+  ASSERT_EQ(testing::RunCli(args + b.string()).code, 0);
+  ASSERT_EQ(
+      testing::RunCli(
+          "synth --model human --set Kr=8000 --ringing 120,0.05,2 --decels 1,3 --seed 8 --out " +
+          c.string())
+          .code,
+      0);
+  int files = 0;
+  for (const auto& f : std::filesystem::directory_iterator(a)) {
+    const auto name = f.path().filename();
+    EXPECT_EQ(Slurp(f.path()), Slurp(b / name)) << name;
+    if (name != "campaign.toml") EXPECT_NE(Slurp(f.path()), Slurp(c / name)) << name;
+    ++files;
+  }
+  EXPECT_EQ(files, 1 + 3 * 2);
+  EXPECT_NE(Slurp(a / "campaign.toml").find("synthetic = true"), std::string::npos);
+  EXPECT_NE(Slurp(a / "campaign.toml").find("SYNTHETIC"), std::string::npos);
+}
+
+// A campaign in --out (perhaps measured) is not replaced without --force.
+TEST(SynthTest, OutRefusesAnExistingCampaignUnlessForce) {
+  const auto d = testing::TempDir("synth_force");
+  const std::string args = "synth --model pmla --depths 20mm --decels 3 --out " + d.string();
+  ASSERT_EQ(testing::RunCli(args).code, 0);
+  testing::WriteText(d / "campaign.toml", "# measured\n" + Slurp(d / "campaign.toml"));
+  const auto r = testing::RunCli(args + " --seed 9");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("holds a campaign already"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--force"), std::string::npos) << r.err;
+  EXPECT_EQ(Slurp(d / "campaign.toml").rfind("# measured", 0), 0u);
+  ASSERT_EQ(testing::RunCli(args + " --seed 9 --force").code, 0);
+  EXPECT_EQ(Slurp(d / "campaign.toml").find("# measured"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace hrimpact
