@@ -336,6 +336,19 @@ const toml::array& ReadCampaignTop(const toml::table& tbl, const std::string& pa
   return *exps;
 }
 
+// A robot figure of an experiment: a number > 0 and at most `max` (`max_suffix` follows
+// the maximum in the message).
+double RobotNumber(const toml::node& node, const std::string& path, std::string_view key,
+                   std::string_view unit, double max, std::string_view max_suffix) {
+  const double v = TomlNumber(node, path, key, unit);
+  if (!(v > 0 && std::isfinite(v)))
+    throw InputError(fmt::format("{}: {} must be > 0", Where(path, node.source()), key));
+  if (v > max)
+    throw InputError(fmt::format("{}: {} {:g} {} is implausible (at most {:g}{})",
+                                 Where(path, node.source()), key, v, unit, max, max_suffix));
+  return v;
+}
+
 // One [[experiment]] table's keys into `e` and its channel mapping `map`.
 void ReadExperimentKeys(const toml::table& et, const std::string& path, const std::string& here,
                         const Campaign& c, Experiment& e, ChannelMapping& map) {
@@ -350,21 +363,11 @@ void ReadExperimentKeys(const toml::table& et, const std::string& path, const st
     else if (k == "subject")
       e.subject = TomlString(node, path, "subject");
     else if (k == "depth") {
-      e.robot.depth = TomlNumber(node, path, "depth", "m");
+      e.robot.depth = RobotNumber(node, path, "depth", "m", kMaxStopDepth, " m");
       have_depth = true;
-      if (!(e.robot.depth > 0 && std::isfinite(e.robot.depth)))
-        throw InputError(fmt::format("{}: depth must be > 0", Where(path, node.source())));
-      if (e.robot.depth > kMaxStopDepth)
-        throw InputError(fmt::format("{}: depth {:g} m is implausible (at most {:g} m)",
-                                     Where(path, node.source()), e.robot.depth, kMaxStopDepth));
     } else if (k == "decel") {
-      e.robot.decel = TomlNumber(node, path, "decel", "m/s^2");
+      e.robot.decel = RobotNumber(node, path, "decel", "m/s^2", kMaxDeceleration, "");
       have_decel = true;
-      if (!(e.robot.decel > 0 && std::isfinite(e.robot.decel)))
-        throw InputError(fmt::format("{}: decel must be > 0", Where(path, node.source())));
-      if (e.robot.decel > kMaxDeceleration)
-        throw InputError(fmt::format("{}: decel {:g} m/s^2 is implausible (at most {:g})",
-                                     Where(path, node.source()), e.robot.decel, kMaxDeceleration));
     } else if (k == "channels") {
       ReadMapping(node, path, map);
     } else if (k == "meta") {

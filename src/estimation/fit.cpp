@@ -10,6 +10,7 @@
 #include <mutex>
 #include <random>
 #include <thread>
+#include <utility>
 
 #include "hrimpact/core/error.hpp"
 #include "hrimpact/estimation/optimize.hpp"
@@ -301,25 +302,24 @@ OptimResult Optimize(const Problem& pb, const std::vector<double>& z0, const Fit
 
 }  // namespace
 
+namespace {
+// Each method's name, in the order the messages list them.
+constexpr std::pair<FitMethod, std::string_view> kFitMethodNames[] = {
+    {FitMethod::kRobust, "robust"},
+    {FitMethod::kFminsearch, "fminsearch"},
+    {FitMethod::kSbplx, "sbplx"},
+    {FitMethod::kMlsl, "mlsl"}};
+}  // namespace
+
 std::string_view FitMethodName(FitMethod m) {
-  switch (m) {
-    case FitMethod::kRobust:
-      return "robust";
-    case FitMethod::kFminsearch:
-      return "fminsearch";
-    case FitMethod::kSbplx:
-      return "sbplx";
-    case FitMethod::kMlsl:
-      return "mlsl";
-  }
+  for (const auto& [method, name] : kFitMethodNames)
+    if (method == m) return name;
   return "?";
 }
 
 FitMethod ParseFitMethod(const std::string& t, std::string_view flag) {
-  if (t == "robust") return FitMethod::kRobust;
-  if (t == "fminsearch") return FitMethod::kFminsearch;
-  if (t == "sbplx") return FitMethod::kSbplx;
-  if (t == "mlsl") return FitMethod::kMlsl;
+  for (const auto& [method, name] : kFitMethodNames)
+    if (name == t) return method;
   throw InputError(
       fmt::format("{}: unknown method '{}' (expected robust, fminsearch, sbplx, mlsl)", flag, t));
 }

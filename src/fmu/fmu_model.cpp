@@ -11,6 +11,7 @@
 #include "hrimpact/core/error.hpp"
 #include "hrimpact/data/params_io.hpp"
 #include "hrimpact/fmu/fmu.hpp"
+#include "util/message_text.hpp"
 
 namespace hrimpact {
 namespace {
@@ -144,28 +145,7 @@ void AddMotion(const FmuConfig& c, std::vector<FmuVariable>& v) {
                         c.robot.reactive.retract_speed));
 }
 
-std::string Xml(std::string_view s) {
-  std::string out;
-  for (char ch : s) {
-    switch (ch) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += ch;
-    }
-  }
-  return out;
-}
+std::string Xml(std::string_view s) { return detail::EscapeMarkup(s); }
 
 std::string Number(double x) { return fmt::format("{}", x); }  // shortest round-trip
 

@@ -75,4 +75,29 @@ inline std::string ShownInMessage(std::string_view s, std::size_t limit = 60,
   return out;
 }
 
+/// `text` with &, <, > and " escaped for HTML and XML (element text and quoted attributes).
+inline std::string EscapeMarkup(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (char c : text) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
 }  // namespace hrimpact::detail
