@@ -1,8 +1,8 @@
 // 06: a safety verdict. Assess simulates a scenario and judges it against the ISO/TS 15066
 // limits of a body region (the bundled Annex A data): PASS / FAIL / INVALID, the governing
-// criterion (the smallest margin), and each criterion's value, limit and margin. One
-// scenario with a robot that decelerates to a stop, one with a robot that only brakes
-// once it has detected the contact.
+// criterion (the smallest margin), and each criterion's value, limit and margin. The PMLA
+// hit by a robot that decelerates to a stop, and the human arm hit by a robot that only
+// brakes once it has detected the contact.
 #include <cstdio>
 
 #include "hrimpact/safety/assessment.hpp"
@@ -33,13 +33,14 @@ int main() {
   hrimpact::Scenario decel;
   decel.robot = hrimpact::RobotMotion::Decel(0.02, 3.0);  // 20 mm, 3 m/s^2
   decel.t_end = hrimpact::SettledEndTime(decel.robot);
-  Print("decel 20 mm at 3 m/s^2", hrimpact::Assess(params, decel, iso, opt, ws));
+  Print("PMLA, decel 20 mm at 3 m/s^2", hrimpact::Assess(params, decel, iso, opt, ws));
 
   hrimpact::Scenario reactive;
   reactive.robot = hrimpact::RobotMotion::Reactive(
       {.speed = 0.25, .detect_force = 50, .latency = 0.01, .brake = 5.0});
   reactive.t_end = hrimpact::SettledEndTime(reactive.robot);
-  Print("reactive 0.25 m/s, detect 50 N, 10 ms, brake 5 m/s^2",
-        hrimpact::Assess(params, reactive, iso, opt, ws));
+  const hrimpact::ModelParams human(hrimpact::ModelKind::kHuman);
+  Print("human arm, reactive 0.25 m/s, detect 50 N, 10 ms, brake 5 m/s^2",
+        hrimpact::Assess(human, reactive, iso, opt, ws));
   return 0;
 }
