@@ -10,6 +10,7 @@
 #include <mutex>
 #include <random>
 #include <thread>
+#include <utility>
 
 #include "hrimpact/core/error.hpp"
 #include "hrimpact/estimation/optimize.hpp"
@@ -161,39 +162,9 @@ unsigned ThreadCount(unsigned requested) {
   return std::min(2u, hw);
 }
 
-}  // namespace
-
-std::string_view FitMethodName(FitMethod m) {
-  switch (m) {
-    case FitMethod::kRobust:
-      return "robust";
-    case FitMethod::kFminsearch:
-      return "fminsearch";
-    case FitMethod::kSbplx:
-      return "sbplx";
-    case FitMethod::kMlsl:
-      return "mlsl";
-  }
-  return "?";
-}
-
-FitMethod ParseFitMethod(const std::string& t, std::string_view flag) {
-  if (t == "robust") return FitMethod::kRobust;
-  if (t == "fminsearch") return FitMethod::kFminsearch;
-  if (t == "sbplx") return FitMethod::kSbplx;
-  if (t == "mlsl") return FitMethod::kMlsl;
-  throw InputError(
-      fmt::format("{}: unknown method '{}' (expected robust, fminsearch, sbplx, mlsl)", flag, t));
-}
-
-FitResult Fit(const Campaign& campaign, const std::vector<std::size_t>& train,
-              const ModelParams& start, const FitOptions& opt) {
-  const auto t0 = Clock::now();
-  if (train.empty()) throw InputError("--train: no training experiments");
-  if (start.kind() != campaign.model)
-    throw InputError(fmt::format("--start: parameters are for '{}' but the campaign is '{}'",
-                                 ModelName(start.kind()), ModelName(campaign.model)));
-  Problem pb;
+// The fitted coordinates: which parameters, their bounds and start values (refused by the
+// field they came from), and the estimates' table.
+void SetUpProblem(const ModelParams& start, const FitOptions& opt, Problem& pb, FitResult& out) {
   pb.base = start;
   pb.log = opt.log_space;
   std::vector<std::string> names = opt.fit_names;
@@ -201,7 +172,6 @@ FitResult Fit(const Campaign& campaign, const std::vector<std::size_t>& train,
     for (auto n : start.FittedNames()) names.emplace_back(n);
   for (const auto& [bn, b] : opt.bounds)
     if (start.IndexOf(bn) < 0) throw InputError(fmt::format("bounds: unknown parameter '{}'", bn));
-  FitResult out;
   for (const auto& n : names) {
     const int i = start.IndexOf(n);
     if (i < 0) {
@@ -227,25 +197,76 @@ FitResult Fit(const Campaign& campaign, const std::vector<std::size_t>& train,
     pb.base.Set(ui, v);
     out.estimates.push_back({n, std::string(info.unit), v, v, lo, hi, false});
   }
-  const std::size_t n = pb.idx.size();
-  if (n == 0) throw InputError("--fit: no parameters to fit");
-  Criterion crit(campaign, train, opt.criterion, opt.contact);
-  pb.crit = &crit;
-  std::vector<double> z0(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double v = pb.base.Get(pb.idx[i]);
-    z0[i] = opt.log_space ? std::log(v) : v;
-  }
-  Tracker tr;
-  tr.progress = &opt.progress;
-  const unsigned threads = ThreadCount(opt.threads);
-  std::vector<CriterionScratch> scratch(std::max(1u, threads));
-  {
-    CriterionScratch s;
-    out.criterion_start = crit.Evaluate(pb.base, s);
-    out.simulations += s.simulations;
-  }
+}
 
+// The robust method: a parallel multi-start Nelder–Mead, then alignment and polish.
+OptimResult Robust(const Problem& pb, const std::vector<double>& z0, const FitOptions& opt,
+                   std::vector<CriterionScratch>& scratch, Tracker& tr, Criterion& crit,
+                   unsigned threads) {
+  const std::size_t n = z0.size();
+  OptimResult best;
+  // Phase 1 (parallel): Nelder–Mead with restarts from the start and from seeded
+  // points in a box of a factor 3 around it.
+  const long total = opt.max_evals > 0 ? opt.max_evals : 1500L * static_cast<long>(n);
+  const int n_starts = 6;
+  const long per_start = std::max<long>(50, total / (2 * n_starts));
+  std::vector<std::vector<double>> starts{z0};
+  std::mt19937_64 rng(opt.seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int s = 1; s < n_starts; ++s) {
+    std::vector<double> z = z0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double span = opt.log_space ? std::log(3.0) : 0.5 * std::abs(z0[i]);
+      z[i] = std::clamp(z0[i] + span * u(rng), pb.zlo[i], pb.zhi[i]);
+    }
+    starts.push_back(z);
+  }
+  std::vector<OptimResult> results(starts.size());
+  std::atomic<std::size_t> next{0};
+  auto work = [&](unsigned t) {
+    const Objective f = MakeObjective(pb, scratch[t], tr);
+    for (std::size_t k; (k = next++) < starts.size();)
+      results[k] = LocalWithRestarts(f, starts[k], 0.1, per_start);
+  };
+  {
+    std::vector<std::thread> pool;
+    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work, t);
+    work(0);
+    for (auto& th : pool) th.join();
+  }
+  std::size_t kb = 0;
+  long iters = 0;
+  for (std::size_t k = 0; k < results.size(); ++k) {
+    iters += results[k].iterations;
+    if (results[k].fval < results[kb].fval) kb = k;
+  }
+  // Phase 2: sub-sample alignment of each training experiment on the model (the onset
+  // is only known to a sample), then polish; twice.
+  best = results[kb];
+  const Objective f0 = MakeObjective(pb, scratch[0], tr);
+  for (int round = 0; round < 2; ++round) {
+    RefineShifts(crit, pb.At(best.x), scratch[0]);
+    const long left = std::max<long>(100, (total - tr.evals.load()) / (2 - round));
+    OptimResult pol = LocalWithRestarts(f0, best.x, round == 0 ? 0.05 : 0.02, left);
+    iters += pol.iterations;
+    best.x = pol.x;
+    best.fval = pol.fval;
+    best.converged = pol.converged;
+    best.message = pol.message;
+  }
+  tr.Reset(best.x, best.fval);
+  best.iterations = iters;
+  best.message = fmt::format(
+      "best of {} starts (start {}), aligned, polished; the polish "
+      "stopped: {}",
+      starts.size(), kb, best.message);
+  return best;
+}
+
+OptimResult Optimize(const Problem& pb, const std::vector<double>& z0, const FitOptions& opt,
+                     std::vector<CriterionScratch>& scratch, Tracker& tr, Criterion& crit,
+                     unsigned threads) {
+  const std::size_t n = z0.size();
   OptimResult best;
   switch (opt.method) {
     case FitMethod::kFminsearch: {
@@ -272,64 +293,67 @@ FitResult Fit(const Campaign& campaign, const std::vector<std::size_t>& train,
       break;
     }
     case FitMethod::kRobust: {
-      // Phase 1 (parallel): Nelder–Mead with restarts from the start and from seeded
-      // points in a box of a factor 3 around it.
-      const long total = opt.max_evals > 0 ? opt.max_evals : 1500L * static_cast<long>(n);
-      const int n_starts = 6;
-      const long per_start = std::max<long>(50, total / (2 * n_starts));
-      std::vector<std::vector<double>> starts{z0};
-      std::mt19937_64 rng(opt.seed);
-      std::uniform_real_distribution<double> u(-1.0, 1.0);
-      for (int s = 1; s < n_starts; ++s) {
-        std::vector<double> z = z0;
-        for (std::size_t i = 0; i < n; ++i) {
-          const double span = opt.log_space ? std::log(3.0) : 0.5 * std::abs(z0[i]);
-          z[i] = std::clamp(z0[i] + span * u(rng), pb.zlo[i], pb.zhi[i]);
-        }
-        starts.push_back(z);
-      }
-      std::vector<OptimResult> results(starts.size());
-      std::atomic<std::size_t> next{0};
-      auto work = [&](unsigned t) {
-        const Objective f = MakeObjective(pb, scratch[t], tr);
-        for (std::size_t k; (k = next++) < starts.size();)
-          results[k] = LocalWithRestarts(f, starts[k], 0.1, per_start);
-      };
-      {
-        std::vector<std::thread> pool;
-        for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work, t);
-        work(0);
-        for (auto& th : pool) th.join();
-      }
-      std::size_t kb = 0;
-      long iters = 0;
-      for (std::size_t k = 0; k < results.size(); ++k) {
-        iters += results[k].iterations;
-        if (results[k].fval < results[kb].fval) kb = k;
-      }
-      // Phase 2: sub-sample alignment of each training experiment on the model (the onset
-      // is only known to a sample), then polish; twice.
-      best = results[kb];
-      const Objective f0 = MakeObjective(pb, scratch[0], tr);
-      for (int round = 0; round < 2; ++round) {
-        RefineShifts(crit, pb.At(best.x), scratch[0]);
-        const long left = std::max<long>(100, (total - tr.evals.load()) / (2 - round));
-        OptimResult pol = LocalWithRestarts(f0, best.x, round == 0 ? 0.05 : 0.02, left);
-        iters += pol.iterations;
-        best.x = pol.x;
-        best.fval = pol.fval;
-        best.converged = pol.converged;
-        best.message = pol.message;
-      }
-      tr.Reset(best.x, best.fval);
-      best.iterations = iters;
-      best.message = fmt::format(
-          "best of {} starts (start {}), aligned, polished; the polish "
-          "stopped: {}",
-          starts.size(), kb, best.message);
+      best = Robust(pb, z0, opt, scratch, tr, crit, threads);
       break;
     }
   }
+  return best;
+}
+
+}  // namespace
+
+namespace {
+// Each method's name, in the order the messages list them.
+constexpr std::pair<FitMethod, std::string_view> kFitMethodNames[] = {
+    {FitMethod::kRobust, "robust"},
+    {FitMethod::kFminsearch, "fminsearch"},
+    {FitMethod::kSbplx, "sbplx"},
+    {FitMethod::kMlsl, "mlsl"}};
+}  // namespace
+
+std::string_view FitMethodName(FitMethod m) {
+  for (const auto& [method, name] : kFitMethodNames)
+    if (method == m) return name;
+  return "?";
+}
+
+FitMethod ParseFitMethod(const std::string& t, std::string_view flag) {
+  for (const auto& [method, name] : kFitMethodNames)
+    if (name == t) return method;
+  throw InputError(
+      fmt::format("{}: unknown method '{}' (expected robust, fminsearch, sbplx, mlsl)", flag, t));
+}
+
+FitResult Fit(const Campaign& campaign, const std::vector<std::size_t>& train,
+              const ModelParams& start, const FitOptions& opt) {
+  const auto t0 = Clock::now();
+  if (train.empty()) throw InputError("--train: no training experiments");
+  if (start.kind() != campaign.model)
+    throw InputError(fmt::format("--start: parameters are for '{}' but the campaign is '{}'",
+                                 ModelName(start.kind()), ModelName(campaign.model)));
+  Problem pb;
+  FitResult out;
+  SetUpProblem(start, opt, pb, out);
+  const std::size_t n = pb.idx.size();
+  if (n == 0) throw InputError("--fit: no parameters to fit");
+  Criterion crit(campaign, train, opt.criterion, opt.contact);
+  pb.crit = &crit;
+  std::vector<double> z0(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double v = pb.base.Get(pb.idx[i]);
+    z0[i] = opt.log_space ? std::log(v) : v;
+  }
+  Tracker tr;
+  tr.progress = &opt.progress;
+  const unsigned threads = ThreadCount(opt.threads);
+  std::vector<CriterionScratch> scratch(std::max(1u, threads));
+  {
+    CriterionScratch s;
+    out.criterion_start = crit.Evaluate(pb.base, s);
+    out.simulations += s.simulations;
+  }
+
+  const OptimResult best = Optimize(pb, z0, opt, scratch, tr, crit, threads);
   // The tracker's best (never worse than the optimizer's answer).
   std::vector<double> zb = best.x;
   double fb = best.fval;
