@@ -3,28 +3,14 @@
 //
 // HybridRun integrates a System from a start time to any later target, in as many
 // AdvanceTo() calls as wanted: a batch simulation makes one call to t_end, a real-time
-// session one per tick. Every call ends at its target and the next one starts a new
-// phase there (as at an event), so a tick boundary is a restart like a break point.
+// session one per tick. A call ends at its target with the state there from the dense
+// output of the step that crossed it; unless the System changed since (Restart(), a
+// loaded snapshot), the next call takes up the rest of that step and steps on, so the
+// steps are those of one call to the later target: a tick boundary is no restart.
 //
-// The System (a model in one hybrid mode) provides:
-//   using State = std::array<double, N>;  static constexpr int kNumWitness;
-//   void operator()(const State& x, State& dxdt, double t) const;  // smooth RHS of the mode
-//   void Witnesses(double t, const State& x, std::array<double, kNumWitness>& g) const;
-//        // g[k] > 0: no event; an event is g[k] crossing to <= 0. Inactive: +1.
-//   void Probe(double t, const State& x, const State& dxdt,
-//              std::array<double, kNumWitness>& g, Observables& o) const;
-//        // Witnesses and Observe at one point, sharing the kinematics
-//   int Apply(int k, double t, State& x, Sink& events);  // reset map of event k; returns
-//        // the mode switches it made (0 for a profile knot)
-//   int InitModes(double t, State& x, Sink& events);  // consistent modes at t (start,
-//        // restarts): zero-length motion pieces, a detection already reached; switches made
-//   void StartModes(double t, const State& x);  // the modes of a start at rest at t
-//   Observables Observe(double t, const State& x, const State& dxdt) const;
-//   Sample MakeSample(double t, const State& x) const;
-//   bool Stationary() const;  // nothing changes any more (robot at rest, joints stuck)
-//   int ForceWitness() const;  // the witness equal to the force in this mode, or -1
-//   long rhs_evals;           // counter incremented by operator()
-//   void Finish(double t, const State& x, Metrics& m) const;  // model-specific metrics
+// The System (a model in one hybrid mode) fulfils the HybridSystem concept
+// (hybrid_system.hpp): its witnesses are a table of named rows, and the row that
+// crosses selects the reset map by its enum.
 #pragma once
 
 #include <fmt/format.h>
@@ -38,6 +24,7 @@
 #include <vector>
 
 #include "engine/dopri5.hpp"
+#include "engine/hybrid_system.hpp"
 #include "hrimpact/core/simulate.hpp"
 
 namespace hrimpact::detail {
@@ -87,11 +74,11 @@ struct HybridCore {
   bool o_last_valid = false;
 };
 
-template <class System, class Sink>
+template <HybridSystem System, class Sink>
 class HybridRun {
  public:
   using State = typename System::State;
-  static constexpr int K = System::kNumWitness;
+  static constexpr int K = static_cast<int>(System::kWitnesses.size());
   using Witness = std::array<double, K>;
   using Core = HybridCore<State>;
 
@@ -104,6 +91,7 @@ class HybridRun {
     c_.x = x0;
     c_.t = t0;
     c_.dt_guess = std::min(1e-5, opt_.max_step);
+    carry_ = false;
     sys_.StartModes(t0, c_.x);
     return CountSwitches(sys_.InitModes(t0, c_.x, events));
   }
@@ -111,12 +99,19 @@ class HybridRun {
   /// Consistent modes at the current time after the System's motion changed (a
   /// session's new tick); false when the chattering guard trips.
   bool Restart(Sink& events) {
+    carry_ = false;
     c_.o_last_valid = false;
     return CountSwitches(sys_.InitModes(c_.t, c_.x, events));
   }
 
   /// Integrates to t_target (>= t) with at most `budget` more steps. kOk: t == t_target.
   SimStatus AdvanceTo(double t_target, long budget, Sink& events, SampleGrid* grid);
+  /// Steps aimed at each AdvanceTo() target (ending just past it), as at a break point:
+  /// a driven session, whose robot input may change its piece at any tick.
+  void AimAtTargets(bool on) { aim_targets_ = on; }
+  /// Forgets the step cut at the last target (the core was replaced): the next
+  /// AdvanceTo() restarts the integrator at the current time.
+  void DropCarry() { carry_ = false; }
 
   /// Observables at the current time (the final values).
   Observables Now() {
@@ -204,7 +199,7 @@ class HybridRun {
     }
   }
   bool SwitchModes(int k, Sink& events) {
-    int n = sys_.Apply(k, c_.t, c_.x, events);
+    int n = sys_.Apply(System::kWitnesses[k].reset, c_.t, c_.x, events);
     n += sys_.InitModes(c_.t, c_.x, events);
     c_.o_last_valid = false;
     return CountSwitches(n);
@@ -213,11 +208,16 @@ class HybridRun {
   // One phase from the current (t, x) to an event or t_target; the result says whether
   // the run goes on (true) or failed.
   bool Phase(double t_target, long step_limit, Sink& events, SampleGrid* grid);
+  // A new phase at the current (t, x): false when it failed; done: no steps to take (a
+  // switch at once, or a stationary state carried to the target).
+  bool BeginPhase(double t_target, Sink& events, SampleGrid* grid, bool& done);
   bool TakeStep(double t_target, long step_limit, StepEnd& e);
+  void ResumeStep(double t_target, StepEnd& e);
+  void EndOfStep(double t_target, StepEnd& e);
   // The earliest event in (ta, tb] (k_ev < 0: none); true: retry with a shorter step.
   bool LocateEvent(const StepEnd& e, int& k_ev, double& t_ev);
   void InteriorExtrema(double ta, double t_stop, const Observables& o1);
-  void AimNextStep(const StepEnd& e);
+  void AimNextStep(const StepEnd& e, double t_target);
 
   System& sys_;
   const SimOptions& opt_;
@@ -228,13 +228,18 @@ class HybridRun {
   std::array<bool, K> armed_{};
   Witness g_prev_{};
   Observables o0_{};
+  // The stepper's current step [t_step0_, tb1] (g_step0_ its witnesses at t_step0_, for
+  // the aim) and whether the last AdvanceTo() cut it at its target with its rest pending.
+  Witness g_step0_{};
+  double t_step0_ = 0;
+  bool carry_ = false, aim_targets_ = false;
   State dxdt_{}, xi_{};
   SimStatus status_ = SimStatus::kOk;
   double fail_t_ = 0;
   bool fail_rtol_ = false;
 };
 
-template <class System, class Sink>
+template <HybridSystem System, class Sink>
 SimStatus HybridRun<System, Sink>::AdvanceTo(double t_target, long budget, Sink& events,
                                              SampleGrid* grid) {
   status_ = SimStatus::kOk;
@@ -245,9 +250,10 @@ SimStatus HybridRun<System, Sink>::AdvanceTo(double t_target, long budget, Sink&
   return status_;
 }
 
-template <class System, class Sink>
-bool HybridRun<System, Sink>::Phase(double t_target, long step_limit, Sink& events,
-                                    SampleGrid* grid) {
+template <HybridSystem System, class Sink>
+bool HybridRun<System, Sink>::BeginPhase(double t_target, Sink& events, SampleGrid* grid,
+                                         bool& done) {
+  done = true;
   // Phase start: the derivative serves the stepper (FSAL) and the observables.
   sys_(c_.x, dxdt_, c_.t);
   Witness g0{};
@@ -271,15 +277,35 @@ bool HybridRun<System, Sink>::Phase(double t_target, long step_limit, Sink& even
   for (int k = 0; k < K; ++k) armed_[k] = g0[k] > 0;
   Offer(c_.t, o0_);
   g_prev_ = g0;
+  done = false;
+  return true;
+}
+
+template <HybridSystem System, class Sink>
+bool HybridRun<System, Sink>::Phase(double t_target, long step_limit, Sink& events,
+                                    SampleGrid* grid) {
+  bool resume = carry_;
+  carry_ = false;
+  if (!resume) {
+    bool done = true;
+    const bool ok = BeginPhase(t_target, events, grid, done);
+    if (!ok || done) return ok;
+  }
   for (;;) {
     StepEnd e;
-    if (!TakeStep(t_target, step_limit, e)) return false;
+    if (resume) {
+      ResumeStep(t_target, e);
+    } else if (!TakeStep(t_target, step_limit, e)) {
+      return false;
+    }
     int k_ev = -1;
     double t_ev = e.tb;
     if (LocateEvent(e, k_ev, t_ev)) {
+      if (resume) return true;  // cannot shorten a step begun before: restart at t
       stepper_.Retry((e.tb - e.ta) / 8);
       continue;
     }
+    resume = false;
     const double t_stop = (k_ev >= 0) ? t_ev : e.tb;
     State xs;
     if (t_stop == e.tb1) {
@@ -292,7 +318,7 @@ bool HybridRun<System, Sink>::Phase(double t_target, long step_limit, Sink& even
     if (t_stop > e.ta) InteriorExtrema(e.ta, t_stop, e.o1);
     Offer(t_stop, e.o1);
     EmitDense(grid, t_stop);
-    if (k_ev < 0 && !e.last) AimNextStep(e);
+    if (k_ev < 0 && !e.last) AimNextStep(e, t_target);
     o0_ = e.o1;
     g_prev_ = e.g1;
     c_.t = t_stop;
@@ -300,11 +326,14 @@ bool HybridRun<System, Sink>::Phase(double t_target, long step_limit, Sink& even
     c_.o_last = e.o1;
     c_.o_last_valid = true;
     if (k_ev >= 0) return SwitchModes(k_ev, events);  // a new phase starts at t
-    if (e.last) return true;
+    if (e.last) {
+      carry_ = e.tb < e.tb1;  // the step's rest (tb, tb1] is the next call's
+      return true;
+    }
   }
 }
 
-template <class System, class Sink>
+template <HybridSystem System, class Sink>
 bool HybridRun<System, Sink>::TakeStep(double t_target, long step_limit, StepEnd& e) {
   if (c_.steps >= step_limit) return Fail(SimStatus::kTooManySteps, c_.t);
   if (!stepper_.DoStep(sys_)) return Fail(SimStatus::kStepUnderflow, c_.t, true);
@@ -316,6 +345,23 @@ bool HybridRun<System, Sink>::TakeStep(double t_target, long step_limit, StepEnd
     return Fail(SimStatus::kNonFinite, e.tb1);
   if (e.tb1 - e.ta <= 4 * std::numeric_limits<double>::epsilon() * std::max(1.0, e.ta))
     return Fail(SimStatus::kStepUnderflow, e.ta);
+  t_step0_ = e.ta;
+  g_step0_ = g_prev_;
+  EndOfStep(t_target, e);
+  return true;
+}
+
+template <HybridSystem System, class Sink>
+void HybridRun<System, Sink>::ResumeStep(double t_target, StepEnd& e) {
+  // The rest of the step cut at the previous target: from there (its witnesses and
+  // observables are g_prev_, o0_) to the step's end or the new target.
+  e.ta = c_.t;
+  e.tb1 = stepper_.time();
+  EndOfStep(t_target, e);
+}
+
+template <HybridSystem System, class Sink>
+void HybridRun<System, Sink>::EndOfStep(double t_target, StepEnd& e) {
   // The step's end, clipped to the target. Unclipped, the FSAL derivative gives the
   // observables there for free.
   e.last = e.tb1 >= t_target;
@@ -329,10 +375,9 @@ bool HybridRun<System, Sink>::TakeStep(double t_target, long step_limit, StepEnd
     sys_.Probe(e.tb, e.xb, stepper_.deriv(), e.g1, e.o1);
     e.o1_valid = true;
   }
-  return true;
 }
 
-template <class System, class Sink>
+template <HybridSystem System, class Sink>
 bool HybridRun<System, Sink>::LocateEvent(const StepEnd& e, int& k_ev, double& t_ev) {
   const double ta = e.ta, tb = e.tb;
   const Witness& g1 = e.g1;
@@ -418,7 +463,7 @@ bool HybridRun<System, Sink>::LocateEvent(const StepEnd& e, int& k_ev, double& t
   return false;
 }
 
-template <class System, class Sink>
+template <HybridSystem System, class Sink>
 void HybridRun<System, Sink>::InteriorExtrema(double ta, double t_stop, const Observables& o1) {
   // Extrema of the observables inside (ta, t_stop): roots of their derivatives.
   auto interior_max = [&](auto get_q, auto get_dq, double sign, auto offer) {
@@ -444,22 +489,23 @@ void HybridRun<System, Sink>::InteriorExtrema(double ta, double t_stop, const Ob
   interior_max(vel, dvel, -1.0, [&](double tm, double q) { c_.v_min.Offer(tm, q); });
 }
 
-template <class System, class Sink>
-void HybridRun<System, Sink>::AimNextStep(const StepEnd& e) {
+template <HybridSystem System, class Sink>
+void HybridRun<System, Sink>::AimNextStep(const StepEnd& e, double t_target) {
   // Aim the next step just past the earliest predicted crossing (witness extrapolated
   // linearly from this step). Past a switch the mode's right-hand side is unphysical
   // (e.g. Stribeck friction with the wrong sign of ω), so a step reaching far beyond it
   // is rejected; the part beyond the event is discarded anyway, so a shorter step costs
-  // nothing.
-  double tau = std::numeric_limits<double>::infinity();
+  // nothing. The slope is the whole step's (also when its start was a previous target),
+  // so that cutting a run at targets leaves its steps unchanged.
+  double tau = aim_targets_ ? t_target - e.tb : std::numeric_limits<double>::infinity();
   for (int k = 0; k < K; ++k)
-    if (armed_[k] && e.g1[k] > 0 && e.g1[k] < g_prev_[k])
-      tau = std::min(tau, e.g1[k] * (e.tb - e.ta) / (g_prev_[k] - e.g1[k]));
+    if (armed_[k] && e.g1[k] > 0 && e.g1[k] < g_step0_[k])
+      tau = std::min(tau, e.g1[k] * (e.tb - t_step0_) / (g_step0_[k] - e.g1[k]));
   if (tau < stepper_.next_step())
     stepper_.limit_next_step(std::max(kEventAim * tau, kEventAimFloor * opt_.max_step));
 }
 
-template <class System, class Sink>
+template <HybridSystem System, class Sink>
 void HybridRun<System, Sink>::Finish(Metrics& m) {
   const Observables of = Now();
   m.final_force = of.force;
@@ -480,7 +526,7 @@ void HybridRun<System, Sink>::Finish(Metrics& m) {
   m.steps = c_.steps;
 }
 
-template <class System, class Sink>
+template <HybridSystem System, class Sink>
 std::string HybridRun<System, Sink>::FailMessage() const {
   switch (status_) {
     case SimStatus::kTooManySteps:
@@ -501,7 +547,7 @@ std::string HybridRun<System, Sink>::FailMessage() const {
 }
 
 /// A batch simulation over [0, t_end] into `res` (events, samples, metrics).
-template <class System>
+template <HybridSystem System>
 void RunHybrid(System& sys, const Scenario& sc, const SimOptions& opt, SimResult& res) {
   HybridRun<System, std::vector<Event>> run(sys, opt);
   SampleGrid grid(opt, sc.t_end, res.samples);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <optional>
 
+#include "engine/hybrid_system.hpp"
 #include "hrimpact/core/motion.hpp"
 #include "hrimpact/core/simulate.hpp"
 
@@ -31,6 +32,18 @@ inline Event::Kind EventKindOf(MotionEvent e) {
     default:
       return Event::Kind::kRobotStop;
   }
+}
+
+/// The motion's witness rows, shared by the arm models' tables. The break witness
+/// (MotionTrack::BreakWitness, t_break - t) ends the current cubic piece; the detection
+/// witness (MotionTrack::DetectWitness, F_det - F) exists only for a reactive motion.
+template <class ResetT>
+constexpr WitnessSpec<ResetT> MotionBreakWitness(ResetT reset) {
+  return {"motion_break", Crossing::kPositiveThenNonPositive, reset};
+}
+template <class ResetT>
+constexpr WitnessSpec<ResetT> DetectionWitness(ResetT reset) {
+  return {"detection", Crossing::kPositiveThenNonPositive, reset};
 }
 
 /// The break at t: onto the motion's next piece. Returns the mode switches made (a

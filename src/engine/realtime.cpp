@@ -153,9 +153,11 @@ RealtimeSession::RealtimeSession(const RealtimeConfig& config) : impl_(std::make
   impl_->cfg = config;
   impl_->tag = ConfigTag(config);
   const SimOptions& o = config.options;
+  // Driven ticks never detect; a built-in reactive motion does.
+  const bool detect = config.motion.kind == MotionKind::kReactive;
   impl_->engine = config.params.kind() == ModelKind::kPmla
-                      ? detail::MakePmlaEngine(config.params.pmla(), config.contact, o)
-                      : detail::MakeHumanEngine(config.params.human(), config.contact, o);
+                      ? detail::MakePmlaEngine(config.params.pmla(), config.contact, o, detect)
+                      : detail::MakeHumanEngine(config.params.human(), config.contact, o, detect);
   if (impl_->engine->SnapshotSize() + sizeof(Header) > SessionState::kBytes)
     throw InputError("real-time session: state snapshot too large");  // a build defect
 }

@@ -2,6 +2,8 @@
 // with a trivially copyable snapshot for rollback and GetState/SetState (private header).
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <memory>
 #include <type_traits>
@@ -23,13 +25,28 @@ struct TickEvents {
   }
 };
 
+/// True when `next` (from next.t0 to t_end) is the cubic `cur` continued, to rounding:
+/// their difference's terms over the tick relative to the size of the motion there. A
+/// host sampling one cubic gives Hermite pieces equal to it up to the rounding of its
+/// samples (the coefficients come from differences of s over the tick: ~1e-16 of s).
+inline bool SamePiece(const MotionSegment& cur, const MotionSegment& next, double t_end) {
+  double s, sd, sdd;
+  cur.Eval(next.t0, s, sd, sdd);
+  const double d = std::max(t_end - next.t0, 0.0), d2 = d * d, d3 = d2 * d;
+  const double diff = std::abs(next.c0 - s) + std::abs(next.c1 - sd) * d +
+                      std::abs(next.c2 - 0.5 * sdd) * d2 + std::abs(next.c3 - cur.c3) * d3;
+  const double size = std::abs(s) + std::abs(sd) * d + std::abs(0.5 * sdd) * d2 + std::abs(cur.c3) * d3;
+  return diff <= 1e-12 * size;
+}
+
 /// A model behind a session (one implementation per model, in its own source file).
 class SessionEngine {
  public:
   virtual ~SessionEngine() = default;
   /// At rest at t0 with the robot on `track`; false: the start modes already chatter.
   virtual bool Start(double t0, const MotionTrack& track, TickResult& r) = 0;
-  /// The driven piece of the next tick, ending (a break) at t_end; then consistent modes.
+  /// The driven piece of the next tick (to t_end); when it is not the current piece
+  /// continued, the integrator restarts at its start with consistent modes.
   virtual void Drive(const MotionSegment& seg, double t_end, TickResult& r) = 0;
   /// Integrates to t with at most `budget` steps (events into r).
   virtual SimStatus Advance(double t, long budget, TickResult& r) = 0;
@@ -59,12 +76,16 @@ class SessionEngineT final : public SessionEngine {
 
   bool Start(double t0, const MotionTrack& track, TickResult& r) override {
     sys_.m.track = track;
+    run_.AimAtTargets(false);  // a built-in motion: AdvanceTo() targets are no breaks
     TickEvents ev{&r};
     run_.ResetTickPeak();
     return run_.Start(t0, State{}, ev);
   }
   void Drive(const MotionSegment& seg, double t_end, TickResult& r) override {
+    run_.AimAtTargets(true);  // any tick may start a new piece: end a step there
+    const bool same = SamePiece(sys_.m.track.segment(), seg, t_end);
     sys_.m.track.SetDriven(seg, t_end);
+    if (same) return;  // the same cubic: step on across the tick
     TickEvents ev{&r};
     run_.Restart(ev);
   }
@@ -107,6 +128,7 @@ class SessionEngineT final : public SessionEngine {
     Snapshot s;
     std::memcpy(&s, in, sizeof s);
     run_.core() = s.core;
+    run_.DropCarry();  // the stepper's last step is not in the snapshot: restart there
     sys_.SetModes(s.modes);
     sys_.rhs_evals = s.rhs_evals;
   }
@@ -117,10 +139,11 @@ class SessionEngineT final : public SessionEngine {
   HybridRun<System, TickEvents> run_;
 };
 
-/// The session engines of the two models (pmla.cpp, human.cpp).
+/// The session engines of the two models (pmla.cpp, human.cpp); `detect`: the motion
+/// may detect the collision (a built-in reactive motion), so the detection witness is armed.
 std::unique_ptr<SessionEngine> MakePmlaEngine(const PmlaParams& p, Contact contact,
-                                              const SimOptions& opt);
+                                              const SimOptions& opt, bool detect);
 std::unique_ptr<SessionEngine> MakeHumanEngine(const HumanParams& p, Contact contact,
-                                               const SimOptions& opt);
+                                               const SimOptions& opt, bool detect);
 
 }  // namespace hrimpact::detail

@@ -16,10 +16,25 @@
 namespace hrimpact::detail {
 namespace {
 
-/// The human arm in one hybrid mode. State: φ1, ω1, φ2, ω2.
+/// The human arm's reset maps, one per witness row (Apply() selects by it).
+enum class HumanReset : std::uint8_t { kMotionBreak, kShoulder, kElbow, kContact, kDetect };
+inline constexpr std::array<WitnessSpec<HumanReset>, 5> kHumanWitnesses{{
+    MotionBreakWitness(HumanReset::kMotionBreak),
+    {"shoulder_stick_slip", Crossing::kPositiveThenNonPositive, HumanReset::kShoulder},
+    {"elbow_stick_slip", Crossing::kPositiveThenNonPositive, HumanReset::kElbow},
+    {"contact", Crossing::kPositiveThenNonPositive, HumanReset::kContact},
+    DetectionWitness(HumanReset::kDetect),
+}};
+
+/// The human arm in one hybrid mode. State: φ1, ω1, φ2, ω2. kDetect: the motion may
+/// detect the collision (reactive), so the detection witness is armed.
+template <bool kDetect>
 struct HumanSystem {
   using State = std::array<double, 4>;
-  static constexpr int kNumWitness = 5;  // motion break, shoulder, elbow, contact, detection
+  using Reset = HumanReset;
+  static constexpr auto kWitnesses = WitnessPrefix<kDetect ? 5 : 4>(kHumanWitnesses);
+  using Witness = std::array<double, kWitnesses.size()>;
+  static constexpr int W(Reset r) { return WitnessIndex(kWitnesses, r); }
 
   const HumanParams p;  // a copy: next to the stepper on the stack (see performance.md)
   bool unilateral;
@@ -105,57 +120,67 @@ struct HumanSystem {
     dq[3] = m.joint[1] != 0 ? (k.Q2 - (p.b2 * q[3] + p.K2 * m.joint[1])) * inv_J_elbow : 0.0;
   }
 
-  void Witnesses(double t, const State& q, std::array<double, kNumWitness>& g) const {
+  void Witnesses(double t, const State& q, Witness& g) const {
     WitnessesOf(t, q, KinAt(t, q), g);
   }
-  void Probe(double t, const State& q, const State& dq, std::array<double, kNumWitness>& g,
-             Observables& o) const {
+  void Probe(double t, const State& q, const State& dq, Witness& g, Observables& o) const {
     const Kin k = KinAt(t, q);
     WitnessesOf(t, q, k, g);
     o = ObserveOf(q, dq, k);
   }
-  void WitnessesOf(double t, const State& q, const Kin& k,
-                   std::array<double, kNumWitness>& g) const {
-    g[0] = m.track.BreakWitness(t);
-    g[1] = m.joint[0] == 0 ? p.K1 - std::abs(k.Q1) : m.joint[0] * q[1];
-    g[2] = m.joint[1] == 0 ? p.K2 - std::abs(k.Q2) : m.joint[1] * q[3];
+  void WitnessesOf(double t, const State& q, const Kin& k, Witness& g) const {
+    g[W(Reset::kMotionBreak)] = m.track.BreakWitness(t);
+    g[W(Reset::kShoulder)] = m.joint[0] == 0 ? p.K1 - std::abs(k.Q1) : m.joint[0] * q[1];
+    g[W(Reset::kElbow)] = m.joint[1] == 0 ? p.K2 - std::abs(k.Q2) : m.joint[1] * q[3];
     if (!unilateral)
-      g[3] = 1.0;
+      g[W(Reset::kContact)] = 1.0;
     else
-      g[3] = m.pushing ? k.f_raw : -std::min(k.x, k.f_raw);
-    g[4] = m.track.DetectWitness(k.f);
+      g[W(Reset::kContact)] = m.pushing ? k.f_raw : -std::min(k.x, k.f_raw);
+    if constexpr (kDetect) g[W(Reset::kDetect)] = m.track.DetectWitness(k.f);
   }
 
   template <class Sink>
-  int Apply(int ev, double t, State& q, Sink& events) {
-    if (ev == 0) return AdvanceMotion(m.track, t, events);
-    if (ev == 4) return DetectMotion(m.track, t, events);
-    if (ev == 1 || ev == 2) {
-      const int j = ev - 1;
-      const double K = j == 0 ? p.K1 : p.K2;
-      if (m.joint[j] == 0) {
-        const Kin k = KinAt(t, q);
-        const double Q = j == 0 ? k.Q1 : k.Q2;
-        m.joint[j] = Q >= 0 ? 1 : -1;
-        events.push_back({t, Event::Kind::kStickToSlip, j});
-      } else {
-        q[2 * j + 1] = 0.0;
-        const Kin k = KinAt(t, q);
-        const double Q = j == 0 ? k.Q1 : k.Q2;
-        if (std::abs(Q) <= K) {
-          m.joint[j] = 0;
-          events.push_back({t, Event::Kind::kSlipToStick, j});
-        } else {
-          m.joint[j] = Q > 0 ? 1 : -1;
-          events.push_back({t, Event::Kind::kReversal, j});
-        }
-      }
-    } else {
-      m.pushing = !m.pushing;
-      events.push_back(
-          {t, m.pushing ? Event::Kind::kContactRegained : Event::Kind::kContactLost, -1});
+  int Apply(Reset ev, double t, State& q, Sink& events) {
+    switch (ev) {
+      case Reset::kMotionBreak:
+        return AdvanceMotion(m.track, t, events);
+      case Reset::kDetect:
+        return DetectMotion(m.track, t, events);
+      case Reset::kShoulder:
+        JointReset(0, t, q, events);
+        return 1;
+      case Reset::kElbow:
+        JointReset(1, t, q, events);
+        return 1;
+      case Reset::kContact:
+        m.pushing = !m.pushing;
+        events.push_back(
+            {t, m.pushing ? Event::Kind::kContactRegained : Event::Kind::kContactLost, -1});
+        return 1;
     }
-    return 1;
+    return 0;
+  }
+  // Joint j's stick/slip witness crossed: break away, stick or reverse.
+  template <class Sink>
+  void JointReset(int j, double t, State& q, Sink& events) {
+    const double K = j == 0 ? p.K1 : p.K2;
+    if (m.joint[j] == 0) {
+      const Kin k = KinAt(t, q);
+      const double Q = j == 0 ? k.Q1 : k.Q2;
+      m.joint[j] = Q >= 0 ? 1 : -1;
+      events.push_back({t, Event::Kind::kStickToSlip, j});
+      return;
+    }
+    q[2 * j + 1] = 0.0;
+    const Kin k = KinAt(t, q);
+    const double Q = j == 0 ? k.Q1 : k.Q2;
+    if (std::abs(Q) <= K) {
+      m.joint[j] = 0;
+      events.push_back({t, Event::Kind::kSlipToStick, j});
+    } else {
+      m.joint[j] = Q > 0 ? 1 : -1;
+      events.push_back({t, Event::Kind::kReversal, j});
+    }
   }
 
   // At rest at t: the joints stuck; a unilateral contact pushes unless the robot is away
@@ -202,7 +227,7 @@ struct HumanSystem {
 
   bool Stationary() const { return m.track.at_rest() && m.joint[0] == 0 && m.joint[1] == 0; }
   // The witness equal to the observable force in this mode (unilateral, pushing), or -1.
-  int ForceWitness() const { return unilateral && m.pushing ? 3 : -1; }
+  int ForceWitness() const { return unilateral && m.pushing ? W(Reset::kContact) : -1; }
   void Finish(double t, const State& q, Metrics& out) const {
     // dF/dt at t_end in the final modes (says whether the window was cut short); the
     // extra right-hand side is not counted as work of the integrator.
@@ -214,19 +239,29 @@ struct HumanSystem {
   }
 };
 
-}  // namespace
+static_assert(HybridSystem<HumanSystem<false>> && HybridSystem<HumanSystem<true>>);
 
-void SimulateHuman(const HumanParams& p, const Scenario& sc, const SimOptions& opt,
-                   SimResult& res) {
-  HumanSystem sys(p, sc.contact, MotionTrack(sc.robot));
+template <bool kDetect>
+void RunHuman(const HumanParams& p, const Scenario& sc, const SimOptions& opt, SimResult& res) {
+  HumanSystem<kDetect> sys(p, sc.contact, MotionTrack(sc.robot));
   RunHybrid(sys, sc, opt, res);
   MotionMetrics(sys.m.track, sc.t_end, res.metrics);
 }
 
+}  // namespace
+
+void SimulateHuman(const HumanParams& p, const Scenario& sc, const SimOptions& opt,
+                   SimResult& res) {
+  if (sc.robot.kind == MotionKind::kReactive)
+    RunHuman<true>(p, sc, opt, res);
+  else
+    RunHuman<false>(p, sc, opt, res);
+}
+
 double HumanRhsProbe(const HumanParams& p, const Scenario& sc, long n) {
-  HumanSystem sys(p, sc.contact, MotionTrack(sc.robot));
+  HumanSystem<false> sys(p, sc.contact, MotionTrack(sc.robot));
   sys.m.joint = {1, 1};  // both joints slipping: the full right-hand side
-  HumanSystem::State q{0.01, 0.2, 0.02, 0.5}, dq{};
+  HumanSystem<false>::State q{0.01, 0.2, 0.02, 0.5}, dq{};
   double t = 0.01, acc = 0;
   for (long i = 0; i < n; ++i) {
     sys(q, dq, t);
@@ -240,7 +275,7 @@ double HumanRhsProbe(const HumanParams& p, const Scenario& sc, long n) {
 
 double HumanStepperProbe(const HumanParams& p, const Scenario& sc, int steps, double rtol,
                          long& rhs_evals) {
-  HumanSystem sys(p, sc.contact, MotionTrack(sc.robot));
+  HumanSystem<false> sys(p, sc.contact, MotionTrack(sc.robot));
   sys.m.joint = {1, 1};
   const double chk = BareSteps(sys, {0.01, 0.2, 0.02, 0.5}, 0.01, steps, rtol);
   rhs_evals += sys.rhs_evals;
@@ -248,8 +283,12 @@ double HumanStepperProbe(const HumanParams& p, const Scenario& sc, int steps, do
 }
 
 std::unique_ptr<SessionEngine> MakeHumanEngine(const HumanParams& p, Contact contact,
-                                               const SimOptions& opt) {
-  return std::make_unique<SessionEngineT<HumanSystem>>(HumanSystem(p, contact, MotionTrack{}), opt);
+                                               const SimOptions& opt, bool detect) {
+  if (detect)
+    return std::make_unique<SessionEngineT<HumanSystem<true>>>(
+        HumanSystem<true>(p, contact, MotionTrack{}), opt);
+  return std::make_unique<SessionEngineT<HumanSystem<false>>>(
+      HumanSystem<false>(p, contact, MotionTrack{}), opt);
 }
 
 }  // namespace hrimpact::detail

@@ -204,9 +204,10 @@ MotionTrack MotionTrack::Driven(const MotionSegment& seg) {
 }
 
 void MotionTrack::SetDriven(const MotionSegment& seg, double t_end) {
+  (void)t_end;  // a driven track has no breaks: the host ends each piece with its tick
   s_max_ = std::max(s_max_, seg_.MaxOn(seg_.t0, seg.t0));
   seg_ = seg;
-  next_ = t_end;
+  next_ = kNever;
 }
 
 double MotionTrack::MaxDepth(double t) const {

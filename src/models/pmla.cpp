@@ -11,12 +11,25 @@
 namespace hrimpact::detail {
 namespace {
 
+/// The PMLA's reset maps, one per witness row (Apply() selects by it).
+enum class PmlaReset : std::uint8_t { kMotionBreak, kElbow, kContact, kDetect };
+inline constexpr std::array<WitnessSpec<PmlaReset>, 4> kPmlaWitnesses{{
+    MotionBreakWitness(PmlaReset::kMotionBreak),
+    {"elbow_stick_slip", Crossing::kPositiveThenNonPositive, PmlaReset::kElbow},
+    {"contact", Crossing::kPositiveThenNonPositive, PmlaReset::kContact},
+    DetectionWitness(PmlaReset::kDetect),
+}};
+
 /// The PMLA in one hybrid mode. State: φ, ω [, ∫rFω, ∫bω², ∫Nω when tracking energy].
-template <std::size_t N>
+/// kDetect: the motion may detect the collision (reactive), so the detection witness is
+/// armed; without it a decel or profile run evaluates and scans one witness less.
+template <std::size_t N, bool kDetect>
 struct PmlaSystem {
   using State = std::array<double, N>;
-  static constexpr int kNumWitness = 4;  // motion break, elbow stick/slip, contact, detection
+  using Reset = PmlaReset;
+  static constexpr auto kWitnesses = WitnessPrefix<kDetect ? 4 : 3>(kPmlaWitnesses);
   static constexpr bool kEnergy = N == 5;
+  static constexpr int W(Reset r) { return WitnessIndex(kWitnesses, r); }
 
   const PmlaParams p;  // a copy: next to the stepper on the stack (see performance.md)
   bool unilateral;
@@ -40,7 +53,7 @@ struct PmlaSystem {
   struct Kin {
     double s, sd, sdd, sn, c, x, xd, f_raw, f;
   };
-  Kin KinAt(double t, double phi, double omega) const {
+  [[gnu::always_inline]] Kin KinAt(double t, double phi, double omega) const {
     Kin k;
     Robot(t, k.s, k.sd, k.sdd);
     SinCos(phi, k.sn, k.c);
@@ -93,15 +106,15 @@ struct PmlaSystem {
   }
 
   void WitnessesOf(double t, const State& x, const Kin& k,
-                   std::array<double, kNumWitness>& g) const {
+                   std::array<double, kWitnesses.size()>& g) const {
     const int elbow = m.joint[0];
-    g[0] = m.track.BreakWitness(t);
-    g[1] = elbow == 0 ? Ns - std::abs(p.r * k.f) : elbow * x[1];
+    g[W(Reset::kMotionBreak)] = m.track.BreakWitness(t);
+    g[W(Reset::kElbow)] = elbow == 0 ? Ns - std::abs(p.r * k.f) : elbow * x[1];
     if (!unilateral)
-      g[2] = 1.0;
+      g[W(Reset::kContact)] = 1.0;
     else
-      g[2] = m.pushing ? k.f_raw : -std::min(k.x, k.f_raw);
-    g[3] = m.track.DetectWitness(k.f);
+      g[W(Reset::kContact)] = m.pushing ? k.f_raw : -std::min(k.x, k.f_raw);
+    if constexpr (kDetect) g[W(Reset::kDetect)] = m.track.DetectWitness(k.f);
   }
   Observables ObserveOf(const State& x, const State& dxdt, const Kin& k) const {
     const double phi = x[0], omega = x[1], wd = dxdt[1];
@@ -117,42 +130,52 @@ struct PmlaSystem {
     return o;
   }
 
-  void Witnesses(double t, const State& x, std::array<double, kNumWitness>& g) const {
+  using Witness = std::array<double, kWitnesses.size()>;
+  void Witnesses(double t, const State& x, Witness& g) const {
     WitnessesOf(t, x, KinAt(t, x[0], x[1]), g);
   }
-  void Probe(double t, const State& x, const State& dxdt, std::array<double, kNumWitness>& g,
-             Observables& o) const {
+  void Probe(double t, const State& x, const State& dxdt, Witness& g, Observables& o) const {
     const Kin k = KinAt(t, x[0], x[1]);
     WitnessesOf(t, x, k, g);
     o = ObserveOf(x, dxdt, k);
   }
 
   template <class Sink>
-  int Apply(int k, double t, State& x, Sink& events) {
-    if (k == 0) return AdvanceMotion(m.track, t, events);
-    if (k == 3) return DetectMotion(m.track, t, events);
-    if (k == 1) {
-      if (m.joint[0] == 0) {
-        const double f = ForceAt(t, x[0], x[1]);
-        SetElbow((p.r * f >= 0) ? 1 : -1);
-        events.push_back({t, Event::Kind::kStickToSlip, 0});
-      } else {
-        x[1] = 0.0;
-        const double rf = p.r * ForceAt(t, x[0], 0.0);
-        if (std::abs(rf) <= Ns) {
-          SetElbow(0);
-          events.push_back({t, Event::Kind::kSlipToStick, 0});
-        } else {
-          SetElbow(rf > 0 ? 1 : -1);
-          events.push_back({t, Event::Kind::kReversal, 0});
-        }
-      }
-      return 1;
+  int Apply(Reset ev, double t, State& x, Sink& events) {
+    switch (ev) {
+      case Reset::kMotionBreak:
+        return AdvanceMotion(m.track, t, events);
+      case Reset::kDetect:
+        return DetectMotion(m.track, t, events);
+      case Reset::kElbow:
+        ElbowReset(t, x, events);
+        return 1;
+      case Reset::kContact:
+        m.pushing = !m.pushing;
+        events.push_back(
+            {t, m.pushing ? Event::Kind::kContactRegained : Event::Kind::kContactLost, -1});
+        return 1;
     }
-    m.pushing = !m.pushing;
-    events.push_back(
-        {t, m.pushing ? Event::Kind::kContactRegained : Event::Kind::kContactLost, -1});
-    return 1;
+    return 0;
+  }
+  // The elbow's stick/slip witness crossed: break away, stick or reverse.
+  template <class Sink>
+  void ElbowReset(double t, State& x, Sink& events) {
+    if (m.joint[0] == 0) {
+      const double f = ForceAt(t, x[0], x[1]);
+      SetElbow((p.r * f >= 0) ? 1 : -1);
+      events.push_back({t, Event::Kind::kStickToSlip, 0});
+      return;
+    }
+    x[1] = 0.0;
+    const double rf = p.r * ForceAt(t, x[0], 0.0);
+    if (std::abs(rf) <= Ns) {
+      SetElbow(0);
+      events.push_back({t, Event::Kind::kSlipToStick, 0});
+    } else {
+      SetElbow(rf > 0 ? 1 : -1);
+      events.push_back({t, Event::Kind::kReversal, 0});
+    }
   }
 
   // At rest at t: the elbow stuck; a unilateral contact pushes unless the robot is away
@@ -190,7 +213,7 @@ struct PmlaSystem {
 
   bool Stationary() const { return m.track.at_rest() && m.joint[0] == 0; }
   // The witness equal to the observable force in this mode (unilateral, pushing), or -1.
-  int ForceWitness() const { return unilateral && m.pushing ? 2 : -1; }
+  int ForceWitness() const { return unilateral && m.pushing ? W(Reset::kContact) : -1; }
 
   void Finish(double t, const State& x, Metrics& out) const {
     // dF/dt at t_end in the final modes (says whether the window was cut short); the
@@ -209,25 +232,28 @@ struct PmlaSystem {
   }
 };
 
+static_assert(HybridSystem<PmlaSystem<2, false>> && HybridSystem<PmlaSystem<5, true>>);
+
+template <std::size_t N, bool kDetect>
+void RunPmla(const PmlaParams& p, const Scenario& sc, const SimOptions& opt, SimResult& res) {
+  PmlaSystem<N, kDetect> sys(p, sc.contact, MotionTrack(sc.robot));
+  RunHybrid(sys, sc, opt, res);
+  MotionMetrics(sys.m.track, sc.t_end, res.metrics);
+}
 }  // namespace
 
 void SimulatePmla(const PmlaParams& p, const Scenario& sc, const SimOptions& opt, SimResult& res) {
-  const MotionTrack track(sc.robot);
-  if (opt.track_energy) {
-    PmlaSystem<5> sys(p, sc.contact, track);
-    RunHybrid(sys, sc, opt, res);
-    MotionMetrics(sys.m.track, sc.t_end, res.metrics);
-  } else {
-    PmlaSystem<2> sys(p, sc.contact, track);
-    RunHybrid(sys, sc, opt, res);
-    MotionMetrics(sys.m.track, sc.t_end, res.metrics);
-  }
+  const bool detect = sc.robot.kind == MotionKind::kReactive;
+  if (opt.track_energy)
+    detect ? RunPmla<5, true>(p, sc, opt, res) : RunPmla<5, false>(p, sc, opt, res);
+  else
+    detect ? RunPmla<2, true>(p, sc, opt, res) : RunPmla<2, false>(p, sc, opt, res);
 }
 
 double PmlaRhsProbe(const PmlaParams& p, const Scenario& sc, long n) {
-  PmlaSystem<2> sys(p, sc.contact, MotionTrack(sc.robot));
+  PmlaSystem<2, false> sys(p, sc.contact, MotionTrack(sc.robot));
   sys.SetElbow(1);  // slipping: the full right-hand side (contact, Stribeck friction)
-  PmlaSystem<2>::State x{0.01, 0.3}, dx{};
+  PmlaSystem<2, false>::State x{0.01, 0.3}, dx{};
   double t = 0.01, acc = 0;
   for (long i = 0; i < n; ++i) {
     sys(x, dx, t);
@@ -247,7 +273,7 @@ double PmlaStepperProbe(const PmlaParams& p, const Scenario& sc, int steps, doub
   // would stick (past ω = 0 the slip mode's Stribeck term grows without bound).
   PmlaParams q = p;
   q.PL = 0;
-  PmlaSystem<2> sys(q, sc.contact, MotionTrack(sc.robot));
+  PmlaSystem<2, false> sys(q, sc.contact, MotionTrack(sc.robot));
   sys.SetElbow(1);
   const double chk = BareSteps(sys, {0.01, 0.3}, 0.01, steps, rtol);
   rhs_evals += sys.rhs_evals;
@@ -255,9 +281,12 @@ double PmlaStepperProbe(const PmlaParams& p, const Scenario& sc, int steps, doub
 }
 
 std::unique_ptr<SessionEngine> MakePmlaEngine(const PmlaParams& p, Contact contact,
-                                              const SimOptions& opt) {
-  return std::make_unique<SessionEngineT<PmlaSystem<2>>>(PmlaSystem<2>(p, contact, MotionTrack{}),
-                                                         opt);
+                                              const SimOptions& opt, bool detect) {
+  if (detect)
+    return std::make_unique<SessionEngineT<PmlaSystem<2, true>>>(
+        PmlaSystem<2, true>(p, contact, MotionTrack{}), opt);
+  return std::make_unique<SessionEngineT<PmlaSystem<2, false>>>(
+      PmlaSystem<2, false>(p, contact, MotionTrack{}), opt);
 }
 
 }  // namespace hrimpact::detail
