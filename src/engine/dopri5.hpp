@@ -113,8 +113,10 @@ class Dopri5 {
   /// One accepted step (retrying rejected ones). Returns false when the step size
   /// could not be adjusted within 500 tries (where odeint would throw
   /// step_adjustment_error).
+  // Flattened: odeint's stages with the six right-hand sides inlined into one body (as
+  // GCC does on its own for a small RHS); out of line, each stage's call spills the state.
   template <class Sys>
-  bool DoStep(Sys& sys) {
+  [[gnu::flatten]] bool DoStep(Sys& sys) {
     namespace odeint = boost::numeric::odeint;
     x0_ = x1_;
     k0_ = k1_;

@@ -81,9 +81,23 @@ class HybridRun {
   static constexpr int K = static_cast<int>(System::kWitnesses.size());
   using Witness = std::array<double, K>;
   using Core = HybridCore<State>;
+  using Stepper = Dopri5<std::tuple_size_v<State>>;
+  /// The state of the current phase: the stepper (its last step and dense output), the
+  /// witnesses armed, their values and the observables at the current time, the step's
+  /// start (t_step0, g_step0: for the aim) and whether the last AdvanceTo() cut that step
+  /// at its target with its rest pending (carry). Trivially copyable: with the Core it
+  /// is a session's exact snapshot.
+  struct PhaseState {
+    Stepper stepper;
+    std::array<bool, K> armed{};
+    Witness g_prev{}, g_step0{};
+    Observables o0{};
+    double t_step0 = 0;
+    bool carry = false;
+  };
 
   HybridRun(System& sys, const SimOptions& opt)
-      : sys_(sys), opt_(opt), stepper_(opt.rtol * opt.atol_scale, opt.rtol, opt.max_step) {}
+      : sys_(sys), opt_(opt), p_{Stepper(opt.rtol * opt.atol_scale, opt.rtol, opt.max_step)} {}
 
   /// At rest at t0 (state x0) in the start modes; no samples emitted.
   bool Start(double t0, const State& x0, Sink& events) {
@@ -91,7 +105,7 @@ class HybridRun {
     c_.x = x0;
     c_.t = t0;
     c_.dt_guess = std::min(1e-5, opt_.max_step);
-    carry_ = false;
+    p_.carry = false;
     sys_.StartModes(t0, c_.x);
     return CountSwitches(sys_.InitModes(t0, c_.x, events));
   }
@@ -99,7 +113,7 @@ class HybridRun {
   /// Consistent modes at the current time after the System's motion changed (a
   /// session's new tick); false when the chattering guard trips.
   bool Restart(Sink& events) {
-    carry_ = false;
+    p_.carry = false;
     c_.o_last_valid = false;
     return CountSwitches(sys_.InitModes(c_.t, c_.x, events));
   }
@@ -109,9 +123,9 @@ class HybridRun {
   /// Steps aimed at each AdvanceTo() target (ending just past it), as at a break point:
   /// a driven session, whose robot input may change its piece at any tick.
   void AimAtTargets(bool on) { aim_targets_ = on; }
-  /// Forgets the step cut at the last target (the core was replaced): the next
-  /// AdvanceTo() restarts the integrator at the current time.
-  void DropCarry() { carry_ = false; }
+  /// Forgets the step cut at the last target: the next AdvanceTo() restarts the
+  /// integrator at the current time.
+  void DropCarry() { p_.carry = false; }
 
   /// Observables at the current time (the final values).
   Observables Now() {
@@ -123,6 +137,8 @@ class HybridRun {
   /// A one-line message for a failed AdvanceTo (the cause and its time).
   std::string FailMessage() const;
 
+  PhaseState& phase() { return p_; }
+  const PhaseState& phase() const { return p_; }
   Core& core() { return c_; }
   const Core& core() const { return c_; }
   /// Restarts the peak-force tracker of the current tick.
@@ -158,7 +174,7 @@ class HybridRun {
   template <class DQ>
   double ExtremumTime(DQ get_dq, double sign, double a, double da, double b, double db) {
     auto h = [&](double tt) {
-      stepper_.CalcState(tt, xi_);
+      p_.stepper.CalcState(tt, xi_);
       return sign * get_dq(Observe(tt, xi_));
     };
     return RootIllinois(h, a, da, b, db, 1e-13 * std::max(1.0, b));
@@ -167,7 +183,7 @@ class HybridRun {
   double WitnessRoot(int k, double a, double ga, double b, double gb) {
     auto gk = [&](double tt) {
       Witness gg{};
-      stepper_.CalcState(tt, xi_);
+      p_.stepper.CalcState(tt, xi_);
       sys_.Witnesses(tt, xi_, gg);
       return gg[k];
     };
@@ -181,16 +197,18 @@ class HybridRun {
     c_.v_min.Offer(tt, -o.vel);
     c_.max_rot = std::max(c_.max_rot, o.rotation);
   }
-  void EmitDense(SampleGrid* g, double tb) {
+  // Flattened: a sample's dense output, kinematics and append inlined (≈ 120 of them per
+  // run, the rest copies), whatever the inliner's budget for this template says.
+  [[gnu::flatten]] void EmitDense(SampleGrid* g, double tb) {
     for (; g && g->Due(tb); ++g->n_out) {
       const double ts = g->Time(g->n_out);
       State xd;
-      stepper_.CalcState(ts, xd);
+      p_.stepper.CalcState(ts, xd);
       g->out->push_back(sys_.MakeSample(ts, xd));
     }
   }
   // Samples of a constant state (t = 0, stationary): one computed, then copied.
-  void EmitConstant(SampleGrid* g, double tb) {
+  [[gnu::flatten]] void EmitConstant(SampleGrid* g, double tb) {
     if (!g || !g->Due(tb)) return;
     Sample s = sys_.MakeSample(g->Time(g->n_out), c_.x);
     for (; g->Due(tb); ++g->n_out) {
@@ -221,18 +239,10 @@ class HybridRun {
 
   System& sys_;
   const SimOptions& opt_;
-  Dopri5<std::tuple_size_v<State>> stepper_;
   Core c_{};
   ExtremumTracker tick_peak_{};
-  // Per phase: witnesses armed, their values at the step's start, observables there.
-  std::array<bool, K> armed_{};
-  Witness g_prev_{};
-  Observables o0_{};
-  // The stepper's current step [t_step0_, tb1] (g_step0_ its witnesses at t_step0_, for
-  // the aim) and whether the last AdvanceTo() cut it at its target with its rest pending.
-  Witness g_step0_{};
-  double t_step0_ = 0;
-  bool carry_ = false, aim_targets_ = false;
+  PhaseState p_;
+  bool aim_targets_ = false;
   State dxdt_{}, xi_{};
   SimStatus status_ = SimStatus::kOk;
   double fail_t_ = 0;
@@ -257,7 +267,7 @@ bool HybridRun<System, Sink>::BeginPhase(double t_target, Sink& events, SampleGr
   // Phase start: the derivative serves the stepper (FSAL) and the observables.
   sys_(c_.x, dxdt_, c_.t);
   Witness g0{};
-  sys_.Probe(c_.t, c_.x, dxdt_, g0, o0_);
+  sys_.Probe(c_.t, c_.x, dxdt_, g0, p_.o0);
   // A witness already strictly beyond its surface makes the new modes inconsistent
   // (two switches within the event tolerance of each other, or a reset that moves
   // another witness across its surface): it switches now, at t. A witness exactly on
@@ -266,17 +276,17 @@ bool HybridRun<System, Sink>::BeginPhase(double t_target, Sink& events, SampleGr
     if (g0[k] < 0) return SwitchModes(k, events);
   if (sys_.Stationary()) {
     // Robot at rest and every joint stuck: the state is constant for all later time.
-    c_.o_last = o0_;
+    c_.o_last = p_.o0;
     c_.o_last_valid = true;
-    Offer(c_.t, o0_);
+    Offer(c_.t, p_.o0);
     EmitConstant(grid, t_target);
     c_.t = t_target;
     return true;
   }
-  stepper_.Initialize(c_.x, dxdt_, c_.t, c_.dt_guess);
-  for (int k = 0; k < K; ++k) armed_[k] = g0[k] > 0;
-  Offer(c_.t, o0_);
-  g_prev_ = g0;
+  p_.stepper.Initialize(c_.x, dxdt_, c_.t, c_.dt_guess);
+  for (int k = 0; k < K; ++k) p_.armed[k] = g0[k] > 0;
+  Offer(c_.t, p_.o0);
+  p_.g_prev = g0;
   done = false;
   return true;
 }
@@ -284,8 +294,8 @@ bool HybridRun<System, Sink>::BeginPhase(double t_target, Sink& events, SampleGr
 template <HybridSystem System, class Sink>
 bool HybridRun<System, Sink>::Phase(double t_target, long step_limit, Sink& events,
                                     SampleGrid* grid) {
-  bool resume = carry_;
-  carry_ = false;
+  bool resume = p_.carry;
+  p_.carry = false;
   if (!resume) {
     bool done = true;
     const bool ok = BeginPhase(t_target, events, grid, done);
@@ -302,16 +312,16 @@ bool HybridRun<System, Sink>::Phase(double t_target, long step_limit, Sink& even
     double t_ev = e.tb;
     if (LocateEvent(e, k_ev, t_ev)) {
       if (resume) return true;  // cannot shorten a step begun before: restart at t
-      stepper_.Retry((e.tb - e.ta) / 8);
+      p_.stepper.Retry((e.tb - e.ta) / 8);
       continue;
     }
     resume = false;
     const double t_stop = (k_ev >= 0) ? t_ev : e.tb;
     State xs;
     if (t_stop == e.tb1) {
-      xs = stepper_.state();
+      xs = p_.stepper.state();
     } else {
-      stepper_.CalcState(t_stop, xs);
+      p_.stepper.CalcState(t_stop, xs);
       e.o1_valid = false;
     }
     if (!e.o1_valid) e.o1 = Observe(t_stop, xs);
@@ -319,15 +329,15 @@ bool HybridRun<System, Sink>::Phase(double t_target, long step_limit, Sink& even
     Offer(t_stop, e.o1);
     EmitDense(grid, t_stop);
     if (k_ev < 0 && !e.last) AimNextStep(e, t_target);
-    o0_ = e.o1;
-    g_prev_ = e.g1;
+    p_.o0 = e.o1;
+    p_.g_prev = e.g1;
     c_.t = t_stop;
     c_.x = xs;
     c_.o_last = e.o1;
     c_.o_last_valid = true;
     if (k_ev >= 0) return SwitchModes(k_ev, events);  // a new phase starts at t
     if (e.last) {
-      carry_ = e.tb < e.tb1;  // the step's rest (tb, tb1] is the next call's
+      p_.carry = e.tb < e.tb1;  // the step's rest (tb, tb1] is the next call's
       return true;
     }
   }
@@ -336,17 +346,17 @@ bool HybridRun<System, Sink>::Phase(double t_target, long step_limit, Sink& even
 template <HybridSystem System, class Sink>
 bool HybridRun<System, Sink>::TakeStep(double t_target, long step_limit, StepEnd& e) {
   if (c_.steps >= step_limit) return Fail(SimStatus::kTooManySteps, c_.t);
-  if (!stepper_.DoStep(sys_)) return Fail(SimStatus::kStepUnderflow, c_.t, true);
-  e.ta = stepper_.previous_time();
-  e.tb1 = stepper_.time();
+  if (!p_.stepper.DoStep(sys_)) return Fail(SimStatus::kStepUnderflow, c_.t, true);
+  e.ta = p_.stepper.previous_time();
+  e.tb1 = p_.stepper.time();
   ++c_.steps;
-  c_.dt_guess = stepper_.next_step();
-  if (!Dopri5<std::tuple_size_v<State>>::AllFinite(stepper_.state()))
+  c_.dt_guess = p_.stepper.next_step();
+  if (!Dopri5<std::tuple_size_v<State>>::AllFinite(p_.stepper.state()))
     return Fail(SimStatus::kNonFinite, e.tb1);
   if (e.tb1 - e.ta <= 4 * std::numeric_limits<double>::epsilon() * std::max(1.0, e.ta))
     return Fail(SimStatus::kStepUnderflow, e.ta);
-  t_step0_ = e.ta;
-  g_step0_ = g_prev_;
+  p_.t_step0 = e.ta;
+  p_.g_step0 = p_.g_prev;
   EndOfStep(t_target, e);
   return true;
 }
@@ -354,9 +364,9 @@ bool HybridRun<System, Sink>::TakeStep(double t_target, long step_limit, StepEnd
 template <HybridSystem System, class Sink>
 void HybridRun<System, Sink>::ResumeStep(double t_target, StepEnd& e) {
   // The rest of the step cut at the previous target: from there (its witnesses and
-  // observables are g_prev_, o0_) to the step's end or the new target.
+  // observables are p_.g_prev, p_.o0) to the step's end or the new target.
   e.ta = c_.t;
-  e.tb1 = stepper_.time();
+  e.tb1 = p_.stepper.time();
   EndOfStep(t_target, e);
 }
 
@@ -368,11 +378,11 @@ void HybridRun<System, Sink>::EndOfStep(double t_target, StepEnd& e) {
   e.tb = e.last ? t_target : e.tb1;
   e.o1_valid = false;
   if (e.last) {
-    stepper_.CalcState(e.tb, e.xb);
+    p_.stepper.CalcState(e.tb, e.xb);
     sys_.Witnesses(e.tb, e.xb, e.g1);
   } else {
-    e.xb = stepper_.state();
-    sys_.Probe(e.tb, e.xb, stepper_.deriv(), e.g1, e.o1);
+    e.xb = p_.stepper.state();
+    sys_.Probe(e.tb, e.xb, p_.stepper.deriv(), e.g1, e.o1);
     e.o1_valid = true;
   }
 }
@@ -383,9 +393,9 @@ bool HybridRun<System, Sink>::LocateEvent(const StepEnd& e, int& k_ev, double& t
   const Witness& g1 = e.g1;
   bool retry = false;
   for (int k = 0; k < K; ++k) {
-    if (armed_[k]) {
+    if (p_.armed[k]) {
       if (g1[k] <= 0) {
-        const double ga = g_prev_[k];
+        const double ga = p_.g_prev[k];
         if (ga <= 0) {  // crossed at the step's start (restart point)
           if (ta <= t_ev) {
             t_ev = ta;
@@ -400,7 +410,7 @@ bool HybridRun<System, Sink>::LocateEvent(const StepEnd& e, int& k_ev, double& t
         }
       }
     } else if (g1[k] > 0) {
-      armed_[k] = true;
+      p_.armed[k] = true;
     } else if (g1[k] < 0) {
       // Started on its switching surface (e.g. ω = 0 at the start of a slip) and ends
       // beyond it without having been seen on the positive side. Either it left the
@@ -421,17 +431,18 @@ bool HybridRun<System, Sink>::LocateEvent(const StepEnd& e, int& k_ev, double& t
   // the step's ends. For the unilateral contact while pushing the witness is the
   // force itself, whose derivative is known: an interior minimum (F' < 0 at ta,
   // F' > 0 at tb) with F <= 0 there is a loss of contact before it.
-  if (const int kf = sys_.ForceWitness(); kf >= 0 && armed_[kf] && g_prev_[kf] > 0 && g1[kf] > 0) {
+  if (const int kf = sys_.ForceWitness();
+      kf >= 0 && p_.armed[kf] && p_.g_prev[kf] > 0 && g1[kf] > 0) {
     const Observables ob = e.o1_valid ? e.o1 : Observe(tb, e.xb);
-    const double da = -o0_.dforce, db = -ob.dforce;
+    const double da = -p_.o0.dforce, db = -ob.dforce;
     if (da > 0 && db < 0) {
       const double tm =
           ExtremumTime([](const Observables& o) { return o.dforce; }, -1.0, ta, da, tb, db);
       Witness gm{};
-      stepper_.CalcState(tm, xi_);
+      p_.stepper.CalcState(tm, xi_);
       sys_.Witnesses(tm, xi_, gm);
       if (gm[kf] <= 0) {
-        const double tr = WitnessRoot(kf, ta, g_prev_[kf], tm, gm[kf]);
+        const double tr = WitnessRoot(kf, ta, p_.g_prev[kf], tm, gm[kf]);
         if (tr < t_ev || k_ev < 0) {
           t_ev = tr;
           k_ev = kf;
@@ -444,13 +455,13 @@ bool HybridRun<System, Sink>::LocateEvent(const StepEnd& e, int& k_ev, double& t
   // no witness precedes the event.
   for (int pass = 0; k_ev >= 0 && t_ev > ta && pass < K; ++pass) {
     Witness ge{};
-    stepper_.CalcState(t_ev, xi_);
+    p_.stepper.CalcState(t_ev, xi_);
     sys_.Witnesses(t_ev, xi_, ge);
     int k2 = -1;
     double t2 = t_ev;
     for (int k = 0; k < K; ++k) {
-      if (k == k_ev || !armed_[k] || !(g_prev_[k] > 0) || ge[k] > 0) continue;
-      const double tr = WitnessRoot(k, ta, g_prev_[k], t_ev, ge[k]);
+      if (k == k_ev || !p_.armed[k] || !(p_.g_prev[k] > 0) || ge[k] > 0) continue;
+      const double tr = WitnessRoot(k, ta, p_.g_prev[k], t_ev, ge[k]);
       if (tr < t2) {
         t2 = tr;
         k2 = k;
@@ -467,10 +478,10 @@ template <HybridSystem System, class Sink>
 void HybridRun<System, Sink>::InteriorExtrema(double ta, double t_stop, const Observables& o1) {
   // Extrema of the observables inside (ta, t_stop): roots of their derivatives.
   auto interior_max = [&](auto get_q, auto get_dq, double sign, auto offer) {
-    const double da = sign * get_dq(o0_), db = sign * get_dq(o1);
+    const double da = sign * get_dq(p_.o0), db = sign * get_dq(o1);
     if (da > 0 && db < 0) {
       const double tm = ExtremumTime(get_dq, sign, ta, da, t_stop, db);
-      stepper_.CalcState(tm, xi_);
+      p_.stepper.CalcState(tm, xi_);
       offer(tm, sign * get_q(Observe(tm, xi_)));
     }
   };
@@ -499,10 +510,10 @@ void HybridRun<System, Sink>::AimNextStep(const StepEnd& e, double t_target) {
   // so that cutting a run at targets leaves its steps unchanged.
   double tau = aim_targets_ ? t_target - e.tb : std::numeric_limits<double>::infinity();
   for (int k = 0; k < K; ++k)
-    if (armed_[k] && e.g1[k] > 0 && e.g1[k] < g_step0_[k])
-      tau = std::min(tau, e.g1[k] * (e.tb - t_step0_) / (g_step0_[k] - e.g1[k]));
-  if (tau < stepper_.next_step())
-    stepper_.limit_next_step(std::max(kEventAim * tau, kEventAimFloor * opt_.max_step));
+    if (p_.armed[k] && e.g1[k] > 0 && e.g1[k] < p_.g_step0[k])
+      tau = std::min(tau, e.g1[k] * (e.tb - p_.t_step0) / (p_.g_step0[k] - e.g1[k]));
+  if (tau < p_.stepper.next_step())
+    p_.stepper.limit_next_step(std::max(kEventAim * tau, kEventAimFloor * opt_.max_step));
 }
 
 template <HybridSystem System, class Sink>

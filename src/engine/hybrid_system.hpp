@@ -90,30 +90,29 @@ constexpr bool CheckWitnessTable(const std::array<WitnessSpec<ResetT>, K>& table
 ///   ForceWitness(): the row whose witness equals the force in this mode, or -1.
 ///   Finish(t, x, metrics): model-specific metrics.
 template <class S>
-concept HybridSystem =
-    requires(S& s, const S& cs, const typename S::State& x, typename S::State& xm,
-             typename S::State& dx, double t, std::array<double, S::kWitnesses.size()>& g,
-             Observables& o, Metrics& m, std::vector<Event>& events) {
-      typename S::Reset;
-      requires std::is_enum_v<typename S::Reset>;
-      requires std::same_as<typename S::State,
-                            std::array<double, std::tuple_size_v<typename S::State>>>;
-      requires std::same_as<
-          std::remove_cvref_t<decltype(S::kWitnesses)>,
-          std::array<WitnessSpec<typename S::Reset>, S::kWitnesses.size()>>;
-      requires CheckWitnessTable(S::kWitnesses);
-      cs(x, dx, t);
-      cs.Witnesses(t, x, g);
-      cs.Probe(t, x, dx, g, o);
-      { s.Apply(S::kWitnesses[0].reset, t, xm, events) } -> std::same_as<int>;
-      { s.InitModes(t, xm, events) } -> std::same_as<int>;
-      s.StartModes(t, x);
-      { cs.Observe(t, x, dx) } -> std::same_as<Observables>;
-      { cs.MakeSample(t, x) } -> std::same_as<Sample>;
-      { cs.Stationary() } -> std::same_as<bool>;
-      { cs.ForceWitness() } -> std::same_as<int>;
-      { cs.rhs_evals } -> std::convertible_to<long>;
-      cs.Finish(t, x, m);
-    };
+concept HybridSystem = requires(S& s, const S& cs, const typename S::State& x,
+                                typename S::State& xm, typename S::State& dx, double t,
+                                std::array<double, S::kWitnesses.size()>& g, Observables& o,
+                                Metrics& m, std::vector<Event>& events) {
+  typename S::Reset;
+  requires std::is_enum_v<typename S::Reset>;
+  requires std::same_as<typename S::State,
+                        std::array<double, std::tuple_size_v<typename S::State>>>;
+  requires std::same_as<std::remove_cvref_t<decltype(S::kWitnesses)>,
+                        std::array<WitnessSpec<typename S::Reset>, S::kWitnesses.size()>>;
+  requires CheckWitnessTable(S::kWitnesses);
+  cs(x, dx, t);
+  cs.Witnesses(t, x, g);
+  cs.Probe(t, x, dx, g, o);
+  { s.Apply(S::kWitnesses[0].reset, t, xm, events) } -> std::same_as<int>;
+  { s.InitModes(t, xm, events) } -> std::same_as<int>;
+  s.StartModes(t, x);
+  { cs.Observe(t, x, dx) } -> std::same_as<Observables>;
+  { cs.MakeSample(t, x) } -> std::same_as<Sample>;
+  { cs.Stationary() } -> std::same_as<bool>;
+  { cs.ForceWitness() } -> std::same_as<int>;
+  { cs.rhs_evals } -> std::convertible_to<long>;
+  cs.Finish(t, x, m);
+};
 
 }  // namespace hrimpact::detail

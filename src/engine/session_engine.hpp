@@ -35,7 +35,8 @@ inline bool SamePiece(const MotionSegment& cur, const MotionSegment& next, doubl
   const double d = std::max(t_end - next.t0, 0.0), d2 = d * d, d3 = d2 * d;
   const double diff = std::abs(next.c0 - s) + std::abs(next.c1 - sd) * d +
                       std::abs(next.c2 - 0.5 * sdd) * d2 + std::abs(next.c3 - cur.c3) * d3;
-  const double size = std::abs(s) + std::abs(sd) * d + std::abs(0.5 * sdd) * d2 + std::abs(cur.c3) * d3;
+  const double size =
+      std::abs(s) + std::abs(sd) * d + std::abs(0.5 * sdd) * d2 + std::abs(cur.c3) * d3;
   return diff <= 1e-12 * size;
 }
 
@@ -66,6 +67,7 @@ class SessionEngineT final : public SessionEngine {
   using State = typename System::State;
   struct Snapshot {
     HybridCore<State> core;
+    typename HybridRun<System, TickEvents>::PhaseState phase;  // with the step in progress
     ArmModes modes;
     long rhs_evals;
   };
@@ -121,14 +123,14 @@ class SessionEngineT final : public SessionEngine {
   double time() const override { return run_.core().t; }
   std::size_t SnapshotSize() const override { return sizeof(Snapshot); }
   void Save(unsigned char* out) const override {
-    const Snapshot s{run_.core(), sys_.m, sys_.rhs_evals};
+    const Snapshot s{run_.core(), run_.phase(), sys_.m, sys_.rhs_evals};
     std::memcpy(out, &s, sizeof s);
   }
   void Load(const unsigned char* in) override {
-    Snapshot s;
+    Snapshot s{run_.core(), run_.phase(), sys_.m, sys_.rhs_evals};  // overwritten whole
     std::memcpy(&s, in, sizeof s);
     run_.core() = s.core;
-    run_.DropCarry();  // the stepper's last step is not in the snapshot: restart there
+    run_.phase() = s.phase;
     sys_.SetModes(s.modes);
     sys_.rhs_evals = s.rhs_evals;
   }

@@ -32,7 +32,7 @@ template <bool kDetect>
 struct HumanSystem {
   using State = std::array<double, 4>;
   using Reset = HumanReset;
-  static constexpr auto kWitnesses = WitnessPrefix<kDetect ? 5 : 4>(kHumanWitnesses);
+  static constexpr auto kWitnesses = WitnessPrefix < kDetect ? 5 : 4 > (kHumanWitnesses);
   using Witness = std::array<double, kWitnesses.size()>;
   static constexpr int W(Reset r) { return WitnessIndex(kWitnesses, r); }
 
@@ -105,7 +105,10 @@ struct HumanSystem {
     return k;
   }
 
-  void operator()(const State& q, State& dq, double t) const {
+  // Inlined into the stepper's stages and flattened (as Witnesses and Probe), whatever
+  // the inliner's budget says: a call per stage, with the state spilled around it, cost
+  // 15-20 % of a simulation once the motion made the RHS larger.
+  [[gnu::flatten]] void operator()(const State& q, State& dq, double t) const {
     ++rhs_evals;
     if (m.joint[0] == 0 && m.joint[1] == 0) {  // both joints stuck: nothing moves
       dq = {0.0, 0.0, 0.0, 0.0};
@@ -120,10 +123,11 @@ struct HumanSystem {
     dq[3] = m.joint[1] != 0 ? (k.Q2 - (p.b2 * q[3] + p.K2 * m.joint[1])) * inv_J_elbow : 0.0;
   }
 
-  void Witnesses(double t, const State& q, Witness& g) const {
+  [[gnu::flatten]] void Witnesses(double t, const State& q, Witness& g) const {
     WitnessesOf(t, q, KinAt(t, q), g);
   }
-  void Probe(double t, const State& q, const State& dq, Witness& g, Observables& o) const {
+  [[gnu::flatten]] void Probe(double t, const State& q, const State& dq, Witness& g,
+                              Observables& o) const {
     const Kin k = KinAt(t, q);
     WitnessesOf(t, q, k, g);
     o = ObserveOf(q, dq, k);

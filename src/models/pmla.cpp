@@ -27,7 +27,7 @@ template <std::size_t N, bool kDetect>
 struct PmlaSystem {
   using State = std::array<double, N>;
   using Reset = PmlaReset;
-  static constexpr auto kWitnesses = WitnessPrefix<kDetect ? 4 : 3>(kPmlaWitnesses);
+  static constexpr auto kWitnesses = WitnessPrefix < kDetect ? 4 : 3 > (kPmlaWitnesses);
   static constexpr bool kEnergy = N == 5;
   static constexpr int W(Reset r) { return WitnessIndex(kWitnesses, r); }
 
@@ -53,7 +53,7 @@ struct PmlaSystem {
   struct Kin {
     double s, sd, sdd, sn, c, x, xd, f_raw, f;
   };
-  [[gnu::always_inline]] Kin KinAt(double t, double phi, double omega) const {
+  Kin KinAt(double t, double phi, double omega) const {
     Kin k;
     Robot(t, k.s, k.sd, k.sdd);
     SinCos(phi, k.sn, k.c);
@@ -80,7 +80,10 @@ struct PmlaSystem {
     return fr_stat * std::exp(fr_rate * omega) + (fr_coul + fr_visc * omega);
   }
 
-  void operator()(const State& x, State& dxdt, double t) const {
+  // Inlined into the stepper's stages and flattened (as the other per-point functions
+  // below), whatever the inliner's budget says: a call per stage, with the state spilled
+  // around it, cost 15-20 % of a simulation once the motion made the RHS larger.
+  [[gnu::flatten]] void operator()(const State& x, State& dxdt, double t) const {
     ++rhs_evals;
     const double phi = x[0], omega = x[1];
     if (m.joint[0] == 0) {
@@ -131,10 +134,11 @@ struct PmlaSystem {
   }
 
   using Witness = std::array<double, kWitnesses.size()>;
-  void Witnesses(double t, const State& x, Witness& g) const {
+  [[gnu::flatten]] void Witnesses(double t, const State& x, Witness& g) const {
     WitnessesOf(t, x, KinAt(t, x[0], x[1]), g);
   }
-  void Probe(double t, const State& x, const State& dxdt, Witness& g, Observables& o) const {
+  [[gnu::flatten]] void Probe(double t, const State& x, const State& dxdt, Witness& g,
+                              Observables& o) const {
     const Kin k = KinAt(t, x[0], x[1]);
     WitnessesOf(t, x, k, g);
     o = ObserveOf(x, dxdt, k);
