@@ -85,7 +85,7 @@ struct TickResult {
 /// trivially copyable; valid only for the session (same configuration) it came from.
 struct SessionState {
   static constexpr std::size_t kBytes = 2048;  ///< holds the integrator's step in progress
-  std::uint64_t tag = 0;  ///< identifies the configuration it belongs to
+  std::uint64_t tag = 0;                       ///< identifies the configuration it belongs to
   alignas(8) std::array<unsigned char, kBytes> bytes{};
 };
 
