@@ -3,28 +3,14 @@
 //
 // HybridRun integrates a System from a start time to any later target, in as many
 // AdvanceTo() calls as wanted: a batch simulation makes one call to t_end, a real-time
-// session one per tick. Every call ends at its target and the next one starts a new
-// phase there (as at an event), so a tick boundary is a restart like a break point.
+// session one per tick. A call ends at its target with the state there from the dense
+// output of the step that crossed it; unless the System changed since (Restart(), a
+// loaded snapshot), the next call takes up the rest of that step and steps on, so the
+// steps are those of one call to the later target: a tick boundary is no restart.
 //
-// The System (a model in one hybrid mode) provides:
-//   using State = std::array<double, N>;  static constexpr int kNumWitness;
-//   void operator()(const State& x, State& dxdt, double t) const;  // smooth RHS of the mode
-//   void Witnesses(double t, const State& x, std::array<double, kNumWitness>& g) const;
-//        // g[k] > 0: no event; an event is g[k] crossing to <= 0. Inactive: +1.
-//   void Probe(double t, const State& x, const State& dxdt,
-//              std::array<double, kNumWitness>& g, Observables& o) const;
-//        // Witnesses and Observe at one point, sharing the kinematics
-//   int Apply(int k, double t, State& x, Sink& events);  // reset map of event k; returns
-//        // the mode switches it made (0 for a profile knot)
-//   int InitModes(double t, State& x, Sink& events);  // consistent modes at t (start,
-//        // restarts): zero-length motion pieces, a detection already reached; switches made
-//   void StartModes(double t, const State& x);  // the modes of a start at rest at t
-//   Observables Observe(double t, const State& x, const State& dxdt) const;
-//   Sample MakeSample(double t, const State& x) const;
-//   bool Stationary() const;  // nothing changes any more (robot at rest, joints stuck)
-//   int ForceWitness() const;  // the witness equal to the force in this mode, or -1
-//   long rhs_evals;           // counter incremented by operator()
-//   void Finish(double t, const State& x, Metrics& m) const;  // model-specific metrics
+// The System (a model in one hybrid mode) fulfils the HybridSystem concept
+// (hybrid_system.hpp): its witnesses are a table of named rows, and the row that
+// crosses selects the reset map by its enum.
 #pragma once
 
 #include <fmt/format.h>
@@ -38,6 +24,7 @@
 #include <vector>
 
 #include "engine/dopri5.hpp"
+#include "engine/hybrid_system.hpp"
 #include "hrimpact/core/simulate.hpp"
 
 namespace hrimpact::detail {
@@ -87,16 +74,30 @@ struct HybridCore {
   bool o_last_valid = false;
 };
 
-template <class System, class Sink>
+template <HybridSystem System, class Sink>
 class HybridRun {
  public:
   using State = typename System::State;
-  static constexpr int K = System::kNumWitness;
+  static constexpr int K = static_cast<int>(System::kWitnesses.size());
   using Witness = std::array<double, K>;
   using Core = HybridCore<State>;
+  using Stepper = Dopri5<std::tuple_size_v<State>>;
+  /// The state of the current phase: the stepper (its last step and dense output), the
+  /// witnesses armed, their values and the observables at the current time, the step's
+  /// start (t_step0, g_step0: for the aim) and whether the last AdvanceTo() cut that step
+  /// at its target with its rest pending (carry). Trivially copyable: with the Core it
+  /// is a session's exact snapshot.
+  struct PhaseState {
+    Stepper stepper;
+    std::array<bool, K> armed{};
+    Witness g_prev{}, g_step0{};
+    Observables o0{};
+    double t_step0 = 0;
+    bool carry = false;
+  };
 
   HybridRun(System& sys, const SimOptions& opt)
-      : sys_(sys), opt_(opt), stepper_(opt.rtol * opt.atol_scale, opt.rtol, opt.max_step) {}
+      : sys_(sys), opt_(opt), p_{Stepper(opt.rtol * opt.atol_scale, opt.rtol, opt.max_step)} {}
 
   /// At rest at t0 (state x0) in the start modes; no samples emitted.
   bool Start(double t0, const State& x0, Sink& events) {
@@ -104,6 +105,7 @@ class HybridRun {
     c_.x = x0;
     c_.t = t0;
     c_.dt_guess = std::min(1e-5, opt_.max_step);
+    p_.carry = false;
     sys_.StartModes(t0, c_.x);
     return CountSwitches(sys_.InitModes(t0, c_.x, events));
   }
@@ -111,12 +113,19 @@ class HybridRun {
   /// Consistent modes at the current time after the System's motion changed (a
   /// session's new tick); false when the chattering guard trips.
   bool Restart(Sink& events) {
+    p_.carry = false;
     c_.o_last_valid = false;
     return CountSwitches(sys_.InitModes(c_.t, c_.x, events));
   }
 
   /// Integrates to t_target (>= t) with at most `budget` more steps. kOk: t == t_target.
   SimStatus AdvanceTo(double t_target, long budget, Sink& events, SampleGrid* grid);
+  /// Steps aimed at each AdvanceTo() target (ending just past it), as at a break point:
+  /// a driven session, whose robot input may change its piece at any tick.
+  void AimAtTargets(bool on) { aim_targets_ = on; }
+  /// Forgets the step cut at the last target: the next AdvanceTo() restarts the
+  /// integrator at the current time.
+  void DropCarry() { p_.carry = false; }
 
   /// Observables at the current time (the final values).
   Observables Now() {
@@ -128,6 +137,8 @@ class HybridRun {
   /// A one-line message for a failed AdvanceTo (the cause and its time).
   std::string FailMessage() const;
 
+  PhaseState& phase() { return p_; }
+  const PhaseState& phase() const { return p_; }
   Core& core() { return c_; }
   const Core& core() const { return c_; }
   /// Restarts the peak-force tracker of the current tick.
@@ -163,7 +174,7 @@ class HybridRun {
   template <class DQ>
   double ExtremumTime(DQ get_dq, double sign, double a, double da, double b, double db) {
     auto h = [&](double tt) {
-      stepper_.CalcState(tt, xi_);
+      p_.stepper.CalcState(tt, xi_);
       return sign * get_dq(Observe(tt, xi_));
     };
     return RootIllinois(h, a, da, b, db, 1e-13 * std::max(1.0, b));
@@ -172,7 +183,7 @@ class HybridRun {
   double WitnessRoot(int k, double a, double ga, double b, double gb) {
     auto gk = [&](double tt) {
       Witness gg{};
-      stepper_.CalcState(tt, xi_);
+      p_.stepper.CalcState(tt, xi_);
       sys_.Witnesses(tt, xi_, gg);
       return gg[k];
     };
@@ -186,16 +197,18 @@ class HybridRun {
     c_.v_min.Offer(tt, -o.vel);
     c_.max_rot = std::max(c_.max_rot, o.rotation);
   }
-  void EmitDense(SampleGrid* g, double tb) {
+  // Flattened: a sample's dense output, kinematics and append inlined (≈ 120 of them per
+  // run, the rest copies), whatever the inliner's budget for this template says.
+  [[gnu::flatten]] void EmitDense(SampleGrid* g, double tb) {
     for (; g && g->Due(tb); ++g->n_out) {
       const double ts = g->Time(g->n_out);
       State xd;
-      stepper_.CalcState(ts, xd);
+      p_.stepper.CalcState(ts, xd);
       g->out->push_back(sys_.MakeSample(ts, xd));
     }
   }
   // Samples of a constant state (t = 0, stationary): one computed, then copied.
-  void EmitConstant(SampleGrid* g, double tb) {
+  [[gnu::flatten]] void EmitConstant(SampleGrid* g, double tb) {
     if (!g || !g->Due(tb)) return;
     Sample s = sys_.MakeSample(g->Time(g->n_out), c_.x);
     for (; g->Due(tb); ++g->n_out) {
@@ -204,7 +217,7 @@ class HybridRun {
     }
   }
   bool SwitchModes(int k, Sink& events) {
-    int n = sys_.Apply(k, c_.t, c_.x, events);
+    int n = sys_.Apply(System::kWitnesses[k].reset, c_.t, c_.x, events);
     n += sys_.InitModes(c_.t, c_.x, events);
     c_.o_last_valid = false;
     return CountSwitches(n);
@@ -213,28 +226,30 @@ class HybridRun {
   // One phase from the current (t, x) to an event or t_target; the result says whether
   // the run goes on (true) or failed.
   bool Phase(double t_target, long step_limit, Sink& events, SampleGrid* grid);
+  // A new phase at the current (t, x): false when it failed; done: no steps to take (a
+  // switch at once, or a stationary state carried to the target).
+  bool BeginPhase(double t_target, Sink& events, SampleGrid* grid, bool& done);
   bool TakeStep(double t_target, long step_limit, StepEnd& e);
+  void ResumeStep(double t_target, StepEnd& e);
+  void EndOfStep(double t_target, StepEnd& e);
   // The earliest event in (ta, tb] (k_ev < 0: none); true: retry with a shorter step.
   bool LocateEvent(const StepEnd& e, int& k_ev, double& t_ev);
   void InteriorExtrema(double ta, double t_stop, const Observables& o1);
-  void AimNextStep(const StepEnd& e);
+  void AimNextStep(const StepEnd& e, double t_target);
 
   System& sys_;
   const SimOptions& opt_;
-  Dopri5<std::tuple_size_v<State>> stepper_;
   Core c_{};
   ExtremumTracker tick_peak_{};
-  // Per phase: witnesses armed, their values at the step's start, observables there.
-  std::array<bool, K> armed_{};
-  Witness g_prev_{};
-  Observables o0_{};
+  PhaseState p_;
+  bool aim_targets_ = false;
   State dxdt_{}, xi_{};
   SimStatus status_ = SimStatus::kOk;
   double fail_t_ = 0;
   bool fail_rtol_ = false;
 };
 
-template <class System, class Sink>
+template <HybridSystem System, class Sink>
 SimStatus HybridRun<System, Sink>::AdvanceTo(double t_target, long budget, Sink& events,
                                              SampleGrid* grid) {
   status_ = SimStatus::kOk;
@@ -245,13 +260,14 @@ SimStatus HybridRun<System, Sink>::AdvanceTo(double t_target, long budget, Sink&
   return status_;
 }
 
-template <class System, class Sink>
-bool HybridRun<System, Sink>::Phase(double t_target, long step_limit, Sink& events,
-                                    SampleGrid* grid) {
+template <HybridSystem System, class Sink>
+bool HybridRun<System, Sink>::BeginPhase(double t_target, Sink& events, SampleGrid* grid,
+                                         bool& done) {
+  done = true;
   // Phase start: the derivative serves the stepper (FSAL) and the observables.
   sys_(c_.x, dxdt_, c_.t);
   Witness g0{};
-  sys_.Probe(c_.t, c_.x, dxdt_, g0, o0_);
+  sys_.Probe(c_.t, c_.x, dxdt_, g0, p_.o0);
   // A witness already strictly beyond its surface makes the new modes inconsistent
   // (two switches within the event tolerance of each other, or a reset that moves
   // another witness across its surface): it switches now, at t. A witness exactly on
@@ -260,87 +276,126 @@ bool HybridRun<System, Sink>::Phase(double t_target, long step_limit, Sink& even
     if (g0[k] < 0) return SwitchModes(k, events);
   if (sys_.Stationary()) {
     // Robot at rest and every joint stuck: the state is constant for all later time.
-    c_.o_last = o0_;
+    c_.o_last = p_.o0;
     c_.o_last_valid = true;
-    Offer(c_.t, o0_);
+    Offer(c_.t, p_.o0);
     EmitConstant(grid, t_target);
     c_.t = t_target;
     return true;
   }
-  stepper_.Initialize(c_.x, dxdt_, c_.t, c_.dt_guess);
-  for (int k = 0; k < K; ++k) armed_[k] = g0[k] > 0;
-  Offer(c_.t, o0_);
-  g_prev_ = g0;
+  p_.stepper.Initialize(c_.x, dxdt_, c_.t, c_.dt_guess);
+  for (int k = 0; k < K; ++k) p_.armed[k] = g0[k] > 0;
+  Offer(c_.t, p_.o0);
+  p_.g_prev = g0;
+  done = false;
+  return true;
+}
+
+template <HybridSystem System, class Sink>
+bool HybridRun<System, Sink>::Phase(double t_target, long step_limit, Sink& events,
+                                    SampleGrid* grid) {
+  bool resume = p_.carry;
+  p_.carry = false;
+  if (!resume) {
+    bool done = true;
+    const bool ok = BeginPhase(t_target, events, grid, done);
+    if (!ok || done) return ok;
+  }
   for (;;) {
     StepEnd e;
-    if (!TakeStep(t_target, step_limit, e)) return false;
+    if (resume) {
+      ResumeStep(t_target, e);
+    } else if (!TakeStep(t_target, step_limit, e)) {
+      return false;
+    }
     int k_ev = -1;
     double t_ev = e.tb;
     if (LocateEvent(e, k_ev, t_ev)) {
-      stepper_.Retry((e.tb - e.ta) / 8);
+      if (resume) return true;  // cannot shorten a step begun before: restart at t
+      p_.stepper.Retry((e.tb - e.ta) / 8);
       continue;
     }
+    resume = false;
     const double t_stop = (k_ev >= 0) ? t_ev : e.tb;
     State xs;
     if (t_stop == e.tb1) {
-      xs = stepper_.state();
+      xs = p_.stepper.state();
     } else {
-      stepper_.CalcState(t_stop, xs);
+      p_.stepper.CalcState(t_stop, xs);
       e.o1_valid = false;
     }
     if (!e.o1_valid) e.o1 = Observe(t_stop, xs);
     if (t_stop > e.ta) InteriorExtrema(e.ta, t_stop, e.o1);
     Offer(t_stop, e.o1);
     EmitDense(grid, t_stop);
-    if (k_ev < 0 && !e.last) AimNextStep(e);
-    o0_ = e.o1;
-    g_prev_ = e.g1;
+    if (k_ev < 0 && !e.last) AimNextStep(e, t_target);
+    p_.o0 = e.o1;
+    p_.g_prev = e.g1;
     c_.t = t_stop;
     c_.x = xs;
     c_.o_last = e.o1;
     c_.o_last_valid = true;
     if (k_ev >= 0) return SwitchModes(k_ev, events);  // a new phase starts at t
-    if (e.last) return true;
+    if (e.last) {
+      p_.carry = e.tb < e.tb1;  // the step's rest (tb, tb1] is the next call's
+      return true;
+    }
   }
 }
 
-template <class System, class Sink>
+template <HybridSystem System, class Sink>
 bool HybridRun<System, Sink>::TakeStep(double t_target, long step_limit, StepEnd& e) {
   if (c_.steps >= step_limit) return Fail(SimStatus::kTooManySteps, c_.t);
-  if (!stepper_.DoStep(sys_)) return Fail(SimStatus::kStepUnderflow, c_.t, true);
-  e.ta = stepper_.previous_time();
-  e.tb1 = stepper_.time();
+  if (!p_.stepper.DoStep(sys_)) return Fail(SimStatus::kStepUnderflow, c_.t, true);
+  e.ta = p_.stepper.previous_time();
+  e.tb1 = p_.stepper.time();
   ++c_.steps;
-  c_.dt_guess = stepper_.next_step();
-  if (!Dopri5<std::tuple_size_v<State>>::AllFinite(stepper_.state()))
+  c_.dt_guess = p_.stepper.next_step();
+  if (!Dopri5<std::tuple_size_v<State>>::AllFinite(p_.stepper.state()))
     return Fail(SimStatus::kNonFinite, e.tb1);
   if (e.tb1 - e.ta <= 4 * std::numeric_limits<double>::epsilon() * std::max(1.0, e.ta))
     return Fail(SimStatus::kStepUnderflow, e.ta);
+  p_.t_step0 = e.ta;
+  p_.g_step0 = p_.g_prev;
+  EndOfStep(t_target, e);
+  return true;
+}
+
+template <HybridSystem System, class Sink>
+void HybridRun<System, Sink>::ResumeStep(double t_target, StepEnd& e) {
+  // The rest of the step cut at the previous target: from there (its witnesses and
+  // observables are p_.g_prev, p_.o0) to the step's end or the new target.
+  e.ta = c_.t;
+  e.tb1 = p_.stepper.time();
+  EndOfStep(t_target, e);
+}
+
+template <HybridSystem System, class Sink>
+void HybridRun<System, Sink>::EndOfStep(double t_target, StepEnd& e) {
   // The step's end, clipped to the target. Unclipped, the FSAL derivative gives the
   // observables there for free.
   e.last = e.tb1 >= t_target;
   e.tb = e.last ? t_target : e.tb1;
   e.o1_valid = false;
   if (e.last) {
-    stepper_.CalcState(e.tb, e.xb);
+    p_.stepper.CalcState(e.tb, e.xb);
     sys_.Witnesses(e.tb, e.xb, e.g1);
   } else {
-    e.xb = stepper_.state();
-    sys_.Probe(e.tb, e.xb, stepper_.deriv(), e.g1, e.o1);
+    e.xb = p_.stepper.state();
+    sys_.Probe(e.tb, e.xb, p_.stepper.deriv(), e.g1, e.o1);
     e.o1_valid = true;
   }
-  return true;
 }
 
-template <class System, class Sink>
+template <HybridSystem System, class Sink>
 bool HybridRun<System, Sink>::LocateEvent(const StepEnd& e, int& k_ev, double& t_ev) {
   const double ta = e.ta, tb = e.tb;
   const Witness& g1 = e.g1;
   bool retry = false;
   for (int k = 0; k < K; ++k) {
-    if (armed_[k]) {
+    if (p_.armed[k]) {
       if (g1[k] <= 0) {
-        const double ga = g_prev_[k];
+        const double ga = p_.g_prev[k];
         if (ga <= 0) {  // crossed at the step's start (restart point)
           if (ta <= t_ev) {
             t_ev = ta;
@@ -355,7 +410,7 @@ bool HybridRun<System, Sink>::LocateEvent(const StepEnd& e, int& k_ev, double& t
         }
       }
     } else if (g1[k] > 0) {
-      armed_[k] = true;
+      p_.armed[k] = true;
     } else if (g1[k] < 0) {
       // Started on its switching surface (e.g. ω = 0 at the start of a slip) and ends
       // beyond it without having been seen on the positive side. Either it left the
@@ -376,17 +431,18 @@ bool HybridRun<System, Sink>::LocateEvent(const StepEnd& e, int& k_ev, double& t
   // the step's ends. For the unilateral contact while pushing the witness is the
   // force itself, whose derivative is known: an interior minimum (F' < 0 at ta,
   // F' > 0 at tb) with F <= 0 there is a loss of contact before it.
-  if (const int kf = sys_.ForceWitness(); kf >= 0 && armed_[kf] && g_prev_[kf] > 0 && g1[kf] > 0) {
+  if (const int kf = sys_.ForceWitness();
+      kf >= 0 && p_.armed[kf] && p_.g_prev[kf] > 0 && g1[kf] > 0) {
     const Observables ob = e.o1_valid ? e.o1 : Observe(tb, e.xb);
-    const double da = -o0_.dforce, db = -ob.dforce;
+    const double da = -p_.o0.dforce, db = -ob.dforce;
     if (da > 0 && db < 0) {
       const double tm =
           ExtremumTime([](const Observables& o) { return o.dforce; }, -1.0, ta, da, tb, db);
       Witness gm{};
-      stepper_.CalcState(tm, xi_);
+      p_.stepper.CalcState(tm, xi_);
       sys_.Witnesses(tm, xi_, gm);
       if (gm[kf] <= 0) {
-        const double tr = WitnessRoot(kf, ta, g_prev_[kf], tm, gm[kf]);
+        const double tr = WitnessRoot(kf, ta, p_.g_prev[kf], tm, gm[kf]);
         if (tr < t_ev || k_ev < 0) {
           t_ev = tr;
           k_ev = kf;
@@ -399,13 +455,13 @@ bool HybridRun<System, Sink>::LocateEvent(const StepEnd& e, int& k_ev, double& t
   // no witness precedes the event.
   for (int pass = 0; k_ev >= 0 && t_ev > ta && pass < K; ++pass) {
     Witness ge{};
-    stepper_.CalcState(t_ev, xi_);
+    p_.stepper.CalcState(t_ev, xi_);
     sys_.Witnesses(t_ev, xi_, ge);
     int k2 = -1;
     double t2 = t_ev;
     for (int k = 0; k < K; ++k) {
-      if (k == k_ev || !armed_[k] || !(g_prev_[k] > 0) || ge[k] > 0) continue;
-      const double tr = WitnessRoot(k, ta, g_prev_[k], t_ev, ge[k]);
+      if (k == k_ev || !p_.armed[k] || !(p_.g_prev[k] > 0) || ge[k] > 0) continue;
+      const double tr = WitnessRoot(k, ta, p_.g_prev[k], t_ev, ge[k]);
       if (tr < t2) {
         t2 = tr;
         k2 = k;
@@ -418,14 +474,14 @@ bool HybridRun<System, Sink>::LocateEvent(const StepEnd& e, int& k_ev, double& t
   return false;
 }
 
-template <class System, class Sink>
+template <HybridSystem System, class Sink>
 void HybridRun<System, Sink>::InteriorExtrema(double ta, double t_stop, const Observables& o1) {
   // Extrema of the observables inside (ta, t_stop): roots of their derivatives.
   auto interior_max = [&](auto get_q, auto get_dq, double sign, auto offer) {
-    const double da = sign * get_dq(o0_), db = sign * get_dq(o1);
+    const double da = sign * get_dq(p_.o0), db = sign * get_dq(o1);
     if (da > 0 && db < 0) {
       const double tm = ExtremumTime(get_dq, sign, ta, da, t_stop, db);
-      stepper_.CalcState(tm, xi_);
+      p_.stepper.CalcState(tm, xi_);
       offer(tm, sign * get_q(Observe(tm, xi_)));
     }
   };
@@ -444,22 +500,23 @@ void HybridRun<System, Sink>::InteriorExtrema(double ta, double t_stop, const Ob
   interior_max(vel, dvel, -1.0, [&](double tm, double q) { c_.v_min.Offer(tm, q); });
 }
 
-template <class System, class Sink>
-void HybridRun<System, Sink>::AimNextStep(const StepEnd& e) {
+template <HybridSystem System, class Sink>
+void HybridRun<System, Sink>::AimNextStep(const StepEnd& e, double t_target) {
   // Aim the next step just past the earliest predicted crossing (witness extrapolated
   // linearly from this step). Past a switch the mode's right-hand side is unphysical
   // (e.g. Stribeck friction with the wrong sign of ω), so a step reaching far beyond it
   // is rejected; the part beyond the event is discarded anyway, so a shorter step costs
-  // nothing.
-  double tau = std::numeric_limits<double>::infinity();
+  // nothing. The slope is the whole step's (also when its start was a previous target),
+  // so that cutting a run at targets leaves its steps unchanged.
+  double tau = aim_targets_ ? t_target - e.tb : std::numeric_limits<double>::infinity();
   for (int k = 0; k < K; ++k)
-    if (armed_[k] && e.g1[k] > 0 && e.g1[k] < g_prev_[k])
-      tau = std::min(tau, e.g1[k] * (e.tb - e.ta) / (g_prev_[k] - e.g1[k]));
-  if (tau < stepper_.next_step())
-    stepper_.limit_next_step(std::max(kEventAim * tau, kEventAimFloor * opt_.max_step));
+    if (p_.armed[k] && e.g1[k] > 0 && e.g1[k] < p_.g_step0[k])
+      tau = std::min(tau, e.g1[k] * (e.tb - p_.t_step0) / (p_.g_step0[k] - e.g1[k]));
+  if (tau < p_.stepper.next_step())
+    p_.stepper.limit_next_step(std::max(kEventAim * tau, kEventAimFloor * opt_.max_step));
 }
 
-template <class System, class Sink>
+template <HybridSystem System, class Sink>
 void HybridRun<System, Sink>::Finish(Metrics& m) {
   const Observables of = Now();
   m.final_force = of.force;
@@ -480,7 +537,7 @@ void HybridRun<System, Sink>::Finish(Metrics& m) {
   m.steps = c_.steps;
 }
 
-template <class System, class Sink>
+template <HybridSystem System, class Sink>
 std::string HybridRun<System, Sink>::FailMessage() const {
   switch (status_) {
     case SimStatus::kTooManySteps:
@@ -501,7 +558,7 @@ std::string HybridRun<System, Sink>::FailMessage() const {
 }
 
 /// A batch simulation over [0, t_end] into `res` (events, samples, metrics).
-template <class System>
+template <HybridSystem System>
 void RunHybrid(System& sys, const Scenario& sc, const SimOptions& opt, SimResult& res) {
   HybridRun<System, std::vector<Event>> run(sys, opt);
   SampleGrid grid(opt, sc.t_end, res.samples);
