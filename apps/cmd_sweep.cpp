@@ -55,47 +55,6 @@ Scenario RowScenario(const SweepPlan& plan, const SweepRow& row) {
   return sc;
 }
 
-// The motion's axes: decel sweeps --depth and --decel (both required); reactive takes
-// --speed, --detect-force, --latency, --brake and --retract-speed, each a value or a
-// range A:B:STEP (speed, detect force and brake required).
-void AddMotionAxes(const SweepArgs& a, ModelKind kind, bool random, SweepPlan& plan) {
-  const MotionArgs& m = a.motion;
-  const auto motion = ParseMotionKind(m.motion);
-  if (!motion || *motion == MotionKind::kProfile)
-    throw InputError(fmt::format("--motion: '{}' cannot be swept (decel or reactive)", m.motion));
-  auto axis = [&](const char* name, const std::string& text, const char* flag, bool required) {
-    if (text.empty()) {
-      if (required) throw InputError(fmt::format("{}: required by --motion {}", flag, m.motion));
-      return;
-    }
-    plan.axes.push_back(ParseSweepAxis(name, text, kind, random, flag));
-  };
-  if (*motion == MotionKind::kDecel) {
-    for (const auto& [text, flag] : {std::pair{&m.detect_force, "--detect-force"},
-                                     {&m.latency, "--latency"},
-                                     {&m.brake, "--brake"},
-                                     {&m.retract_speed, "--retract-speed"},
-                                     {&m.speed, "--speed"}})
-      if (!text->empty()) throw InputError(fmt::format("{}: not used by --motion decel", flag));
-    axis("depth", a.depth, "--depth", true);
-    axis("decel", a.decel, "--decel", true);
-    return;
-  }
-  if (!a.depth.empty() || !a.decel.empty())
-    throw InputError(
-        fmt::format("{}: not used by --motion reactive", a.depth.empty() ? "--decel" : "--depth"));
-  const auto after = ParseAfterStop(m.after);
-  if (!after) throw InputError(fmt::format("--after: '{}' is not hold or retract", m.after));
-  ReactiveParams r;
-  r.after = *after;
-  plan.motion = RobotMotion::Reactive(r);
-  axis("speed", m.speed, "--speed", true);
-  axis("detect_force", m.detect_force, "--detect-force", true);
-  axis("latency", m.latency, "--latency", false);
-  axis("brake", m.brake, "--brake", true);
-  axis("retract_speed", m.retract_speed, "--retract-speed", r.after == AfterStop::kRetract);
-}
-
 // The plan of the command line (every check of its flags).
 SweepPlan BuildPlan(const SweepArgs& a) {
   const ModelKind kind = ParseModelFlag(a.model);
@@ -122,11 +81,7 @@ SweepPlan BuildPlan(const SweepArgs& a) {
   plan.random = a.random;
   plan.seed = ParseSeedFlag(a.seed);
   RefuseOutputIsInput(a.output, "--output", {a.params, a.iso_data});
-  AddMotionAxes(a, kind, random, plan);
-  // v_init and t_imp are monotonic in h and a: the corners bound every row.
-  if (plan.motion.kind == MotionKind::kDecel)
-    for (double h : {plan.axes[0].lo, plan.axes[0].hi})
-      for (double d : {plan.axes[1].lo, plan.axes[1].hi}) CheckMotion(h, d, "--depth/--decel");
+  AddMotionAxes(a.motion, a.depth, a.decel, kind, random, plan);
   for (const auto& [name, range] : swept) {
     const std::string flag = fmt::format("--set {}", name);
     if (name == "depth" || name == "decel")

@@ -50,7 +50,7 @@ ReactiveParams ParseReactiveFlags(const MotionArgs& a) {
 }
 
 RobotMotion ParseMotionFlags(const MotionArgs& a, const std::string& depth,
-                             const std::string& decel) {
+                             const std::string& decel, std::optional<ProfileKnots> knots) {
   const auto kind = ParseMotionKind(a.motion);
   if (!kind)
     throw InputError(fmt::format(
@@ -81,9 +81,53 @@ RobotMotion ParseMotionFlags(const MotionArgs& a, const std::string& depth,
       refuse(decel, "--decel");
       refuse(a.speed, "--speed");
       if (a.profile.empty()) throw InputError("--profile: required by --motion profile");
-      return RobotMotion::Profile(LoadProfileCsv(a.profile));
+      return RobotMotion::Profile(knots ? std::move(*knots) : LoadProfileCsv(a.profile));
   }
   throw InputError("--motion: unknown motion");
+}
+
+void AddMotionAxes(const MotionArgs& m, const std::string& depth, const std::string& decel,
+                   ModelKind kind, bool random, SweepPlan& plan) {
+  const auto motion = ParseMotionKind(m.motion);
+  if (!motion || *motion == MotionKind::kProfile)
+    throw InputError(fmt::format("--motion: '{}' cannot be swept (decel or reactive)", m.motion));
+  if (!m.profile.empty())
+    throw InputError(fmt::format("--profile: not used by --motion {}", m.motion));
+  auto axis = [&](const char* name, const std::string& text, const char* flag, bool required) {
+    if (text.empty()) {
+      if (required) throw InputError(fmt::format("{}: required by --motion {}", flag, m.motion));
+      return;
+    }
+    plan.axes.push_back(ParseSweepAxis(name, text, kind, random, flag));
+  };
+  if (*motion == MotionKind::kDecel) {
+    for (const auto& [text, flag] : {std::pair{&m.detect_force, "--detect-force"},
+                                     {&m.latency, "--latency"},
+                                     {&m.brake, "--brake"},
+                                     {&m.retract_speed, "--retract-speed"},
+                                     {&m.speed, "--speed"}})
+      if (!text->empty()) throw InputError(fmt::format("{}: not used by --motion decel", flag));
+    if (m.after != "hold") throw InputError("--after: not used by --motion decel");
+    axis("depth", depth, "--depth", true);
+    axis("decel", decel, "--decel", true);
+    // v_init and t_imp are monotonic in h and a: the corners bound every row.
+    for (double h : {plan.axes[0].lo, plan.axes[0].hi})
+      for (double d : {plan.axes[1].lo, plan.axes[1].hi}) CheckMotion(h, d, "--depth/--decel");
+    return;
+  }
+  if (!depth.empty() || !decel.empty())
+    throw InputError(
+        fmt::format("{}: not used by --motion reactive", depth.empty() ? "--decel" : "--depth"));
+  const auto after = ParseAfterStop(m.after);
+  if (!after) throw InputError(fmt::format("--after: '{}' is not hold or retract", m.after));
+  ReactiveParams r;
+  r.after = *after;
+  plan.motion = RobotMotion::Reactive(r);
+  axis("speed", m.speed, "--speed", true);
+  axis("detect_force", m.detect_force, "--detect-force", true);
+  axis("latency", m.latency, "--latency", false);
+  axis("brake", m.brake, "--brake", true);
+  axis("retract_speed", m.retract_speed, "--retract-speed", r.after == AfterStop::kRetract);
 }
 
 std::string DescribeMotion(const RobotMotion& m) {

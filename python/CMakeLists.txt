@@ -14,7 +14,8 @@ find_package(pybind11 2.6 CONFIG REQUIRED)
 set(HRIMPACT_PY_PACKAGE ${CMAKE_BINARY_DIR}/python/hrimpact)
 file(GLOB HRIMPACT_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 # The metrics JSON and the sample columns are the command-line tool's own (one serialiser).
-list(APPEND HRIMPACT_PY_SOURCES ${PROJECT_SOURCE_DIR}/apps/cli_common.cpp)
+list(APPEND HRIMPACT_PY_SOURCES ${PROJECT_SOURCE_DIR}/apps/cli_common.cpp
+  ${PROJECT_SOURCE_DIR}/apps/motion_flags.cpp)
 pybind11_add_module(hrimpact_python MODULE ${HRIMPACT_PY_SOURCES})
 set_target_properties(hrimpact_python PROPERTIES
   OUTPUT_NAME _hrimpact

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "common.hpp"
+#include "hrimpact/error.hpp"
 
 namespace hrimpact::py {
 
@@ -20,7 +21,8 @@ struct SimulateKwargs {
   std::string after = "hold";
   pb::object retract_speed = pb::none(), profile = pb::none();
   std::string contact = "bilateral";
-  double t_end = 0.5, dt = 1e-3;
+  std::optional<double> t_end = 0.5;  // nullopt: the settled window (SettledEndTime)
+  double dt = 1e-3;
   pb::object params = pb::none();
   double rtol = 1e-8;
   bool samples = true;
@@ -45,6 +47,28 @@ struct PyResult {
 
 /// The samples as one numpy array per CSV column (float64; modes int32).
 pb::dict SamplesToNumpy(ModelKind kind, const std::vector<Sample>& samples);
+
+/// A quantity as the text the command-line flags take (numbers in shortest round-trip
+/// form, so nothing is lost); empty for None.
+std::string FlagText(const pb::handle& v);
+/// A message of the tool's flag parsers with the flags named as the keyword arguments
+/// ("--detect-force: ..." -> "detect_force: ...").
+std::string KwargNames(std::string_view message);
+/// Runs `f`, rethrowing its InputError with KwargNames applied.
+template <class F>
+auto WithKwargNames(F&& f) {
+  try {
+    return f();
+  } catch (const InputError& e) {
+    throw InputError(KwargNames(e.what()));
+  }
+}
+/// The knots of a profile given as arrays: an (n, 2) / (n, 3) array, a sequence
+/// (t, s[, v]) or a mapping / DataFrame with columns t, s[, v] (the library's checks).
+ProfileKnots ProfileArrays(const pb::handle& profile);
+/// The robot's motion of the keyword arguments (motion, depth, decel, speed, the reactive
+/// ones, profile), checked as the command-line tool checks its flags.
+RobotMotion MotionArg(const SimulateKwargs& k);
 
 /// The scenario of the keyword arguments (the library checks the values).
 Scenario ScenarioArgs(const SimulateKwargs& k);

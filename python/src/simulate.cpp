@@ -8,6 +8,7 @@
 #include "bind.hpp"
 #include "cli_common.hpp"
 #include "common.hpp"
+#include "hrimpact/assessment.hpp"
 #include "hrimpact/error.hpp"
 #include "hrimpact/metrics_json.hpp"
 
@@ -87,39 +88,11 @@ pb::object PyResult::ToPandas() {
   return pb::module_::import("pandas").attr("DataFrame")(Samples());
 }
 
-namespace {
-// A quantity as the text the command-line flags take (numbers in shortest round-trip
-// form, so nothing is lost), for the tool's own depth/speed resolution.
-std::string FlagText(const pb::handle& v) {
-  if (v.is_none()) return {};
-  if (pb::isinstance<pb::str>(v)) return v.cast<std::string>();
-  return fmt::format("{}", v.cast<double>());
-}
-}  // namespace
-
 Scenario ScenarioArgs(const SimulateKwargs& k) {
   Scenario sc;
-  if (k.motion != "decel")
-    throw InputError(
-        fmt::format("motion: '{}' is not available in this version (expected decel)", k.motion));
-  // Arguments of the other motions are refused, never silently ignored.
-  const std::pair<const char*, const pb::object*> others[] = {{"detect_force", &k.detect_force},
-                                                              {"latency", &k.latency},
-                                                              {"brake", &k.brake},
-                                                              {"retract_speed", &k.retract_speed},
-                                                              {"profile", &k.profile}};
-  for (const auto& [name, v] : others)
-    if (!v->is_none())
-      throw InputError(fmt::format("{}: not an argument of the decel motion", name));
-  if (k.after != "hold") throw InputError("after: not an argument of the decel motion");
-  if (k.decel.is_none()) throw InputError("decel: the decel motion needs a deceleration [m/s^2]");
-  sc.robot.decel = NumberArg(k.decel, "decel", "m/s^2");
-  if (k.speed.is_none() && !k.depth.is_none())
-    sc.robot.depth = LengthArg(k.depth, "depth");
-  else  // the tool's rule: exactly one of depth and speed (h = v^2 / (2 a))
-    sc.robot.depth = cli::ResolveDepth(FlagText(k.depth), FlagText(k.speed), sc.robot.decel);
+  sc.robot = MotionArg(k);
   sc.contact = ContactArg(k.contact);
-  sc.t_end = k.t_end;
+  sc.t_end = k.t_end ? *k.t_end : SettledEndTime(sc.robot);
   return sc;
 }
 

@@ -10,27 +10,33 @@ namespace hrimpact::py {
 namespace {
 
 constexpr const char* kSimulateArgs = R"(
-Arguments (keyword-only after `model`):
+Arguments (keyword-only after `model`); numbers in SI units, or strings with a unit
+suffix as the command-line flags take them ("20mm", "10ms", "300mm/s", "0.1kN"):
   model         "pmla" | "human"
-  depth         stop depth h [m] (or a string with a unit, "20mm") -- motion "decel"
-  decel         deceleration a [m/s^2] -- motion "decel"
-  motion        "decel" (the paper's: decelerate from contact) | "reactive" | "profile"
-  speed         contact speed v [m/s] (decel: instead of depth, h = v^2/(2a); reactive)
-  detect_force  reactive: detection force threshold F_det [N]
-  latency       reactive: reaction latency t_lat [s]
-  brake         reactive: braking deceleration a_b [m/s^2]
-  after         reactive: "hold" | "retract" after the stop
-  retract_speed reactive with after="retract": v_ret [m/s]
-  profile       motion "profile": a CSV path (columns t [s], s [m], optional v [m/s]) or
-                a dict / DataFrame of numpy arrays {"t": ..., "s": ..., "v": ...}
+  motion        "decel" (the paper's: decelerate from contact) | "reactive" (approach at
+                `speed`, detect at `detect_force`, react after `latency`, brake at
+                `brake`, then hold or retract) | "profile" (logged knots); docs/motions.md
+  depth         decel: stop depth h [m]
+  decel         decel: deceleration a [m/s^2] (required)
+  speed         decel: contact speed v [m/s] instead of depth (h = v^2/(2a));
+                reactive: the approach speed v [m/s] (required)
+  detect_force  reactive: detection threshold F_det [N] (required)
+  latency       reactive: reaction latency t_lat [s] (default 0)
+  brake         reactive: braking deceleration a_b [m/s^2] (required)
+  after         reactive: "hold" (default) | "retract" once braked to rest
+  retract_speed reactive, after="retract": retract speed v_ret [m/s] (required)
+  profile       profile: a CSV path (columns t [s], s [m], optional v [m/s]), an (n, 2) /
+                (n, 3) array of knots (t, s[, v]), the arrays (t, s[, v]), or a dict /
+                DataFrame with columns "t", "s"[, "v"]; t from 0 increasing, s(0) = 0
   contact       "bilateral" (the paper's) | "unilateral"
-  t_end         end time [s]
+  t_end         end time [s]; None: the robot's stop + 0.5 s settling (the CLI's default)
   dt            sample spacing [s]
   params        None (defaults), a parameter file path, or a dict name -> value
   rtol          relative tolerance of the integrator
   samples       False: metrics only (fastest; .samples is empty)
-Raises InputError (bad input, the library's one-line message) or SimulationError
-(numerical failure; .status names it).)";
+Arguments of another motion are refused. Raises InputError (bad input, the library's
+one-line message: a profile CSV's as FILE:LINE:COL) or SimulationError (numerical
+failure; .status names it).)";
 
 // The keyword arguments, matched by name over the ones given only: pybind11's own
 // matching looks every declared argument up in the dict, a third of the call's overhead.
@@ -66,7 +72,7 @@ SimulateKwargs ParseKwargs(std::string_view fn, std::string model, const pb::kwa
       else if (name == "contact")
         k.contact = value.cast<std::string>();
       else if (name == "t_end")
-        k.t_end = value.cast<double>();
+        k.t_end = value.is_none() ? std::nullopt : std::optional<double>(value.cast<double>());
       else if (name == "params")
         k.params = pb::reinterpret_borrow<pb::object>(value);
       else if (name == "rtol")

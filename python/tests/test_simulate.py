@@ -118,7 +118,7 @@ def test_params_file_and_its_error(tmp_path):
 
 @pytest.mark.parametrize("kwargs,needle", [
     ({"depth": -0.01, "decel": 3}, "depth"),
-    ({"depth": 0.02, "decel": float("nan")}, "deceleration"),
+    ({"depth": 0.02, "decel": float("nan")}, "^decel: "),
     ({"depth": "20 furlongs", "decel": 3}, "depth"),
     ({"depth": 0.02, "decel": 3, "t_end": 1e6}, "t_end"),
     ({"depth": 0.02, "decel": 3, "contact": "sticky"}, "contact"),

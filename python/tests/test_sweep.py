@@ -19,9 +19,10 @@ def cli_sweep(*args):
 
 def assert_rows_equal(res, rows):
     assert len(res["index"]) == len(rows)
+    # The same columns in the same order (model and contact are the call's constants).
+    assert list(res) == [c for c in rows[0] if c not in ("model", "contact")]
     for col in rows[0]:
-        # in_domain is a column of the CLI's run checks, not (yet) of the module's arrays.
-        if col in ("model", "contact", "in_domain"):
+        if col in ("model", "contact"):
             continue
         a = res[col]
         if col == "status":
@@ -29,7 +30,7 @@ def assert_rows_equal(res, rows):
         else:
             # CSV numbers are printed in shortest round-trip form: parsed, they are the doubles.
             b = np.array([float(r[col]) for r in rows])
-            assert np.array_equal(a.astype(np.float64), b), col
+            assert np.array_equal(a.astype(np.float64), b, equal_nan=True), col
 
 
 def test_grid_equals_cli():
@@ -100,3 +101,46 @@ def test_failures_raise_or_return_status():
     res = hrimpact.sweep("human", raise_on_failure=False, **kw)
     assert res["status"].tolist().count("ok") == 2
     assert set(res["status"].tolist()) == {"ok", "invalid_input"}
+
+
+def test_in_domain_equals_cli_and_varies():
+    # 2..40 mm at 1..9 m/s^2: inside and outside the validated 5-30 mm, 1-5 m/s^2 grid.
+    rows = cli_sweep("--model", "pmla", "--depth", "2mm:40mm:6mm", "--decel", "1:9:4")
+    res = hrimpact.sweep("pmla", depth="2mm:40mm:6mm", decel="1:9:4")
+    assert_rows_equal(res, rows)
+    assert res["in_domain"].dtype == np.float64
+    assert set(res["in_domain"].tolist()) == {0.0, 1.0}
+
+
+def test_reactive_sweep_equals_cli():
+    args = dict(speed="0.1:0.3:0.1", detect_force=(30, 60, 30), latency="10ms", brake=5)
+    rows = cli_sweep("--model", "pmla", "--motion", "reactive", "--speed", "0.1:0.3:0.1",
+                     "--detect-force", "30:60:30", "--latency", "10ms", "--brake", "5")
+    res = hrimpact.sweep("pmla", motion="reactive", **args)
+    assert list(res)[:6] == ["index", "speed", "detect_force", "latency", "brake", "v_init"]
+    assert "t_detect" in res and "stop_depth" in res
+    assert_rows_equal(res, rows)
+    retract = hrimpact.sweep("human", motion="reactive", after="retract", retract_speed=0.1,
+                             speed=0.2, detect_force=40, brake=(3, 6, 3))
+    rows = cli_sweep("--model", "human", "--motion", "reactive", "--after", "retract",
+                     "--retract-speed", "0.1", "--speed", "0.2", "--detect-force", "40",
+                     "--brake", "3:6:3")
+    assert_rows_equal(retract, rows)
+
+
+@pytest.mark.parametrize("kwargs,message", [
+    (dict(motion="reactive", speed=0.2, detect_force=40), "brake: required by motion reactive"),
+    (dict(motion="reactive", speed=0.2, detect_force=40, brake=3, depth=0.02),
+     "depth: not used by motion reactive"),
+    (dict(depth=0.02, decel=3, latency=0.01), "latency: not used by motion decel"),
+    (dict(depth=0.02, decel=3, after="retract"), "after: not used by motion decel"),
+    (dict(motion="profile", depth=0.02, decel=3), "motion: 'profile' cannot be swept"),
+    (dict(depth=0.02), "decel: required by motion decel"),
+])
+def test_motion_arguments_checked_as_the_cli(kwargs, message):
+    with pytest.raises(hrimpact.InputError) as e:
+        hrimpact.sweep("pmla", **kwargs)
+    assert str(e.value).startswith(message)
+    with pytest.raises(hrimpact.InputError, match="axes speed: give the robot's motion"):
+        hrimpact.sweep("pmla", motion="reactive", speed=0.2, detect_force=40, brake=3,
+                       axes={"speed": (0.1, 0.2, 0.1)})

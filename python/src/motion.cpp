@@ -1,0 +1,118 @@
+// The robot's motion of the keyword arguments: the command-line tool's own motion flags
+// (apps/motion_flags.hpp) given the arguments' texts, so that every check and message is
+// the tool's, with the flags' names said as the arguments' ("--detect-force" ->
+// "detect_force"). A profile is a CSV path or arrays of knots (the library's checks).
+#include <fmt/format.h>
+
+#include <cctype>
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include "bind.hpp"
+#include "hrimpact/error.hpp"
+#include "motion_flags.hpp"
+
+namespace hrimpact::py {
+
+std::string FlagText(const pb::handle& v) {
+  if (v.is_none()) return {};
+  if (pb::isinstance<pb::str>(v)) return v.cast<std::string>();
+  return fmt::format("{}", v.cast<double>());
+}
+
+std::string KwargNames(std::string_view message) {
+  std::string out;
+  out.reserve(message.size());
+  for (std::size_t i = 0; i < message.size(); ++i) {
+    const bool starts =
+        i == 0 || std::string_view(" (/'\"").find(message[i - 1]) != std::string_view::npos;
+    if (starts && message.substr(i, 2) == "--" && i + 2 < message.size() &&
+        std::islower(static_cast<unsigned char>(message[i + 2]))) {
+      for (i += 2; i < message.size() &&
+                   (std::islower(static_cast<unsigned char>(message[i])) ||
+                    std::isdigit(static_cast<unsigned char>(message[i])) || message[i] == '-');
+           ++i)
+        out += message[i] == '-' ? '_' : message[i];
+      --i;
+      continue;
+    }
+    out += message[i];
+  }
+  return out;
+}
+
+namespace {
+
+bool IsPath(const pb::handle& v) {
+  return pb::isinstance<pb::str>(v) || pb::isinstance<pb::bytes>(v) || pb::hasattr(v, "__fspath__");
+}
+
+std::vector<double> Column1D(const pb::handle& v, const char* name) {
+  const auto a = pb::array_t<double, pb::array::c_style | pb::array::forcecast>::ensure(v);
+  if (!a || a.ndim() != 1)
+    throw InputError(fmt::format("profile: {} must be a 1-D array of numbers", name));
+  return {a.data(), a.data() + a.size()};
+}
+
+}  // namespace
+
+ProfileKnots ProfileArrays(const pb::handle& profile) {
+  std::vector<double> t, s, v;
+  if (pb::hasattr(profile, "keys")) {  // a dict or a pandas.DataFrame of columns t, s[, v]
+    const pb::object contains = profile.attr("__contains__");
+    for (const char* name : {"t", "s"})
+      if (!contains(name).cast<bool>())
+        throw InputError(
+            fmt::format("profile: no column '{}' (expected t [s], s [m], v [m/s])", name));
+    t = Column1D(profile[pb::str("t")], "t");
+    s = Column1D(profile[pb::str("s")], "s");
+    if (contains("v").cast<bool>()) v = Column1D(profile[pb::str("v")], "v");
+  } else if (pb::isinstance<pb::tuple>(profile) || pb::isinstance<pb::list>(profile)) {
+    const auto cols = pb::reinterpret_borrow<pb::sequence>(profile);
+    if (cols.size() != 2 && cols.size() != 3)
+      throw InputError(fmt::format(
+          "profile: expected the arrays (t, s) or (t, s, v) (got a sequence of {})", cols.size()));
+    t = Column1D(cols[0], "t");
+    s = Column1D(cols[1], "s");
+    if (cols.size() == 3) v = Column1D(cols[2], "v");
+  } else {  // an (n, 2) / (n, 3) array, one knot per row
+    const auto a = pb::array_t<double, pb::array::c_style | pb::array::forcecast>::ensure(profile);
+    if (!a || a.ndim() != 2 || (a.shape(1) != 2 && a.shape(1) != 3))
+      throw InputError(
+          "profile: expected a CSV path, an (n, 2) or (n, 3) array of knots t [s], s [m][, v "
+          "[m/s]], the arrays (t, s[, v]) or a dict/DataFrame with columns t, s[, v]");
+    const auto n = static_cast<std::size_t>(a.shape(0)), w = static_cast<std::size_t>(a.shape(1));
+    for (std::size_t i = 0; i < n; ++i) {
+      t.push_back(a.data()[i * w]);
+      s.push_back(a.data()[i * w + 1]);
+      if (w == 3) v.push_back(a.data()[i * w + 2]);
+    }
+  }
+  return MakeProfileKnots(std::move(t), std::move(s), std::move(v), "profile");
+}
+
+RobotMotion MotionArg(const SimulateKwargs& k) {
+  cli::MotionArgs a;
+  a.motion = k.motion;
+  a.speed = FlagText(k.speed);
+  a.detect_force = FlagText(k.detect_force);
+  a.latency = FlagText(k.latency);
+  a.brake = FlagText(k.brake);
+  a.after = k.after;
+  a.retract_speed = FlagText(k.retract_speed);
+  std::optional<ProfileKnots> knots;
+  if (!k.profile.is_none()) {
+    if (IsPath(k.profile)) {
+      a.profile = PathArg(k.profile);
+    } else {
+      a.profile = "(arrays)";  // names them in a refusal ("profile: not used by ...")
+      if (k.motion == "profile") knots = ProfileArrays(k.profile);
+    }
+  }
+  return WithKwargNames([&] {
+    return cli::ParseMotionFlags(a, FlagText(k.depth), FlagText(k.decel), std::move(knots));
+  });
+}
+
+}  // namespace hrimpact::py
