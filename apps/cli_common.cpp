@@ -197,6 +197,19 @@ double EndTimeOrSettled(bool given, const std::string& t_end, const RobotMotion&
   return given ? ParseEndTime(t_end, "--t-end") : SettledEndTime(motion);
 }
 
+double ParseLimitMaxDepth(const std::string& max_depth, const std::string& max_speed, double decel,
+                          double fallback) {
+  if (!max_depth.empty() && !max_speed.empty())
+    throw InputError("--max-depth and --max-speed are mutually exclusive");
+  if (!max_depth.empty())
+    return RequirePositive(ParseLength(max_depth, "--max-depth"), "--max-depth");
+  if (!max_speed.empty()) {
+    const double v = RequirePositive(ParseNumber(max_speed, "--max-speed", "m/s"), "--max-speed");
+    return v * v / (2 * decel);
+  }
+  return fallback;
+}
+
 void WarnOutsideDomain(const std::vector<std::string>& domain) {
   if (domain.empty()) return;
   std::string line;

@@ -90,6 +90,11 @@ double ResolveDepth(const std::string& depth, const std::string& speed, double d
 /// the motion (hrimpact::SettledEndTime: the robot's stop + settling, at least 0.5 s).
 double EndTimeOrSettled(bool given, const std::string& t_end, const RobotMotion& motion);
 
+/// The upper end of `limit`'s search [m]: --max-depth LEN, or --max-speed V (h = V^2/(2
+/// decel)), mutually exclusive; neither: `fallback`. Throws InputError naming the flag.
+double ParseLimitMaxDepth(const std::string& max_depth, const std::string& max_speed, double decel,
+                          double fallback);
+
 /// Prints to stderr one line when the run leaves the models' validated domain and one
 /// when its window was cut short (hrimpact::CheckRun, docs/model.md §9.4).
 void WarnRun(ModelKind kind, const Scenario& sc, const Metrics& metrics);

@@ -309,14 +309,7 @@ void RunLimit(const LimitArgs& a) {
   LimitOptions lim;
   lim.settled_window = a.t_end_flag->count() == 0;
   if (!lim.settled_window) sc.t_end = ParseEndTime(a.t_end, "--t-end");
-  if (!a.max_depth.empty() && !a.max_speed.empty())
-    throw InputError("--max-depth and --max-speed are mutually exclusive");
-  if (!a.max_depth.empty())
-    lim.max_depth = RequirePositive(ParseLength(a.max_depth, "--max-depth"), "--max-depth");
-  if (!a.max_speed.empty()) {
-    const double v = RequirePositive(ParseNumber(a.max_speed, "--max-speed", "m/s"), "--max-speed");
-    lim.max_depth = v * v / (2 * sc.robot.decel);
-  }
+  lim.max_depth = ParseLimitMaxDepth(a.max_depth, a.max_speed, sc.robot.decel, lim.max_depth);
   const AssessOptions opt = a.Options();
   const IsoData iso = LoadIso(a.iso_data);
   (void)ResolveRegion(iso, opt);

@@ -80,6 +80,7 @@ void RegisterSimulate(pb::module_& m);
 void RegisterSweep(pb::module_& m);
 void RegisterCampaign(pb::module_& m);
 void RegisterSafety(pb::module_& m);
-void RegisterFit(pb::module_& m);  // fit, validate (after Campaign)
+void RegisterAssess(pb::module_& m);  // assess, limit
+void RegisterFit(pb::module_& m);     // fit, validate (after Campaign)
 
 }  // namespace hrimpact::py

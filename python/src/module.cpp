@@ -14,6 +14,7 @@ PYBIND11_MODULE(_hrimpact, m) {
   py::RegisterSweep(m);
   py::RegisterCampaign(m);
   py::RegisterSafety(m);
+  py::RegisterAssess(m);
   m.def("_set_default_iso_data", &py::SetDefaultIsoData,
         "Sets the ISO data file used when none is given (the package's bundled copy).");
 }
