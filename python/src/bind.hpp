@@ -81,6 +81,7 @@ void RegisterSweep(pb::module_& m);
 void RegisterCampaign(pb::module_& m);
 void RegisterSafety(pb::module_& m);
 void RegisterAssess(pb::module_& m);  // assess, limit
-void RegisterFit(pb::module_& m);     // fit, validate (after Campaign)
+void RegisterRealtime(pb::module_& m);
+void RegisterFit(pb::module_& m);  // fit, validate (after Campaign)
 
 }  // namespace hrimpact::py

@@ -15,6 +15,7 @@ PYBIND11_MODULE(_hrimpact, m) {
   py::RegisterCampaign(m);
   py::RegisterSafety(m);
   py::RegisterAssess(m);
+  py::RegisterRealtime(m);
   m.def("_set_default_iso_data", &py::SetDefaultIsoData,
         "Sets the ISO data file used when none is given (the package's bundled copy).");
 }
