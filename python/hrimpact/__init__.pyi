@@ -16,7 +16,11 @@ Motion = Literal["decel", "reactive", "profile"]
 PathArg = Union[str, PathLike]
 Quantity = Union[float, str]  # a number in SI units, or a string with a unit ("20mm")
 ParamsArg = Union[None, PathArg, Mapping[str, Union[float, str]], "FitSummary"]
-ProfileArg = Union[None, PathArg, Mapping[str, npt.ArrayLike]]
+# A CSV path (columns t [s], s [m], optional v [m/s]), an (n, 2) / (n, 3) array of knots,
+# the arrays (t, s[, v]), or a mapping / DataFrame with columns "t", "s"[, "v"].
+ProfileArg = Union[None, PathArg, npt.ArrayLike, Sequence[npt.ArrayLike],
+                   Mapping[str, npt.ArrayLike]]
+After = Literal["hold", "retract"]
 Range = Union[str, float, Tuple[float, float], Tuple[float, float, float], Sequence[float]]
 
 class InputError(ValueError):
@@ -54,11 +58,11 @@ def simulate(
     detect_force: Optional[Quantity] = None,
     latency: Optional[Quantity] = None,
     brake: Optional[Quantity] = None,
-    after: Literal["hold", "retract"] = "hold",
+    after: After = "hold",
     retract_speed: Optional[Quantity] = None,
     profile: ProfileArg = None,
     contact: ContactLaw = "bilateral",
-    t_end: float = 0.5,
+    t_end: Optional[float] = 0.5,
     dt: float = 1e-3,
     params: ParamsArg = None,
     rtol: float = 1e-8,
@@ -66,9 +70,13 @@ def simulate(
 ) -> Result:
     """Simulates one impact (`hrimpact simulate`).
 
-    depth [m], decel [m/s^2], speed [m/s], detect_force [N], latency [s], brake [m/s^2],
-    retract_speed [m/s], t_end [s], dt [s]. samples=False: metrics only (fastest).
-    Raises InputError or SimulationError.
+    motion "decel": depth [m] (or speed [m/s], h = v^2/(2a)) and decel [m/s^2];
+    "reactive": speed [m/s], detect_force [N], brake [m/s^2], latency [s] (default 0),
+    after "hold" | "retract" with retract_speed [m/s]; "profile": profile (a CSV path or
+    arrays of knots t [s], s [m][, v [m/s]]). Quantities may be strings with a unit
+    ("20mm", "10ms"). t_end [s] (None: the robot's stop + 0.5 s settling), dt [s].
+    samples=False: metrics only (fastest). Raises InputError (the tool's one-line
+    message, arguments named as here) or SimulationError.
     """
 
 def simulate_at(
@@ -82,11 +90,11 @@ def simulate_at(
     detect_force: Optional[Quantity] = None,
     latency: Optional[Quantity] = None,
     brake: Optional[Quantity] = None,
-    after: Literal["hold", "retract"] = "hold",
+    after: After = "hold",
     retract_speed: Optional[Quantity] = None,
     profile: ProfileArg = None,
     contact: ContactLaw = "bilateral",
-    t_end: float = 0.5,
+    t_end: Optional[float] = 0.5,
     params: ParamsArg = None,
     rtol: float = 1e-8,
 ) -> Result:
@@ -101,8 +109,15 @@ def param_info(model: Model) -> List[Dict[str, Any]]:
 def sweep(
     model: Model,
     *,
-    depth: Range,
-    decel: Range,
+    depth: Optional[Range] = None,
+    decel: Optional[Range] = None,
+    motion: Literal["decel", "reactive"] = "decel",
+    speed: Optional[Range] = None,
+    detect_force: Optional[Range] = None,
+    latency: Optional[Range] = None,
+    brake: Optional[Range] = None,
+    after: After = "hold",
+    retract_speed: Optional[Range] = None,
     params: ParamsArg = None,
     axes: Optional[Mapping[str, Range]] = None,
     contact: ContactLaw = "bilateral",
@@ -115,9 +130,123 @@ def sweep(
 ) -> Dict[str, np.ndarray]:
     """Grid / Monte Carlo sweep on all cores (`hrimpact sweep`), GIL released.
 
-    Columns of the CLI's CSV: index (uint64), the axes and metrics (float64, SI),
-    switches/steps/rhs_evals (int64), status (str).
+    decel: depth [m] and decel [m/s^2] ranges; reactive: speed [m/s], detect_force [N],
+    brake [m/s^2] (required), latency [s], retract_speed [m/s] ranges. Columns of the
+    CLI's CSV: index (uint64), the axes and metrics (float64, SI), switches/steps/
+    rhs_evals (int64), status (str); reactive: t_detect [s] (NaN: not detected),
+    stop_depth [m]; in_domain (float64: 1 inside the validated domain, 0 outside, NaN
+    failed).
     """
+
+def assess(
+    model: Model,
+    *,
+    depth: Optional[Quantity] = None,
+    speed: Optional[Quantity] = None,
+    decel: Quantity,
+    region: str,
+    area: Optional[Quantity] = None,
+    site: str = "",
+    params: ParamsArg = None,
+    t_end: Optional[Quantity] = None,
+    iso_data: Optional[PathArg] = None,
+    allow_other_region: bool = False,
+) -> Dict[str, Any]:
+    """ISO/TS 15066 verdict of one impact (`hrimpact assess --json`).
+
+    depth [m] or speed [m/s], decel [m/s^2], area [cm^2], t_end [s] (None: settled
+    window). Keys: verdict ('PASS' | 'FAIL' | 'INVALID'), reasons, criteria (value,
+    limit, margin [%], pass, informative, source), governing, warnings, metrics, ...
+    Raises InputError or SimulationError.
+    """
+
+def limit(
+    model: Model,
+    *,
+    decel: Quantity,
+    region: str,
+    area: Optional[Quantity] = None,
+    site: str = "",
+    max_depth: Optional[Quantity] = None,
+    max_speed: Optional[Quantity] = None,
+    params: ParamsArg = None,
+    t_end: Optional[Quantity] = None,
+    iso_data: Optional[PathArg] = None,
+    allow_other_region: bool = False,
+) -> Dict[str, Any]:
+    """Largest stop depth [m] whose full verdict is PASS (`hrimpact limit --json`).
+
+    max_depth [m] (default 0.05) or max_speed [m/s]; t_end None: each depth its settled
+    window. Keys: depth [m], speed [m/s] (None unless bound is 'fail' or 'invalid'),
+    bound, assessment, beyond, simulations, force_limit, ...
+    """
+
+Status = Literal["ok", "first", "late", "non_finite", "bad_start", "wrong_mode",
+                 "over_budget", "failed"]
+
+class Tick:
+    """The result of one tick (docs/model.md §10), at the tick's time t_k."""
+    t: float  # [s]
+    s: float  # robot position [m]
+    force: float  # F(t_k) [N]
+    render_force: float  # min(force_max, max(0, haptic_scale F)) [N]
+    peak_force: float  # max F inside the tick [N]
+    x: float  # tissue compression [m]
+    disp: float  # impact point displacement [m]
+    vel: float  # its velocity [m/s]
+    phi1: float  # PMLA elbow / human shoulder angle [rad]
+    omega1: float  # [rad/s]
+    phi2: float  # human elbow angle [rad]
+    omega2: float  # [rad/s]
+    mode1: int  # 0 stick, +1/-1 slip
+    mode2: int
+    steps: int
+    events_truncated: bool
+    @property
+    def events(self) -> List[Dict[str, Any]]: """{'t' [s], 'kind', 'joint'} in the tick."""
+    @property
+    def status(self) -> Status:
+        """'ok'/'first'; refused (state unchanged): 'late', 'non_finite', 'bad_start',
+        'wrong_mode'; 'over_budget'; 'failed' (see sim_status; reset() to continue)."""
+    @property
+    def sim_status(self) -> str: ...
+
+class RealtimeSession:
+    """One model driven tick by tick (`hrimpact rt`); not thread-safe."""
+    def __init__(
+        self,
+        model: Model,
+        *,
+        params: ParamsArg = None,
+        contact: ContactLaw = "bilateral",
+        haptic_scale: float = 1.0,
+        force_max: Optional[Quantity] = None,
+        rtol: float = 1e-8,
+        max_steps_per_tick: int = 2000,
+        motion: Optional[Motion] = None,
+        depth: Optional[Quantity] = None,
+        decel: Optional[Quantity] = None,
+        speed: Optional[Quantity] = None,
+        detect_force: Optional[Quantity] = None,
+        latency: Optional[Quantity] = None,
+        brake: Optional[Quantity] = None,
+        after: After = "hold",
+        retract_speed: Optional[Quantity] = None,
+        profile: ProfileArg = None,
+    ) -> None:
+        """haptic_scale in (0, 1], force_max [N] (None: no limit); motion and its
+        arguments (as simulate()'s): the built-in motion of advance_to()."""
+    def step(self, t: float, s: float, v: float) -> Tick:
+        """Driven tick: robot at t [s], s [m], v [m/s]."""
+    def advance_to(self, t: float) -> Tick:
+        """Built-in motion advanced to t [s]."""
+    def reset(self) -> None: ...
+    @property
+    def time(self) -> float: """Latest tick's t [s] (NaN before the first)."""
+    @property
+    def model(self) -> str: ...
+    def get_state(self) -> bytes: ...
+    def set_state(self, state: bytes) -> bool: ...
 
 class Experiment:
     name: str
