@@ -6,9 +6,9 @@
 #include <optional>
 #include <string>
 
-#include "hrimpact/motion.hpp"
-#include "hrimpact/params.hpp"
-#include "hrimpact/sweep.hpp"
+#include "hrimpact/core/motion.hpp"
+#include "hrimpact/core/params.hpp"
+#include "hrimpact/sweep/sweep.hpp"
 
 namespace hrimpact::cli {
 

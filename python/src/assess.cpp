@@ -8,9 +8,9 @@
 
 #include "bind.hpp"
 #include "cli_common.hpp"
-#include "hrimpact/assessment.hpp"
-#include "hrimpact/error.hpp"
-#include "hrimpact/iso.hpp"
+#include "hrimpact/safety/assessment.hpp"
+#include "hrimpact/core/error.hpp"
+#include "hrimpact/safety/iso.hpp"
 
 namespace hrimpact::py {
 

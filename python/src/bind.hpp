@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "common.hpp"
-#include "hrimpact/error.hpp"
+#include "hrimpact/core/error.hpp"
 
 namespace hrimpact::py {
 

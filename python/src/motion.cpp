@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "bind.hpp"
-#include "hrimpact/error.hpp"
+#include "hrimpact/core/error.hpp"
 #include "motion_flags.hpp"
 
 namespace hrimpact::py {

@@ -1,7 +1,7 @@
 // hrimpact.RealtimeSession: the library's real-time session (docs/model.md §10) driven tick
 // by tick from Python. A tick's outcome is its status, as in C++: a late or non-finite
 // tick is refused with the state unchanged, nothing is raised.
-#include "hrimpact/realtime.hpp"
+#include "hrimpact/core/realtime.hpp"
 
 #include <fmt/format.h>
 
@@ -10,7 +10,7 @@
 #include <string>
 
 #include "bind.hpp"
-#include "hrimpact/error.hpp"
+#include "hrimpact/core/error.hpp"
 
 namespace hrimpact::py {
 

@@ -1,5 +1,5 @@
 // hrimpact.sweep: the library's threaded sweep driver, rows copied once into numpy columns.
-#include "hrimpact/sweep.hpp"
+#include "hrimpact/sweep/sweep.hpp"
 
 #include <fmt/format.h>
 #include <pybind11/stl.h>
@@ -8,8 +8,8 @@
 #include <thread>
 
 #include "bind.hpp"
-#include "hrimpact/assessment.hpp"
-#include "hrimpact/error.hpp"
+#include "hrimpact/safety/assessment.hpp"
+#include "hrimpact/core/error.hpp"
 #include "motion_flags.hpp"
 
 namespace hrimpact::py {
