@@ -11,6 +11,7 @@
 
 #include "bind.hpp"
 #include "hrimpact/core/error.hpp"
+#include "hrimpact/core/simulate.hpp"
 #include "motion_flags.hpp"
 
 namespace hrimpact::py {
@@ -93,6 +94,19 @@ ProfileKnots ProfileArrays(const pb::handle& profile) {
 }
 
 RobotMotion MotionArg(const SimulateKwargs& k) {
+  // The common call, the paper's motion given as numbers: when the library's check of a
+  // depth and deceleration passes (it is at least as strict as the flags' parsing, and a
+  // number's shortest text parses back to itself), the flags would give these very
+  // values; their text round trip is skipped (a third of the call's overhead).
+  const auto number = [](const pb::object& v) {
+    return PyFloat_Check(v.ptr()) || PyLong_Check(v.ptr());
+  };
+  if (k.motion == "decel" && k.after == "hold" && number(k.depth) && number(k.decel) &&
+      k.speed.is_none() && k.detect_force.is_none() && k.latency.is_none() && k.brake.is_none() &&
+      k.retract_speed.is_none() && k.profile.is_none()) {
+    const double h = k.depth.cast<double>(), a = k.decel.cast<double>();
+    if (ValidateDepthDecel(h, a).empty()) return RobotMotion::Decel(h, a);
+  }
   cli::MotionArgs a;
   a.motion = k.motion;
   a.speed = FlagText(k.speed);

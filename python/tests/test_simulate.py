@@ -179,3 +179,22 @@ def test_arguments_of_other_motions_are_refused():
         hrimpact.simulate("pmla", depth=0.02, decel=3, detect_force=50)
     with pytest.raises(hrimpact.InputError, match="reactive"):
         hrimpact.simulate("pmla", motion="reactive", speed=0.3, detect_force=50)
+
+
+@pytest.mark.parametrize("depth,decel", [(0.02, 3), (0.1 + 0.2 - 0.29, 2.718281828459045),
+                                         (0.0123456789012345, 1e-3), (1, 10000)])
+def test_numbers_equal_their_text(depth, decel):
+    # Numbers take a shortcut past the flags' text parsing: the same scenario either way.
+    a = hrimpact.simulate("pmla", depth=depth, decel=decel, samples=False).metrics
+    b = hrimpact.simulate("pmla", depth=repr(depth), decel=repr(decel), samples=False).metrics
+    assert a == b
+
+
+@pytest.mark.parametrize("depth,decel", [(0.0, 3), (2.0, 3), (0.02, 0.0), (0.02, 1e5),
+                                         (float("inf"), 3), (0.02, float("nan"))])
+def test_bad_numbers_have_the_flags_messages(depth, decel):
+    with pytest.raises(hrimpact.InputError) as a:
+        hrimpact.simulate("pmla", depth=depth, decel=decel)
+    with pytest.raises(hrimpact.InputError) as b:
+        hrimpact.simulate("pmla", depth=repr(depth), decel=repr(decel))
+    assert str(a.value) == str(b.value)
