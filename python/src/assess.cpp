@@ -8,8 +8,8 @@
 
 #include "bind.hpp"
 #include "cli_common.hpp"
-#include "hrimpact/safety/assessment.hpp"
 #include "hrimpact/core/error.hpp"
+#include "hrimpact/safety/assessment.hpp"
 #include "hrimpact/safety/iso.hpp"
 
 namespace hrimpact::py {
@@ -45,7 +45,20 @@ SafetyArgs ParseSafetyArgs(const std::string& model, const pb::handle& decel,
   return s;
 }
 
-pb::object JsonText(const std::string& text) { return JsonToPy(nlohmann::json::parse(text)); }
+// Runs `judge(ws, status, message)` (returning the --json text) without the GIL; a
+// failed simulation raises SimulationError naming its status.
+template <class F>
+pb::object Judged(F&& judge) {
+  SimStatus status = SimStatus::kOk;
+  std::string message, json;
+  {
+    pb::gil_scoped_release nogil;
+    Workspace ws;
+    json = judge(ws, status, message);
+  }
+  if (status != SimStatus::kOk) RaiseSimulationError(status, message);
+  return JsonToPy(nlohmann::json::parse(json));
+}
 
 constexpr const char* kSafetyArgs = R"(
   model         "pmla" | "human"
@@ -78,19 +91,12 @@ void RegisterAssess(pb::module_& m) {
           sc.t_end = cli::EndTimeOrSettled(!t_end.is_none(), FlagText(t_end), sc.robot);
           return 0;
         });
-        std::string json;
-        SimStatus status;
-        std::string message;
-        {
-          pb::gil_scoped_release nogil;
-          Workspace ws;
+        return Judged([&](Workspace& ws, SimStatus& status, std::string& message) {
           const Assessment a = Assess(s.params, sc, s.iso, s.options, ws);
           status = a.status;
           message = a.message;
-          if (status == SimStatus::kOk) json = AssessmentJson(a, -1);
-        }
-        if (status != SimStatus::kOk) RaiseSimulationError(status, message);
-        return JsonText(json);
+          return status == SimStatus::kOk ? AssessmentJson(a, -1) : std::string();
+        });
       },
       pb::arg("model"), pb::kw_only(), pb::arg("depth") = pb::none(), pb::arg("speed") = pb::none(),
       pb::arg("decel"), pb::arg("region"), pb::arg("area") = pb::none(), pb::arg("site") = "",
@@ -123,19 +129,12 @@ void RegisterAssess(pb::module_& m) {
                                                   sc.robot.decel, lim.max_depth);
           return 0;
         });
-        std::string json;
-        SimStatus status;
-        std::string message;
-        {
-          pb::gil_scoped_release nogil;
-          Workspace ws;
+        return Judged([&](Workspace& ws, SimStatus& status, std::string& message) {
           const LimitResult r = LimitDepth(s.params, sc, s.iso, s.options, lim, {}, ws);
           status = r.status;
           message = r.message;
-          if (status == SimStatus::kOk) json = LimitJson(r, -1);
-        }
-        if (status != SimStatus::kOk) RaiseSimulationError(status, message);
-        return JsonText(json);
+          return status == SimStatus::kOk ? LimitJson(r, -1) : std::string();
+        });
       },
       pb::arg("model"), pb::kw_only(), pb::arg("decel"), pb::arg("region"),
       pb::arg("area") = pb::none(), pb::arg("site") = "", pb::arg("max_depth") = pb::none(),

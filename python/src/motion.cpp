@@ -12,7 +12,7 @@
 #include "bind.hpp"
 #include "hrimpact/core/error.hpp"
 #include "hrimpact/core/simulate.hpp"
-#include "motion_flags.hpp"
+#include "motion_args.hpp"
 
 namespace hrimpact::py {
 
@@ -93,6 +93,22 @@ ProfileKnots ProfileArrays(const pb::handle& profile) {
   return MakeProfileKnots(std::move(t), std::move(s), std::move(v), "profile");
 }
 
+cli::MotionArgs MotionArgTexts(const std::string& motion, const pb::handle& speed,
+                               const pb::handle& detect_force, const pb::handle& latency,
+                               const pb::handle& brake, const std::string& after,
+                               const pb::handle& retract_speed,
+                               std::string (*text)(const pb::handle&)) {
+  cli::MotionArgs a;
+  a.motion = motion;
+  a.speed = text(speed);
+  a.detect_force = text(detect_force);
+  a.latency = text(latency);
+  a.brake = text(brake);
+  a.after = after;
+  a.retract_speed = text(retract_speed);
+  return a;
+}
+
 RobotMotion MotionArg(const SimulateKwargs& k) {
   // The common call, the paper's motion given as numbers: when the library's check of a
   // depth and deceleration passes (it is at least as strict as the flags' parsing, and a
@@ -107,14 +123,8 @@ RobotMotion MotionArg(const SimulateKwargs& k) {
     const double h = k.depth.cast<double>(), a = k.decel.cast<double>();
     if (ValidateDepthDecel(h, a).empty()) return RobotMotion::Decel(h, a);
   }
-  cli::MotionArgs a;
-  a.motion = k.motion;
-  a.speed = FlagText(k.speed);
-  a.detect_force = FlagText(k.detect_force);
-  a.latency = FlagText(k.latency);
-  a.brake = FlagText(k.brake);
-  a.after = k.after;
-  a.retract_speed = FlagText(k.retract_speed);
+  cli::MotionArgs a = MotionArgTexts(k.motion, k.speed, k.detect_force, k.latency, k.brake, k.after,
+                                     k.retract_speed, &FlagText);
   std::optional<ProfileKnots> knots;
   if (!k.profile.is_none()) {
     if (IsPath(k.profile)) {

@@ -8,9 +8,9 @@
 #include "bind.hpp"
 #include "cli_common.hpp"
 #include "common.hpp"
-#include "hrimpact/safety/assessment.hpp"
 #include "hrimpact/core/error.hpp"
 #include "hrimpact/core/metrics_json.hpp"
+#include "hrimpact/safety/assessment.hpp"
 
 namespace hrimpact::py {
 

@@ -8,9 +8,9 @@
 #include <thread>
 
 #include "bind.hpp"
-#include "hrimpact/safety/assessment.hpp"
 #include "hrimpact/core/error.hpp"
-#include "motion_flags.hpp"
+#include "hrimpact/safety/assessment.hpp"
+#include "motion_args.hpp"
 
 namespace hrimpact::py {
 
@@ -204,14 +204,8 @@ pb::dict RunSweepPy(const SweepKwargs& k) {
   plan.seed = k.seed;
   const bool rnd = k.random > 0;
   // The motion's axes through the tool's own rules (what each motion requires and refuses).
-  cli::MotionArgs m;
-  m.motion = k.motion;
-  m.speed = AxisText(k.speed);
-  m.detect_force = AxisText(k.detect_force);
-  m.latency = AxisText(k.latency);
-  m.brake = AxisText(k.brake);
-  m.after = k.after;
-  m.retract_speed = AxisText(k.retract_speed);
+  const cli::MotionArgs m = MotionArgTexts(k.motion, k.speed, k.detect_force, k.latency, k.brake,
+                                           k.after, k.retract_speed, &AxisText);
   WithKwargNames(
       [&] { cli::AddMotionAxes(m, AxisText(k.depth), AxisText(k.decel), kind, rnd, plan); });
   if (!k.axes.is_none())
