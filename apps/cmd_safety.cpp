@@ -344,14 +344,7 @@ void LimitSetup(const LimitArgs& a, MotionKind motion, Scenario& sc, LimitOption
   }
   if (a.decel.empty()) throw InputError("--decel is required (by --motion decel)");
   sc.robot.decel = ParseDecel(a.decel, "--decel");
-  if (!a.max_depth.empty() && !a.max_speed.empty())
-    throw InputError("--max-depth and --max-speed are mutually exclusive");
-  if (!a.max_depth.empty())
-    lim.max_depth = RequirePositive(ParseLength(a.max_depth, "--max-depth"), "--max-depth");
-  if (!a.max_speed.empty()) {
-    const double v = RequirePositive(ParseNumber(a.max_speed, "--max-speed", "m/s"), "--max-speed");
-    lim.max_depth = v * v / (2 * sc.robot.decel);
-  }
+  lim.max_depth = ParseLimitMaxDepth(a.max_depth, a.max_speed, sc.robot.decel, lim.max_depth);
 }
 
 // "a hair beyond" / "no verdict beyond" line of a search's bound; `x` formats a value.
