@@ -64,6 +64,14 @@ int DetectMotion(MotionTrack& tr, double t, Sink& events) {
   return 1;
 }
 
+/// Unilateral contact's witness crossed at t: contact lost or regained (both models).
+template <class Sink>
+int ToggleContact(bool& pushing, double t, Sink& events) {
+  pushing = !pushing;
+  events.push_back({t, pushing ? Event::Kind::kContactRegained : Event::Kind::kContactLost, -1});
+  return 1;
+}
+
 /// Consistent motion modes at t: a detection already reached (F(t) >= F_det, e.g. at
 /// t = 0) happens now; a break already due (t_r = t_det with no latency) is taken now.
 /// `force()` is the contact force at t in the current modes. Returns the switches made.

@@ -155,10 +155,7 @@ struct PmlaSystem {
         ElbowReset(t, x, events);
         return 1;
       case Reset::kContact:
-        m.pushing = !m.pushing;
-        events.push_back(
-            {t, m.pushing ? Event::Kind::kContactRegained : Event::Kind::kContactLost, -1});
-        return 1;
+        return ToggleContact(m.pushing, t, events);
     }
     return 0;
   }
