@@ -70,7 +70,7 @@ ModelFigures MeasureModel(ModelKind kind, int reps) {
   SimOptions opt;
   opt.rtol = 1e-6;
   opt.output_dt = 1e-3;
-  Workspace ws;
+  SimData ws;
   opt.store_samples = true;
   if (Simulate(params, sc, opt, ws).status != SimStatus::kOk)
     throw CliExit(3, "bench: the default scenario failed: " + ws.result.message);
@@ -109,7 +109,7 @@ nlohmann::json RealtimeFigures(int runs) {
   const RobotMotion motion =
       RobotMotion::Reactive({.speed = 0.25, .detect_force = 25, .latency = 0.01, .brake = 3.0});
   const Scenario sc{.robot = motion, .contact = Contact::kUnilateral};
-  Workspace ws;
+  SimData ws;
   SimOptions opt;
   opt.store_samples = false;
   const SimResult& res = Simulate(ModelParams(ModelKind::kPmla), sc, opt, ws);

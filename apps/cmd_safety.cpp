@@ -274,7 +274,7 @@ void RunAssess(const AssessArgs& a) {
   (void)ResolveRegion(iso, opt);  // bad region/site/area: fail before loading parameters
   const ModelParams params = LoadModelParams(kind, a.params, a.sets);
 
-  Workspace ws;
+  SimData ws;
   const Assessment as = Assess(params, sc, iso, opt, ws);
   if (as.status != SimStatus::kOk) {
     SimResult failed;
@@ -417,7 +417,7 @@ void RunLimit(const LimitArgs& a) {
   (void)ResolveRegion(iso, opt);
   const ModelParams params = LoadModelParams(kind, a.params, a.sets);
 
-  Workspace ws;
+  SimData ws;
   const bool by_speed = motion == MotionKind::kReactive;
   const LimitResult lr = by_speed ? LimitSpeed(params, sc, iso, opt, lim, {}, ws)
                                   : LimitDepth(params, sc, iso, opt, lim, {}, ws);

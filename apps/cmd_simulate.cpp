@@ -86,7 +86,7 @@ void RegisterSimulate(CLI::App& app) {
     const ModelParams params = LoadModelParams(kind, a->params, a->sets);
     RefuseOutputIsInput(a->output, "--output", {a->params});
 
-    Workspace ws;
+    SimData ws;
     const SimResult& res = Simulate(params, sc, opt, ws);
     ThrowIfFailed(res);
     WarnRun(kind, sc, res.metrics);

@@ -240,7 +240,7 @@ std::uint64_t RunRows(const SweepSetup& s, const MpiJob& job, const SweepRunOpti
     return failed;
   }
   struct Scratch {
-    Workspace ws;
+    SimData ws;
     std::vector<SweepRow> rows;
   };
   std::vector<Scratch> scratch(static_cast<std::size_t>(s.threads));

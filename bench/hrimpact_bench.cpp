@@ -47,8 +47,8 @@ void BM_Simulate(benchmark::State& state, ModelKind kind, bool samples) {
   opt.rtol = 1e-6;
   opt.output_dt = 1e-3;
   opt.store_samples = samples;
-  Workspace ws;
-  Simulate(params, sc, opt, ws);  // grow the workspace
+  SimData ws;
+  Simulate(params, sc, opt, ws);  // grow the SimData
   for (auto _ : state) {
     const SimResult& r = Simulate(params, sc, opt, ws);
     benchmark::DoNotOptimize(r.metrics.peak_force);
@@ -98,7 +98,7 @@ void BM_StepperFloor(benchmark::State& state, ModelKind kind) {
   SimOptions opt;
   opt.rtol = 1e-6;
   opt.store_samples = false;
-  Workspace ws;
+  SimData ws;
   const int steps = static_cast<int>(Simulate(p, sc, opt, ws).metrics.steps);
   long evals = 0;
   for (auto _ : state) {

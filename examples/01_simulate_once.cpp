@@ -7,7 +7,7 @@ int main() {
   hrimpact::Scenario scenario;
   scenario.robot = {.depth = 0.020, .decel = 3.0};  // stop 20 mm deep, braking at 3 m/s^2
 
-  hrimpact::Workspace ws;
+  hrimpact::SimData ws;
   const hrimpact::SimResult& r =
       hrimpact::Simulate(hrimpact::ModelParams(hrimpact::PmlaParams{}), scenario, {}, ws);
   if (r.status != hrimpact::SimStatus::kOk) {

@@ -16,7 +16,7 @@ int main() {
   hrimpact::SimOptions options;
   options.output_dt = 0.02;
 
-  hrimpact::Workspace ws;
+  hrimpact::SimData ws;
   const auto& r = hrimpact::Simulate(params, sc, options, ws);
   std::printf("   t [ms]   force [N]  disp [mm]  mode\n");
   for (const auto& s : r.samples)

@@ -28,7 +28,7 @@ int main() {
   hrimpact::AssessOptions opt;
   opt.region = "lower-arm";
   opt.area = 2.0;  // [cm^2]: adds the pressure criteria
-  hrimpact::Workspace ws;
+  hrimpact::SimData ws;
 
   hrimpact::Scenario decel;
   decel.robot = hrimpact::RobotMotion::Decel(0.02, 3.0);  // 20 mm, 3 m/s^2

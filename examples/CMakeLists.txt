@@ -1,6 +1,6 @@
 # A ladder of small programs, one idea each. Each prints deterministic numbers; ctest
 # diffs the output against the expected file beside it (as SUNDIALS does).
-foreach(ex 01_simulate_once 02_workspace_loop 03_param_file 04_fit 05_sweep 06_assess 07_report
+foreach(ex 01_simulate_once 02_sim_data_loop 03_param_file 04_fit 05_sweep 06_assess 07_report
            08_realtime_session)
   add_executable(${ex} ${ex}.cpp)
   target_link_libraries(${ex} PRIVATE hrimpact::hrimpact)

@@ -53,7 +53,7 @@ pb::object Judged(F&& judge) {
   std::string message, json;
   {
     pb::gil_scoped_release nogil;
-    Workspace ws;
+    SimData ws;
     json = judge(ws, status, message);
   }
   if (status != SimStatus::kOk) RaiseSimulationError(status, message);
@@ -91,7 +91,7 @@ void RegisterAssess(pb::module_& m) {
           sc.t_end = cli::EndTimeOrSettled(!t_end.is_none(), FlagText(t_end), sc.robot);
           return 0;
         });
-        return Judged([&](Workspace& ws, SimStatus& status, std::string& message) {
+        return Judged([&](SimData& ws, SimStatus& status, std::string& message) {
           const Assessment a = Assess(s.params, sc, s.iso, s.options, ws);
           status = a.status;
           message = a.message;
@@ -129,7 +129,7 @@ void RegisterAssess(pb::module_& m) {
                                                   sc.robot.decel, lim.max_depth);
           return 0;
         });
-        return Judged([&](Workspace& ws, SimStatus& status, std::string& message) {
+        return Judged([&](SimData& ws, SimStatus& status, std::string& message) {
           const LimitResult r = LimitDepth(s.params, sc, s.iso, s.options, lim, {}, ws);
           status = r.status;
           message = r.message;

@@ -16,10 +16,10 @@ namespace hrimpact::py {
 
 namespace {
 
-// One workspace per Python thread: repeated calls do not allocate the integrator's
-// buffers again (the library's Workspace is per-thread scratch).
-Workspace& ThreadWorkspace() {
-  static thread_local Workspace ws;
+// One SimData per Python thread: repeated calls do not allocate the integrator's
+// buffers again (the library's SimData is per-thread scratch).
+SimData& ThreadSimData() {
+  static thread_local SimData ws;
   return ws;
 }
 
@@ -106,7 +106,7 @@ std::unique_ptr<PyResult> RunSimulate(const SimulateKwargs& k, const double* tim
   opt.rtol = k.rtol;
   opt.output_dt = k.dt;
   opt.store_samples = k.samples;
-  Workspace& ws = ThreadWorkspace();
+  SimData& ws = ThreadSimData();
   {
     pb::gil_scoped_release nogil;
     const SimResult& res =

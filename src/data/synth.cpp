@@ -88,7 +88,7 @@ std::vector<SynthExperiment> Synthesize(const SynthOptions& o) {
 
   Gauss g(o.seed);
   std::vector<SynthExperiment> out;
-  Workspace ws;
+  SimData ws;
   std::vector<double> times;
   std::vector<Sample> samples;
   const double dt = 1.0 / o.rate;

@@ -63,10 +63,10 @@ std::string_view EventKindName(Event::Kind k) {
   return "unknown";
 }
 
-Workspace::Workspace() = default;
-Workspace::~Workspace() = default;
-Workspace::Workspace(Workspace&&) noexcept = default;
-Workspace& Workspace::operator=(Workspace&&) noexcept = default;
+SimData::SimData() = default;
+SimData::~SimData() = default;
+SimData::SimData(SimData&&) noexcept = default;
+SimData& SimData::operator=(SimData&&) noexcept = default;
 
 std::string ValidateDepthDecel(double depth, double decel) {
   auto bad = [](double v) { return !std::isfinite(v) || v <= 0; };
@@ -113,7 +113,7 @@ static std::string ValidateOptions(const SimOptions& o) {
 }
 
 const SimResult& Simulate(const ModelParams& params, const Scenario& scenario,
-                          const SimOptions& options, Workspace& ws) {
+                          const SimOptions& options, SimData& ws) {
   SimResult& res = ws.result;
   res.status = SimStatus::kOk;
   res.message.clear();

@@ -8,7 +8,7 @@
 namespace hrimpact {
 
 const SimResult& SimulateAt(const ModelParams& params, const Scenario& scenario,
-                            const SimOptions& options, Workspace& ws, std::span<const double> times,
+                            const SimOptions& options, SimData& ws, std::span<const double> times,
                             std::vector<Sample>& out) {
   out.clear();
   // Pre-contact times: the arm at rest, the robot approaching at v_init (gap = s < 0).

@@ -193,7 +193,7 @@ Criterion::Criterion(const Campaign& campaign, std::vector<std::size_t> experime
 
 ExperimentRun SimulateExperiment(const ModelParams& params, const Scenario& scenario,
                                  std::span<const double> times, const SimOptions& options,
-                                 Workspace& ws, std::vector<Sample>& samples) {
+                                 SimData& ws, std::vector<Sample>& samples) {
   ExperimentRun run;
   SimOptions o = options;
   for (;;) {

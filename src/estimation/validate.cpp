@@ -51,7 +51,7 @@ void Finish(ValidationStats& s) {
 ValidationReport Validate(const Campaign& c, const ModelParams& params,
                           const std::vector<std::string>& train, Contact contact) {
   ValidationReport rep;
-  Workspace ws;
+  SimData ws;
   std::vector<Sample> samples;
   SimOptions opt;
   opt.store_samples = false;

@@ -51,13 +51,13 @@ struct Engine::Impl {
   // Built-in motions: the session restarts the integrator at every tick, which moves
   // the results with the communication step (about 1e-6 relative); re-simulating from
   // contact to each communication point with the batch engine does not.
-  Workspace ws;
+  SimData ws;
   std::vector<Sample> samples;
   double t = 0;
 };
 
 namespace {
-std::string AdvanceBuiltIn(const FmuConfig& c, double t, Workspace& ws,
+std::string AdvanceBuiltIn(const FmuConfig& c, double t, SimData& ws,
                            std::vector<Sample>& samples, Outputs& out) {
   Scenario sc{.robot = c.Robot(), .contact = c.contact, .t_end = std::max(t, 1e-12)};
   SimOptions opt;

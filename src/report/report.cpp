@@ -31,7 +31,7 @@ using namespace detail;
 
 // ---- model evaluation on an experiment's samples -----------------------------------
 
-Traces Evaluate(const ModelParams& params, const Experiment& e, Workspace& ws) {
+Traces Evaluate(const ModelParams& params, const Experiment& e, SimData& ws) {
   Traces tr;
   for (std::size_t i = 0; i < e.t.size(); ++i) {
     if (e.t[i] < 0) continue;
@@ -121,7 +121,7 @@ Loaded LoadSection(const Section& s, std::size_t index) {
 // Validation numbers from hrimpact::Validate (the same as `hrimpact validate`); the
 // model's traces on the measured samples for the figures.
 void Validate(Loaded& L) {
-  Workspace ws;
+  SimData ws;
   L.out.title = L.title;
   L.out.model = L.campaign.model;
   Campaign sub = L.campaign;

@@ -259,7 +259,7 @@ Grid GridFromModel(const ModelParams& params, const std::string& label) {
   g.label = label;
   for (int i = 0; i <= 25; ++i) g.depths_mm.push_back(5.0 + i);
   for (int j = 0; j <= 16; ++j) g.decels.push_back(1.0 + 0.25 * j);
-  Workspace ws;
+  SimData ws;
   SimOptions opt;
   opt.store_samples = false;
   opt.output_dt = 0;

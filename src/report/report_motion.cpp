@@ -58,7 +58,7 @@ std::string MotionHtml(const ReportInput& in, const std::vector<Loaded>& secs, c
     << "<table><tr><th class=l>section</th><th class=l>model</th><th>peak force [N]</th>"
        "<th>detected [ms]</th><th>depth reached [mm]</th><th>force at t_end [N]</th>"
        "<th class=l>governing</th><th>margin [%]</th><th class=l>verdict</th></tr>\n";
-  Workspace ws;
+  SimData ws;
   for (const Loaded& L : secs) h << Row(L, Assess(L.params, sc, iso, o, ws));
   h << "</table>\n";
   return h.str();

@@ -150,7 +150,7 @@ Assessment JudgeRun(const ModelParams& params, const Scenario& sc, const SimResu
 }
 
 Assessment Assess(const ModelParams& params, const Scenario& sc, const IsoData& iso,
-                  const AssessOptions& o, Workspace& ws) {
+                  const AssessOptions& o, SimData& ws) {
   (void)ResolveRegion(iso, o);  // bad input fails before simulating
   SimOptions opt;
   opt.store_samples = false;

@@ -97,7 +97,7 @@ double ModelEffectiveMass(const ModelParams& params, double phi1, double phi2) {
 }
 
 EnergyResult EnergyTransferred(const ModelParams& params, const Scenario& scenario,
-                               const SimOptions& options, Workspace& ws, int intervals) {
+                               const SimOptions& options, SimData& ws, int intervals) {
   EnergyResult out;
   Scenario sc = scenario;
   const double t_stop = std::min(sc.robot.StopTime(), sc.t_end);

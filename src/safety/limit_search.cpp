@@ -25,7 +25,7 @@ struct Probe {
 class Search {
  public:
   Search(const ModelParams& params, const Scenario& sc, const IsoData& iso, const AssessOptions& o,
-         const LimitOptions& lim, const SimOptions& sim, Workspace& ws, LimitResult& out)
+         const LimitOptions& lim, const SimOptions& sim, SimData& ws, LimitResult& out)
       : params_(params), sc_(sc), iso_(iso), o_(o), lim_(lim), sim_(sim), ws_(ws), out_(out) {
     sim_.store_samples = false;
   }
@@ -61,7 +61,7 @@ class Search {
   const AssessOptions& o_;
   const LimitOptions& lim_;
   SimOptions sim_;
-  Workspace& ws_;
+  SimData& ws_;
   LimitResult& out_;
 };
 
@@ -79,7 +79,7 @@ double NextTrial(const Probe& lo, const Probe& hi, double g_lo, double g_hi, int
 // fills out.bound, verdict, at, beyond; returns the PASS value found (nullopt otherwise).
 std::optional<double> LargestPass(const ModelParams& params, const Scenario& scenario,
                                   const IsoData& iso, const AssessOptions& options,
-                                  const LimitOptions& lim, const SimOptions& sim, Workspace& ws,
+                                  const LimitOptions& lim, const SimOptions& sim, SimData& ws,
                                   double x_max, LimitResult& out) {
   if (!(lim.rel_tol > 0 && lim.rel_tol < 1))
     throw InputError(fmt::format("rel_tol: must be in (0, 1) (got {})", lim.rel_tol));
@@ -162,7 +162,7 @@ std::string_view LimitSearchedName(LimitSearched s) {
 
 LimitResult LimitDepth(const ModelParams& params, const Scenario& scenario, const IsoData& iso,
                        const AssessOptions& options, const LimitOptions& lim, const SimOptions& sim,
-                       Workspace& ws) {
+                       SimData& ws) {
   if (!std::isfinite(lim.max_depth) || lim.max_depth <= 0)
     throw InputError(fmt::format("max_depth: must be a finite number > 0 (got {})", lim.max_depth));
   if (scenario.robot.kind != MotionKind::kDecel)
@@ -183,7 +183,7 @@ LimitResult LimitDepth(const ModelParams& params, const Scenario& scenario, cons
 
 LimitResult LimitSpeed(const ModelParams& params, const Scenario& scenario, const IsoData& iso,
                        const AssessOptions& options, const LimitOptions& lim, const SimOptions& sim,
-                       Workspace& ws) {
+                       SimData& ws) {
   if (!std::isfinite(lim.max_speed) || lim.max_speed <= 0 || lim.max_speed > kMaxSpeed)
     throw InputError(fmt::format("max_speed: must be a finite number in (0, {}] m/s (got {})",
                                  kMaxSpeed, lim.max_speed));

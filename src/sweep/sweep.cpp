@@ -158,7 +158,7 @@ IndexRange PartRange(std::size_t total, std::size_t k, std::size_t n) {
   return {edge(k - 1), edge(k)};
 }
 
-void RunChunk(const SweepPlan& plan, IndexRange range, Workspace& ws, std::vector<SweepRow>& rows) {
+void RunChunk(const SweepPlan& plan, IndexRange range, SimData& ws, std::vector<SweepRow>& rows) {
   SimOptions opt = plan.options;
   opt.store_samples = false;
   opt.sample_times = nullptr;
@@ -178,7 +178,7 @@ void RunChunk(const SweepPlan& plan, IndexRange range, Workspace& ws, std::vecto
 std::vector<SweepRow> RunChunk(const SweepPlan& plan, IndexRange range) {
   std::vector<SweepRow> rows;
   rows.reserve(range.end > range.begin ? range.end - range.begin : 0);
-  Workspace ws;
+  SimData ws;
   RunChunk(plan, range, ws, rows);
   return rows;
 }
@@ -244,7 +244,7 @@ void RunSweepFormatted(
   std::atomic<bool> stop{false};
 
   auto worker = [&] {
-    Workspace ws;
+    SimData ws;
     Block b;
     while (!stop.load()) {
       const std::size_t c = next.fetch_add(1);

@@ -24,7 +24,7 @@ TEST(CliBench, JsonCountsMatchTheSimulation) {
     SimOptions opt;
     opt.rtol = 1e-6;
     opt.store_samples = false;
-    Workspace ws;
+    SimData ws;
     const Metrics& ref =
         Simulate(ModelParams(kind), Scenario{.robot = {.depth = 0.02, .decel = 3.0}}, opt, ws)
             .metrics;

@@ -56,7 +56,7 @@ TEST(FmuMotion, ReactiveEqualsSimulateAtEveryStepSize) {
                                       .brake = 4,
                                       .after = AfterStop::kRetract});
     sc.contact = *ParseContact(contact);
-    Workspace ws;
+    SimData ws;
     const SimResult& ref = Simulate(ModelParams(ModelKind::kHuman), sc, {}, ws);
     ASSERT_EQ(ref.status, SimStatus::kOk) << ref.message;
     for (double h : {1e-3, 1e-2}) {

@@ -161,7 +161,7 @@ TEST(SafetyCli, LimitJsonKeysAndNullWhenNotReached) {
   EXPECT_NEAR(r["speed"].get<double>(), std::sqrt(2 * 5 * h), 1e-12);
   EXPECT_LE(r["peak_force"].get<double>(), 72);
   // Independent check at the reported depth and 0.5 % above it (the limit is crossed).
-  hrimpact::Workspace ws;
+  hrimpact::SimData ws;
   hrimpact::Scenario sc;
   sc.robot = {.depth = h * 1.005, .decel = 5};
   hrimpact::SimOptions opt;

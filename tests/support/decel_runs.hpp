@@ -12,7 +12,7 @@ inline SimResult SimulateDecel(const ModelParams& params, double depth, double d
   Scenario sc;
   sc.robot = RobotMotion::Decel(depth, decel);
   sc.t_end = t_end;
-  Workspace ws;
+  SimData ws;
   return Simulate(params, sc, options, ws);
 }
 

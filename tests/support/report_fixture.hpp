@@ -26,7 +26,7 @@ inline void WriteCampaign(const fs::path& dir, const ModelParams& params,
   fs::create_directories(dir);
   const bool pmla = params.kind() == ModelKind::kPmla;
   std::string toml = fmt::format("model = \"{}\"\nsynthetic = true\n", pmla ? "pmla" : "human");
-  Workspace ws;
+  SimData ws;
   for (double h : depths_mm)
     for (double a : decels) {
       const std::string name = fmt::format("h{:g}_a{:g}", h, a);

@@ -221,7 +221,7 @@ const SimResult& RunRequest(const Request& req) {
   SimOptions opt;
   opt.output_dt = req.dt;
   opt.rtol = req.rtol;
-  const SimResult& res = Simulate(req.params, req.scenario, opt, SharedWorkspace());
+  const SimResult& res = Simulate(req.params, req.scenario, opt, SharedSimData());
   cli::ThrowIfFailed(res);
   SampleStore& st = Store();
   st.count = res.samples.size();

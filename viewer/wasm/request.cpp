@@ -59,8 +59,8 @@ std::string FieldText(const json& req, const char* key) {
 
 ModelKind RequireModel(const std::string& name) { return cli::ParseModelFlag(name); }
 
-Workspace& SharedWorkspace() {
-  static Workspace ws;
+SimData& SharedSimData() {
+  static SimData ws;
   return ws;
 }
 

@@ -68,7 +68,7 @@ ModelParams LoadParams(ModelKind kind, const nlohmann::json& req);
 /// "pmla" / "human", else InputError.
 ModelKind RequireModel(const std::string& name);
 
-/// One workspace for the page (single-threaded), so repeated calls do not allocate.
-Workspace& SharedWorkspace();
+/// One SimData for the page (single-threaded), so repeated calls do not allocate.
+SimData& SharedSimData();
 
 }  // namespace hrimpact::wasm

@@ -1,8 +1,8 @@
-// Hybrid simulation of one impact: scenario, options, workspace, result (docs/model.md §1–§4, §7).
+// Hybrid simulation of one impact: scenario, options, per-thread data, result (docs/model.md §1–§4, §7).
 //
-// Usage (allocation-free in a loop once the workspace has grown to size):
+// Usage (allocation-free in a loop once the SimData has grown to size):
 //
-//   hrimpact::Workspace ws;
+//   hrimpact::SimData ws;
 //   hrimpact::Scenario sc{.robot = {.depth = 0.02, .decel = 3.0}};
 //   const hrimpact::SimResult& res = hrimpact::Simulate(params, sc, {}, ws);
 //   if (res.status == hrimpact::SimStatus::kOk) use(res.metrics.peak_force);
@@ -132,7 +132,7 @@ struct Event {
 };
 std::string_view EventKindName(Event::Kind k);
 
-/// Result of Simulate(); lives in the workspace and is overwritten by the next call.
+/// Result of Simulate(); lives in the SimData and is overwritten by the next call.
 struct SimResult {
   SimStatus status = SimStatus::kOk;
   std::string message;  ///< empty when kOk; otherwise the cause and the time
@@ -143,19 +143,19 @@ struct SimResult {
 
 /// Per-thread scratch: holds the result buffers so that repeated simulations do not
 /// allocate. Not shareable between threads; cheap to create.
-class Workspace {
+class SimData {
  public:
-  Workspace();
-  ~Workspace();
-  Workspace(Workspace&&) noexcept;
-  Workspace& operator=(Workspace&&) noexcept;
+  SimData();
+  ~SimData();
+  SimData(SimData&&) noexcept;
+  SimData& operator=(SimData&&) noexcept;
   SimResult result;
 };
 
 /// Simulates one impact of `params`' model in `scenario`. Never throws on numerical
 /// failure: the status says what happened. Invalid input gives kInvalidInput.
 const SimResult& Simulate(const ModelParams& params, const Scenario& scenario,
-                          const SimOptions& options, Workspace& ws);
+                          const SimOptions& options, SimData& ws);
 
 /// The one check of a robot motion, for every command that takes one (simulate, sweep
 /// axes, synth, assess, limit): stop depth h in (0, kMaxStopDepth] m, deceleration a in
@@ -173,7 +173,7 @@ std::string ValidateScenario(const Scenario& scenario);
 /// > scenario.t_end are not allowed). `out` receives one Sample per time; metrics are
 /// those of Simulate() over [0, t_end]. Returns the result (its samples are not used).
 const SimResult& SimulateAt(const ModelParams& params, const Scenario& scenario,
-                            const SimOptions& options, Workspace& ws, std::span<const double> times,
+                            const SimOptions& options, SimData& ws, std::span<const double> times,
                             std::vector<Sample>& out);
 
 }  // namespace hrimpact

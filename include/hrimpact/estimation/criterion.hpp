@@ -53,7 +53,7 @@ Weights ParseWeights(const std::string& text, std::string_view flag);
 
 /// One experiment simulated at its measured times: the outcome of SimulateExperiment().
 struct ExperimentRun {
-  const SimResult* result = nullptr;  ///< the last attempt's result (lives in the workspace)
+  const SimResult* result = nullptr;  ///< the last attempt's result (lives in the SimData)
   int attempts = 0;                   ///< simulations run: 1, or 2 after a retry
   double rtol = 0;                    ///< relative tolerance of the last attempt
   /// The simulation succeeded and gave one sample per requested time.
@@ -67,11 +67,11 @@ struct ExperimentRun {
 /// retried. `samples` receives one Sample per time when `ok`.
 ExperimentRun SimulateExperiment(const ModelParams& params, const Scenario& scenario,
                                  std::span<const double> times, const SimOptions& options,
-                                 Workspace& ws, std::vector<Sample>& samples);
+                                 SimData& ws, std::vector<Sample>& samples);
 
 /// Per-thread scratch for criterion evaluations.
 struct CriterionScratch {
-  Workspace ws;
+  SimData ws;
   std::vector<Sample> samples;
   std::vector<double> times;
   long simulations = 0;         ///< simulations run with this scratch

@@ -4,7 +4,7 @@
 //
 //   hrimpact::IsoData iso = hrimpact::LoadIsoData(hrimpact::DefaultIsoDataPath());
 //   hrimpact::AssessOptions o{.region = "lower-arm", .area = 0.2};
-//   hrimpact::Workspace ws;
+//   hrimpact::SimData ws;
 //   hrimpact::Assessment a = hrimpact::Assess(params, scenario, iso, o, ws);
 //   if (a.verdict == hrimpact::Verdict::kPass) ...;
 //   std::string json = hrimpact::AssessmentJson(a);  // the `assess --json` object
@@ -147,7 +147,7 @@ Assessment JudgeRun(const ModelParams& params, const Scenario& scenario, const S
 /// criteria (energy transferred against the governing ISO energy limit, and its density
 /// against the soft-tissue threshold) when options.energy.
 Assessment Assess(const ModelParams& params, const Scenario& scenario, const IsoData& iso,
-                  const AssessOptions& options, Workspace& ws);
+                  const AssessOptions& options, SimData& ws);
 
 /// The `assess --json` object of an assessment (pretty-printed with `indent` >= 0).
 std::string AssessmentJson(const Assessment& a, int indent = 2);
@@ -223,7 +223,7 @@ struct LimitOptions {
 /// end has no verdict) until its width is <= rel_tol x depth.
 LimitResult LimitDepth(const ModelParams& params, const Scenario& scenario, const IsoData& iso,
                        const AssessOptions& options, const LimitOptions& limit,
-                       const SimOptions& sim, Workspace& ws);
+                       const SimOptions& sim, SimData& ws);
 
 /// The largest contact speed v in (0, max_speed] of the scenario's reactive motion whose
 /// full verdict (as LimitDepth's) is PASS, for its detection threshold, latency, braking
@@ -232,7 +232,7 @@ LimitResult LimitDepth(const ModelParams& params, const Scenario& scenario, cons
 /// InputError ("motion: ...") unless the motion is reactive.
 LimitResult LimitSpeed(const ModelParams& params, const Scenario& scenario, const IsoData& iso,
                        const AssessOptions& options, const LimitOptions& limit,
-                       const SimOptions& sim, Workspace& ws);
+                       const SimOptions& sim, SimData& ws);
 
 /// The `limit --json` object.
 std::string LimitJson(const LimitResult& r, int indent = 2);

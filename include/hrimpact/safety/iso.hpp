@@ -147,7 +147,7 @@ struct EnergyResult {
   double work = 0;  ///< [J]
 };
 EnergyResult EnergyTransferred(const ModelParams& params, const Scenario& scenario,
-                               const SimOptions& options, Workspace& ws, int intervals = 20000);
+                               const SimOptions& options, SimData& ws, int intervals = 20000);
 
 /// Soft-tissue injury threshold on the impact energy density of the source paper's research
 /// group (B. Povše et al., BioRob 2010, after DLR) [J/cm^2].

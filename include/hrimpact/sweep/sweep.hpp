@@ -12,7 +12,7 @@
 //   plan.base = hrimpact::ModelParams(hrimpact::ModelKind::kPmla);
 //   plan.axes = {{"depth", 0.005, 0.03, 0.005}, {"decel", 1, 5, 1}, {"Kr", 4000, 6000, 500}};
 //   std::vector<hrimpact::SweepRow> rows;
-//   hrimpact::Workspace ws;
+//   hrimpact::SimData ws;
 //   hrimpact::RunChunk(plan, {0, plan.size()}, ws, rows);
 #pragma once
 
@@ -103,8 +103,8 @@ IndexRange PartRange(std::size_t total, std::size_t k, std::size_t n);
 /// Simulates the plan's scenarios `range` in index order, appending one row each to
 /// `rows`. Does not allocate per scenario beyond `rows`' growth (reserve it). The plan
 /// must be valid (Validate()); invalid parameter values give rows with kInvalidInput.
-void RunChunk(const SweepPlan& plan, IndexRange range, Workspace& ws, std::vector<SweepRow>& rows);
-/// Convenience: the rows of `range` with a fresh workspace.
+void RunChunk(const SweepPlan& plan, IndexRange range, SimData& ws, std::vector<SweepRow>& rows);
+/// Convenience: the rows of `range` with a fresh SimData.
 std::vector<SweepRow> RunChunk(const SweepPlan& plan, IndexRange range);
 
 /// An extra CSV column computed from a row (e.g. a later `--region R` pass/fail).

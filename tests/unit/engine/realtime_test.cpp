@@ -31,7 +31,7 @@ TEST(Realtime, ReplayOfProfileKnotsEqualsBatchAtEveryKnot) {
     for (Contact c : {Contact::kBilateral, Contact::kUnilateral}) {
       const ProfileKnots k = SomeProfile();
       Scenario sc{.robot = RobotMotion::Profile(k), .contact = c, .t_end = k.t.back()};
-      Workspace ws;
+      SimData ws;
       std::vector<Sample> batch;
       const SimResult& res = SimulateAt(ModelParams(kind), sc, {}, ws, k.t, batch);
       ASSERT_EQ(res.status, SimStatus::kOk) << res.message;
@@ -100,7 +100,7 @@ TEST(Realtime, UnilateralStartsAwayAndRendersScaledClampedForce) {
 TEST(Realtime, BuiltInMotionAdvancedInStepsMatchesBatch) {
   const ReactiveParams rp{.speed = 0.3, .detect_force = 25, .latency = 0.008, .brake = 4};
   Scenario sc{.robot = RobotMotion::Reactive(rp), .t_end = 0.3};
-  Workspace ws;
+  SimData ws;
   SimOptions opt;
   opt.store_samples = false;
   const Metrics mb = Simulate(ModelParams(ModelKind::kPmla), sc, opt, ws).metrics;
@@ -135,7 +135,7 @@ TEST(Realtime, BuiltInTicksAtAnyTimeFollowTheBatchSteps) {
     Scenario sc{.robot = motion, .t_end = 0.3};
     SimOptions opt;
     opt.output_dt = 0.7e-3;  // ticks at no knot or break of either motion
-    Workspace ws;
+    SimData ws;
     const SimResult& batch = Simulate(ModelParams(ModelKind::kPmla), sc, opt, ws);
     ASSERT_EQ(batch.status, SimStatus::kOk);
     RealtimeSession s({.params = ModelParams(ModelKind::kPmla), .motion = motion});

@@ -1,4 +1,4 @@
-// Zero heap allocations per simulation once a workspace exists.
+// Zero heap allocations per simulation once a SimData exists.
 //
 // The global operator new/delete are replaced by counting versions. The count is only
 // read around the code under test, so other tests in this binary are unaffected (they
@@ -59,21 +59,21 @@ struct AllocCase {
 
 class AllocTest : public ::testing::TestWithParam<AllocCase> {};
 
-TEST_P(AllocTest, NoAllocationOnceTheWorkspaceHasGrown) {
+TEST_P(AllocTest, NoAllocationOnceTheSimDataHasGrown) {
   const AllocCase c = GetParam();
   const ModelParams params(c.kind);
   SimOptions opt;
   opt.rtol = 1e-6;
   opt.store_samples = c.samples;
-  Workspace ws;
-  // Warm-up: the first calls grow the workspace's sample and event buffers.
+  SimData ws;
+  // Warm-up: the first calls grow the SimData's sample and event buffers.
   Scenario warm{.robot = {.depth = 0.03, .decel = 1.0}, .contact = c.contact, .t_end = 0.5};
   ASSERT_EQ(Simulate(params, warm, opt, ws).status, SimStatus::kOk);
 
-  // The counter works: a fresh workspace must allocate when it stores samples/events.
+  // The counter works: a fresh SimData must allocate when it stores samples/events.
   if (c.samples) {
     const long fresh = AllocationsDuring([&] {
-      Workspace ws2;
+      SimData ws2;
       Simulate(params, warm, opt, ws2);
     });
     EXPECT_GT(fresh, 0);
@@ -118,7 +118,7 @@ TEST(AllocTest, FailureMessageDoesNotLeakIntoLaterRuns) {
   const ModelParams params(ModelKind::kPmla);
   SimOptions opt;
   opt.rtol = 1e-6;
-  Workspace ws;
+  SimData ws;
   Scenario ok{.robot = {.depth = 0.02, .decel = 3.0}};
   Simulate(params, ok, opt, ws);
   Scenario bad{.robot = {.depth = -1.0, .decel = 3.0}};

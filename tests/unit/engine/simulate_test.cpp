@@ -29,7 +29,7 @@ void ExpectRel(double value, double expected, double rel, const char* what) {
 
 // docs/model.md §8, to 0.05 %.
 TEST(Conformance, PmlaH20A3) {
-  Workspace ws;
+  SimData ws;
   const auto& r = Simulate(ModelParams(PmlaParams{}), MakeScenario(0.020, 3.0), {}, ws);
   ASSERT_EQ(r.status, SimStatus::kOk) << r.message;
   ExpectRel(r.metrics.peak_force, 35.656, 5e-4, "peak F");
@@ -40,7 +40,7 @@ TEST(Conformance, PmlaH20A3) {
 }
 
 TEST(Conformance, HumanH20A3) {
-  Workspace ws;
+  SimData ws;
   const auto& r = Simulate(ModelParams(HumanParams{}), MakeScenario(0.020, 3.0), {}, ws);
   ASSERT_EQ(r.status, SimStatus::kOk) << r.message;
   ExpectRel(r.metrics.peak_force, 50.800, 5e-4, "peak F");
@@ -67,7 +67,7 @@ TEST(Robot, StopsAtDepth) {
 }
 
 TEST(Robot, SimulationRecordsStopEvent) {
-  Workspace ws;
+  SimData ws;
   const auto sc = MakeScenario(0.01, 2.0);
   const auto& r = Simulate(ModelParams(PmlaParams{}), sc, {}, ws);
   ASSERT_EQ(r.status, SimStatus::kOk);
@@ -85,7 +85,7 @@ TEST(Robot, SimulationRecordsStopEvent) {
 TEST(Analytic, StuckPmlaFollowsRobot) {
   PmlaParams p;
   p.Kcoul = 1e9;
-  Workspace ws;
+  SimData ws;
   const auto sc = MakeScenario(0.03, 2.0);
   const auto& r = Simulate(ModelParams(p), sc, {}, ws);
   ASSERT_EQ(r.status, SimStatus::kOk);
@@ -111,7 +111,7 @@ TEST(Analytic, StuckHumanFollowsRobot) {
   HumanParams p;
   p.K1 = 1e9;
   p.K2 = 1e9;
-  Workspace ws;
+  SimData ws;
   const auto sc = MakeScenario(0.02, 3.0);
   const auto& r = Simulate(ModelParams(p), sc, {}, ws);
   ASSERT_EQ(r.status, SimStatus::kOk);
@@ -138,7 +138,7 @@ TEST(Analytic, FrictionlessPmlaIsForcedOscillator) {
   SimOptions opt;
   opt.rtol = 1e-10;
   opt.output_dt = 1e-4;
-  Workspace ws;
+  SimData ws;
   const auto& r = Simulate(ModelParams(p), sc, opt, ws);
   ASSERT_EQ(r.status, SimStatus::kOk) << r.message;
   const double w = std::sqrt(p.Kr * p.r * p.r / p.J);
@@ -181,7 +181,7 @@ TEST(Energy, PmlaBalanceHolds) {
     opt.track_energy = true;
     opt.store_samples = false;
     opt.rtol = 1e-10;
-    Workspace ws;
+    SimData ws;
     const auto& r = Simulate(ModelParams(p), MakeScenario(k.h, k.a, k.c, 0.3), opt, ws);
     ASSERT_EQ(r.status, SimStatus::kOk) << r.message;
     const Metrics& m = r.metrics;
@@ -200,7 +200,7 @@ TEST(Events, StickToSlipTimeMatchesBisection) {
   for (double a : {1.0, 3.0, 5.0}) {
     PmlaParams p;
     const auto sc = MakeScenario(0.02, a);
-    Workspace ws;
+    SimData ws;
     const auto& r = Simulate(ModelParams(p), sc, {}, ws);
     ASSERT_EQ(r.status, SimStatus::kOk);
     ASSERT_FALSE(r.events.empty());
@@ -224,7 +224,7 @@ TEST(Events, StickToSlipTimeMatchesBisection) {
 // Every slip→stick event has ω = 0 and a torque inside the static limit right after.
 TEST(Events, SlipToStickIsConsistent) {
   PmlaParams p;
-  Workspace ws;
+  SimData ws;
   SimOptions opt;
   opt.output_dt = 1e-5;
   const auto& r = Simulate(ModelParams(p), MakeScenario(0.03, 2.0), opt, ws);
@@ -246,7 +246,7 @@ TEST(Convergence, HalvingRtol) {
       o1.rtol = rtol;
       o2.rtol = rtol / 2;
       o1.store_samples = o2.store_samples = false;
-      Workspace ws;
+      SimData ws;
       const double f1 =
           Simulate(ModelParams(kind), MakeScenario(0.02, 3.0), o1, ws).metrics.peak_force;
       const double f2 =
@@ -264,7 +264,7 @@ TEST(Metrics, IndependentOfOutputRate) {
     coarse.output_dt = 2e-2;
     fine.output_dt = 1e-5;
     none.store_samples = false;
-    Workspace w1, w2, w3;
+    SimData w1, w2, w3;
     const auto sc = MakeScenario(0.025, 4.0, Contact::kUnilateral);
     const auto& a = Simulate(ModelParams(kind), sc, coarse, w1);
     const auto& b = Simulate(ModelParams(kind), sc, fine, w2);
@@ -287,7 +287,7 @@ TEST(Metrics, IndependentOfOutputRate) {
 TEST(Contact, UnilateralNeverPulls) {
   PmlaParams p;
   p.Kcoul = 20;  // a loosely held arm swings away from the robot and loses contact
-  Workspace ws;
+  SimData ws;
   SimOptions opt;
   opt.output_dt = 1e-4;
   const auto& r = Simulate(ModelParams(p), MakeScenario(0.03, 5.0, Contact::kUnilateral), opt, ws);
@@ -314,7 +314,7 @@ TEST(Contact, UnilateralContactLossInsideOneStepIsFound) {
   h.K1 = 0.4963615101490837;
   h.K2 = 0.7410216098179543;
   h.b1 = 52.011989917840076;
-  Workspace ws;
+  SimData ws;
   SimOptions opt;
   opt.rtol = 1e-6;
   opt.output_dt = 1e-4;
@@ -377,7 +377,7 @@ TEST(Events, SameSequenceAsAFineReferenceOnFoundCases) {
     SimOptions fine = def;
     fine.rtol = 1e-8;
     fine.max_step = 1e-4;
-    Workspace ws;
+    SimData ws;
     ASSERT_EQ(Simulate(ModelParams(h), sc, fine, ws).status, SimStatus::kOk);
     const std::vector<Event> want = ws.result.events;
     ASSERT_EQ(Simulate(ModelParams(h), sc, def, ws).status, SimStatus::kOk);
@@ -392,7 +392,7 @@ TEST(Events, SameSequenceAsAFineReferenceOnFoundCases) {
 }
 
 TEST(Status, InvalidInputIsReportedNotThrown) {
-  Workspace ws;
+  SimData ws;
   Scenario sc = MakeScenario(-0.01, 3.0);
   EXPECT_EQ(Simulate(ModelParams(PmlaParams{}), sc, {}, ws).status, SimStatus::kInvalidInput);
   sc = MakeScenario(0.01, std::nan(""));
@@ -407,7 +407,7 @@ TEST(Status, InvalidInputIsReportedNotThrown) {
 TEST(Status, StepBudgetIsAStatus) {
   SimOptions opt;
   opt.max_steps = 5;
-  Workspace ws;
+  SimData ws;
   const auto& r = Simulate(ModelParams(PmlaParams{}), MakeScenario(0.02, 3.0), opt, ws);
   EXPECT_EQ(r.status, SimStatus::kTooManySteps);
   EXPECT_NE(r.message.find("t ="), std::string::npos);
@@ -432,7 +432,7 @@ TEST(Reference, WholeGridAgrees) {
     return std::size_t{0};
   };
   int rows = 0;
-  Workspace ws;
+  SimData ws;
   SimOptions opt;
   opt.store_samples = false;
   opt.rtol = 1e-10;
@@ -483,7 +483,7 @@ TEST(Events, ShortReversalExcursionDoesNotChatter) {
   for (double rtol : {1e-10, 1e-8, 1e-7, 1e-6}) {
     SimOptions opt;
     opt.rtol = rtol;
-    Workspace ws;
+    SimData ws;
     const auto& r = Simulate(ModelParams(p), MakeScenario(0.03, 5.0), opt, ws);
     ASSERT_EQ(r.status, SimStatus::kOk) << "rtol " << rtol << ": " << r.message;
     EXPECT_LE(r.metrics.switches, 6) << "rtol " << rtol;

@@ -11,7 +11,7 @@
 namespace hrimpact {
 namespace {
 
-// One workspace and one sample buffer, as a fit's thread holds them.
+// One SimData and one sample buffer, as a fit's thread holds them.
 class SimulateExperimentTest : public ::testing::Test {
  protected:
   ExperimentRun Run(const ModelParams& p, const SimOptions& o) {
@@ -25,7 +25,7 @@ class SimulateExperimentTest : public ::testing::Test {
     for (std::size_t i = 0; i < t.size(); ++i) t[i] = 0.01 * static_cast<double>(i);
     return t;
   }();
-  Workspace ws;
+  SimData ws;
   std::vector<Sample> samples;
 };
 

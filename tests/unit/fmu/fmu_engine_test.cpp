@@ -50,7 +50,7 @@ void ExpectRel(double got, double want, double tol, const char* what) {
 TEST(FmuCoSim, DecelEqualsSimulateAtEveryStepSize) {
   UnpackedFmu f = UnpackedFmu::Make("decel", "--model pmla --motion decel --depth 20mm --decel 3");
   Scenario sc{.robot = {.depth = 0.02, .decel = 3.0}};
-  Workspace ws;
+  SimData ws;
   const SimResult& ref = Simulate(ModelParams(ModelKind::kPmla), sc, {}, ws);
   ASSERT_EQ(ref.status, SimStatus::kOk);
   for (double h : {1e-3, 1e-2}) {

@@ -94,7 +94,7 @@ constexpr int kCases = 150;  // per model; each case runs a few simulations
 TEST(PropertySimulate, FiniteOutputsAndBoundedSwitches) {
   for (ModelKind kind : {ModelKind::kPmla, ModelKind::kHuman}) {
     Rng rng(kind == ModelKind::kPmla ? 20240601 : 20240602);
-    Workspace ws;
+    SimData ws;
     int ok = 0;
     for (int c = 0; c < kCases; ++c) {
       const ModelParams p = RandomParams(kind, rng);
@@ -154,7 +154,7 @@ TEST(PropertySimulate, FiniteOutputsAndBoundedSwitches) {
 // PMLA energy balance: work of the robot's torque = kinetic + damper + friction losses.
 TEST(PropertySimulate, PmlaEnergyBalance) {
   Rng rng(777);
-  Workspace ws;
+  SimData ws;
   int checked = 0;
   for (int c = 0; c < kCases; ++c) {
     const ModelParams p = RandomParams(ModelKind::kPmla, rng);
@@ -186,7 +186,7 @@ TEST(PropertySimulate, PmlaEnergyBalance) {
 TEST(PropertySimulate, MetricsIndependentOfOutputRate) {
   for (ModelKind kind : {ModelKind::kPmla, ModelKind::kHuman}) {
     Rng rng(kind == ModelKind::kPmla ? 99 : 100);
-    Workspace ws;
+    SimData ws;
     for (int c = 0; c < kCases / 3; ++c) {
       const ModelParams p = RandomParams(kind, rng);
       const Scenario sc = RandomScenario(rng);
@@ -223,7 +223,7 @@ TEST(PropertySimulate, MetricsIndependentOfOutputRate) {
 // Samples at a coarse rate are the fine run's samples at the same times (dense output).
 TEST(PropertySimulate, SamplesAgreeAcrossRates) {
   Rng rng(4242);
-  Workspace ws_fine, ws_coarse;
+  SimData ws_fine, ws_coarse;
   for (int c = 0; c < 30; ++c) {
     const ModelKind kind = c % 2 ? ModelKind::kHuman : ModelKind::kPmla;
     const ModelParams p = RandomParams(kind, rng);
@@ -268,7 +268,7 @@ TEST(PropertySimulate, StiffSlipAfterLongStickIsIntegrated) {
   small.max_step = 1e-5;
   small.max_steps = 10000000;
   small.store_samples = false;
-  Workspace ws;
+  SimData ws;
   const SimResult& ref = Simulate(ModelParams(p), sc, small, ws);
   ASSERT_EQ(ref.status, SimStatus::kOk) << ref.message;
   const Metrics want = ref.metrics;
@@ -290,7 +290,7 @@ TEST(PropertySimulate, StiffSlipAfterLongStickIsIntegrated) {
 TEST(SimFailure, EveryGuardGivesAStatusAndAMessageWithTheTime) {
   const ModelParams p(ModelKind::kPmla);
   Scenario sc;
-  Workspace ws;
+  SimData ws;
   {
     SimOptions o;
     o.max_steps = 5;
@@ -324,7 +324,7 @@ TEST(SimFailure, EveryGuardGivesAStatusAndAMessageWithTheTime) {
 }
 
 TEST(SimFailure, InvalidInputIsNotSimulated) {
-  Workspace ws;
+  SimData ws;
   ModelParams p(ModelKind::kPmla);
   p.pmla().Kr = std::nan("");
   EXPECT_EQ(Simulate(p, {}, {}, ws).status, SimStatus::kInvalidInput);

@@ -25,7 +25,7 @@ void ExpectSameMetrics(const Metrics& a, const Metrics& b, double rel) {
   near(a.stop_depth, b.stop_depth, "stop_depth");
 }
 
-const SimResult& RunSim(ModelKind kind, const Scenario& sc, Workspace& ws, SimOptions opt = {}) {
+const SimResult& RunSim(ModelKind kind, const Scenario& sc, SimData& ws, SimOptions opt = {}) {
   opt.store_samples = false;
   const SimResult& r = Simulate(ModelParams(kind), sc, opt, ws);
   EXPECT_EQ(r.status, SimStatus::kOk) << r.message;
@@ -37,7 +37,7 @@ TEST(Reactive, DetectedAtContactWithoutLatencyEqualsDecel) {
     for (Contact c : {Contact::kBilateral, Contact::kUnilateral}) {
       const double h = 0.02, a = 3.0;
       Scenario dec{.robot = {.depth = h, .decel = a}, .contact = c};
-      Workspace w1, w2;
+      SimData w1, w2;
       const Metrics md = RunSim(kind, dec, w1).metrics;
       // F(0) = br v > 0 >= F_det: detected at t = 0, braking at once at a_b = a.
       Scenario re = dec;
@@ -60,7 +60,7 @@ TEST(Reactive, DetectionTimeMatchesBisection) {
   for (ModelKind kind : {ModelKind::kPmla, ModelKind::kHuman}) {
     const ReactiveParams rp{.speed = 0.3, .detect_force = 25.0, .latency = 0.01, .brake = 4.0};
     Scenario sc{.robot = RobotMotion::Reactive(rp)};
-    Workspace ws;
+    SimData ws;
     const SimResult& r = RunSim(kind, sc, ws);
     ASSERT_TRUE(r.metrics.t_detect);
     const double td = *r.metrics.t_detect;
@@ -70,7 +70,7 @@ TEST(Reactive, DetectionTimeMatchesBisection) {
     auto force_at = [&](double t) {
       std::vector<Sample> out;
       const double times[] = {t};
-      Workspace w;
+      SimData w;
       SimulateAt(ModelParams(kind), approach, {}, w, times, out);
       return out.at(0).force;
     };
@@ -104,7 +104,7 @@ TEST(Reactive, DetectionTimeMatchesBisection) {
 TEST(Reactive, NotDetectedApproachesToTheEnd) {
   Scenario sc{.robot = RobotMotion::Reactive({.speed = 0.1, .detect_force = 1e4, .brake = 3}),
               .t_end = 0.05};
-  Workspace ws;
+  SimData ws;
   const SimResult& r = RunSim(ModelKind::kPmla, sc, ws);
   EXPECT_FALSE(r.metrics.t_detect);
   EXPECT_FALSE(r.metrics.t_stop);
@@ -120,7 +120,7 @@ TEST(Reactive, RetractWithUnilateralContactSeparates) {
                           .retract_speed = 0.2};
   for (ModelKind kind : {ModelKind::kPmla, ModelKind::kHuman}) {
     Scenario sc{.robot = RobotMotion::Reactive(rp), .contact = Contact::kUnilateral, .t_end = 0.5};
-    Workspace ws;
+    SimData ws;
     const SimResult& r = RunSim(kind, sc, ws);
     bool lost = false, full = false;
     for (const Event& e : r.events) {
@@ -157,7 +157,7 @@ ProfileKnots SampledDecel(double h, double a, int n_before, double t_end) {
 TEST(Profile, SampledFromDecelEqualsDecel) {
   for (ModelKind kind : {ModelKind::kPmla, ModelKind::kHuman}) {
     Scenario dec{.robot = {.depth = 0.02, .decel = 3.0}};
-    Workspace w1, w2;
+    SimData w1, w2;
     const Metrics md = RunSim(kind, dec, w1).metrics;
     Scenario pr = dec;
     pr.robot = RobotMotion::Profile(SampledDecel(0.02, 3.0, 12, 0.5));
@@ -171,7 +171,7 @@ TEST(Profile, EveryKnotIsABreakPoint) {
   const ProfileKnots k =
       MakeProfileKnots({0, 0.01, 0.03, 0.045, 0.08}, {0, 0.002, 0.008, 0.01, 0.012});
   Scenario sc{.robot = RobotMotion::Profile(k)};
-  Workspace ws;
+  SimData ws;
   const SimResult& r = RunSim(ModelKind::kPmla, sc, ws);
   std::vector<double> knots;
   for (const Event& e : r.events)

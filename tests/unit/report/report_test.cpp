@@ -33,7 +33,7 @@ using testing::TempDir;
 using testing::WriteText;
 
 double MaxPeak(const ModelParams& p, double h_max, double a_max) {
-  Workspace ws;
+  SimData ws;
   Scenario sc;
   sc.robot.depth = h_max;
   sc.robot.decel = a_max;

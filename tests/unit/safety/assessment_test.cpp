@@ -88,7 +88,7 @@ TEST(AssessJudge, SummaryMatchesTheFullVerdict) {
 
 TEST(AssessRun, TruncatedWindowsGiveNoVerdict) {
   const ModelParams p(ModelKind::kPmla);
-  Workspace ws;
+  SimData ws;
   Scenario sc = Settled();
   sc.t_end = 0.01;  // the robot stops at 115 ms
   const Assessment a = Assess(p, sc, Bundled(), {.region = "lower-arm"}, ws);
@@ -119,7 +119,7 @@ TEST(AssessRun, SettledWindowCoversTheMotion) {
   EXPECT_NEAR(SettledEndTime(slow), 2.0 + kSettlingTime, 1e-12);
   EXPECT_NEAR(SettledEndTime({.depth = 0.02, .decel = 3}), std::sqrt(2 * 0.02 / 3) + 0.5, 1e-12);
   const ModelParams p(ModelKind::kHuman);
-  Workspace ws;
+  SimData ws;
   Scenario sc;
   sc.robot = slow;
   sc.t_end = SettledEndTime(slow);
@@ -129,7 +129,7 @@ TEST(AssessRun, SettledWindowCoversTheMotion) {
 
 TEST(AssessRun, JointPastNinetyDegreesIsInvalid) {
   const ModelParams p(ModelKind::kPmla);
-  Workspace ws;
+  SimData ws;
   Scenario sc;
   sc.robot.decel = 5;
   sc.robot.depth = 1.5 * 1.5 / (2 * 5);  // 1.5 m/s
@@ -174,7 +174,7 @@ TEST(AssessRun, DomainHasLowerAndUpperEdges) {
 
 TEST(AssessEnergy, GoverningIsoLimitAndInformative) {
   const ModelParams p(ModelKind::kHuman);
-  Workspace ws;
+  SimData ws;
   // 0.2 cm^2: pressure governs, F_lim = 360 x 0.2 = 72 N, E = 72^2 / (2 x 40000) = 0.0648 J.
   const Assessment a =
       Assess(p, Settled(0.015), Bundled(), {.region = "lower-arm", .area = 0.2}, ws);
@@ -204,7 +204,7 @@ TEST(AssessEnergy, GoverningIsoLimitAndInformative) {
 
 TEST(AssessRegion, OtherRegionsNeedTheOptionAndSaySo) {
   const ModelParams p(ModelKind::kHuman);
-  Workspace ws;
+  SimData ws;
   try {
     Assess(p, Settled(), Bundled(), {.region = "hand"}, ws);
     FAIL() << "no error";
@@ -228,7 +228,7 @@ TEST(AssessRegion, OtherRegionsNeedTheOptionAndSaySo) {
 
 TEST(AssessJson, KeysOfTheContract) {
   const ModelParams p(ModelKind::kPmla);
-  Workspace ws;
+  SimData ws;
   const Assessment a = Assess(p, Settled(), Bundled(), {.region = "lower-arm", .area = 1}, ws);
   const auto j = nlohmann::json::parse(AssessmentJson(a));
   EXPECT_EQ(j["verdict"], "PASS");
@@ -261,7 +261,7 @@ TEST_P(AssessLimit, PassAtTheLimitFailAHairBeyond) {
   const AssessOptions o{.region = "lower-arm", .area = c.area};
   Scenario sc;
   sc.robot.decel = c.decel;
-  Workspace ws;
+  SimData ws;
   const LimitResult r =
       LimitDepth(p, sc, Bundled(), o, {.max_depth = 0.05, .settled_window = true}, {}, ws);
   ASSERT_EQ(r.status, SimStatus::kOk) << r.message;
@@ -298,7 +298,7 @@ TEST(AssessLimitRange, TruncatedWindowNeverGivesALimit) {
   Scenario sc;
   sc.robot.decel = 3;
   sc.t_end = 0.01;
-  Workspace ws;
+  SimData ws;
   const LimitResult r = LimitDepth(p, sc, Bundled(), {.region = "lower-arm"}, {}, {}, ws);
   ASSERT_EQ(r.status, SimStatus::kOk);
   EXPECT_NE(r.bound, "range");  // not "the limit is not reached"
@@ -314,7 +314,7 @@ TEST(AssessLimitRange, GeometryBoundIsNotAFailLimit) {
   const ModelParams p(ModelKind::kPmla);
   Scenario sc;
   sc.robot.decel = 5;
-  Workspace ws;
+  SimData ws;
   const LimitResult r = LimitDepth(p, sc, Bundled(), {.region = "lower-arm"},
                                    {.max_depth = 0.3, .settled_window = true}, {}, ws);
   ASSERT_EQ(r.status, SimStatus::kOk);
@@ -331,7 +331,7 @@ TEST(AssessLimitRange, WholeRangePassingHasNoDepth) {
   const ModelParams p(ModelKind::kHuman);
   Scenario sc;
   sc.robot.decel = 3;
-  Workspace ws;
+  SimData ws;
   const LimitResult r = LimitDepth(p, sc, Bundled(), {.region = "lower-arm"},
                                    {.max_depth = 0.02, .settled_window = true}, {}, ws);
   EXPECT_EQ(r.bound, "range");

@@ -290,7 +290,7 @@ TEST(IsoModel, EnergyOfAStuckArmIsSpringPlusDamper) {
   const ModelParams p(pp);
   Scenario sc;
   sc.robot = {.depth = 0.02, .decel = 3.0};
-  Workspace ws;
+  SimData ws;
   const EnergyResult e = EnergyTransferred(p, sc, {}, ws);
   ASSERT_EQ(e.status, SimStatus::kOk) << e.message;
   const double v0 = sc.robot.ContactSpeed();
@@ -304,7 +304,7 @@ TEST(IsoModel, EnergyBalancesThePmlaWorkAndTheTissue) {
   // differ only by the tissue's share, which is positive and below the robot's work.
   const ModelParams p(ModelKind::kPmla);
   Scenario sc;
-  Workspace ws;
+  SimData ws;
   const EnergyResult e = EnergyTransferred(p, sc, {}, ws);
   ASSERT_EQ(e.status, SimStatus::kOk);
   SimOptions opt;

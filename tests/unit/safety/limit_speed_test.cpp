@@ -31,7 +31,7 @@ LimitResult Search(ModelKind kind, const ReactiveParams& r, std::optional<double
   LimitOptions lim;
   lim.max_speed = max_speed;
   lim.settled_window = true;
-  Workspace ws;
+  SimData ws;
   AssessOptions o;
   o.region = "lower-arm";
   o.area = area;
@@ -43,7 +43,7 @@ Assessment AssessAt(ModelKind kind, ReactiveParams r, double speed, std::optiona
   Scenario sc;
   sc.robot = RobotMotion::Reactive(r);
   sc.t_end = SettledEndTime(sc.robot);
-  Workspace ws;
+  SimData ws;
   AssessOptions o;
   o.region = "lower-arm";
   o.area = area;
@@ -115,7 +115,7 @@ TEST(LimitSpeedRun, UndetectedRobotIsNeverJudged) {
 
 TEST(LimitSpeedInput, RefusesOtherMotionsAndBadRanges) {
   Scenario sc;  // decel
-  Workspace ws;
+  SimData ws;
   AssessOptions o;
   o.region = "lower-arm";
   EXPECT_THROW(LimitSpeed(ModelParams(ModelKind::kPmla), sc, Bundled(), o, {}, {}, ws), InputError);

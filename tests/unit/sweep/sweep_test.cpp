@@ -63,7 +63,7 @@ TEST(SweepPlan, RowsAreTheSimulationsOfTheirScenarios) {
   const SweepPlan plan = SmallGrid();
   const std::vector<SweepRow> rows = RunChunk(plan, {5, 9});
   ASSERT_EQ(rows.size(), 4u);
-  Workspace ws;
+  SimData ws;
   for (const SweepRow& r : rows) {
     ModelParams p;
     Scenario sc;
@@ -88,7 +88,7 @@ TEST(SweepPlan, ChunksConcatenateToTheWholeRange) {
   const SweepPlan plan = SmallGrid();
   const auto whole = RunChunk(plan, {0, plan.size()});
   std::vector<SweepRow> parts;
-  Workspace ws;
+  SimData ws;
   for (std::size_t b = 0; b < plan.size(); b += 7)
     RunChunk(plan, {b, std::min(plan.size(), b + 7)}, ws, parts);
   ASSERT_EQ(parts.size(), whole.size());

@@ -1,4 +1,4 @@
-// 02: many simulations with one reusable workspace (no allocation after the first):
+// 02: many simulations with one reusable SimData (no allocation after the first):
 // peak force of the human arm model over the paper's grid, metrics only.
 #include <cstdio>
 
@@ -8,7 +8,7 @@ int main() {
   const hrimpact::ModelParams human(hrimpact::HumanParams{});
   hrimpact::SimOptions options;
   options.store_samples = false;  // metrics only: the fastest mode
-  hrimpact::Workspace ws;
+  hrimpact::SimData ws;
 
   std::printf("peak force [N]  h \\ a [m/s^2]:    1        2        3        4        5\n");
   for (double h_mm : {10.0, 20.0, 30.0}) {
