@@ -56,7 +56,6 @@ add_library(hrimpact
   src/data/synth.cpp
   src/engine/realtime.cpp
   src/engine/simulate.cpp
-  src/engine/simulate_at.cpp
   src/estimation/criterion.cpp
   src/estimation/fit.cpp
   src/estimation/fminsearch.cpp
@@ -68,6 +67,7 @@ add_library(hrimpact
   src/fmu/fmu_model.cpp
   src/fmu/fmu_resources.cpp
   src/models/human.cpp
+  src/models/model.cpp
   src/models/motion.cpp
   src/models/params.cpp
   src/models/pmla.cpp

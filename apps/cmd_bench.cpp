@@ -66,21 +66,21 @@ ModelFigures MeasureModel(ModelKind kind, int reps) {
   ModelFigures f;
   f.model = std::string(ModelName(kind));
   const ModelParams params(kind);
+  const Model model(params);
   const Scenario sc{.robot = RobotMotion::Decel(0.02, 3.0)};
   SimOptions opt;
   opt.rtol = 1e-6;
-  opt.output_dt = 1e-3;
+  opt.sampling = Sampling::Grid(1e-3);
   SimData ws;
-  opt.store_samples = true;
-  if (Simulate(params, sc, opt, ws).status != SimStatus::kOk)
+  if (Simulate(model, sc, opt, ws).status != SimStatus::kOk)
     throw CliExit(3, "bench: the default scenario failed: " + ws.result.message);
   f.n_samples = static_cast<long>(ws.result.samples.size());
-  f.samples = Measure(reps, 200, [&] { Simulate(params, sc, opt, ws); });
-  opt.store_samples = false;
-  Simulate(params, sc, opt, ws);
+  f.samples = Measure(reps, 200, [&] { Simulate(model, sc, opt, ws); });
+  opt.sampling = Sampling::None();
+  Simulate(model, sc, opt, ws);
   f.steps = ws.result.metrics.steps;
   f.rhs_evals = ws.result.metrics.rhs_evals;
-  f.metrics = Measure(reps, 200, [&] { Simulate(params, sc, opt, ws); });
+  f.metrics = Measure(reps, 200, [&] { Simulate(model, sc, opt, ws); });
   const long n = 20000;
   volatile double sink = 0;
   Timing t = Measure(reps, 1, [&] {
@@ -111,7 +111,7 @@ nlohmann::json RealtimeFigures(int runs) {
   const Scenario sc{.robot = motion, .contact = Contact::kUnilateral};
   SimData ws;
   SimOptions opt;
-  opt.store_samples = false;
+  opt.sampling = Sampling::None();
   const SimResult& res = Simulate(ModelParams(ModelKind::kPmla), sc, opt, ws);
   if (res.status != SimStatus::kOk || !res.metrics.t_detect)
     throw CliExit(3, "bench: the reactive scenario failed: " + res.message);

@@ -66,23 +66,23 @@ void RegisterSimulate(CLI::App& app) {
     sc.contact = ParseContactFlag(a->contact);
     sc.t_end = EndTimeOrSettled(a->t_end_flag->count() > 0, a->t_end, sc.robot);
     SimOptions opt;
-    opt.output_dt = RequirePositive(ParseQuantity(a->dt, Quantity::kTime, "--dt"), "--dt");
+    const double dt = RequirePositive(ParseQuantity(a->dt, Quantity::kTime, "--dt"), "--dt");
     if (!(a->rtol > 0 && a->rtol < 1))
       throw InputError(fmt::format("--rtol: must be in (0, 1) (got {})", a->rtol));
     if (a->rtol < 1e-13)
       throw InputError(
           fmt::format("--rtol: {} is below what double precision can meet (>= 1e-13)", a->rtol));
     opt.rtol = a->rtol;
-    if (sc.t_end / opt.output_dt > 5e7)
+    if (sc.t_end / dt > 5e7)
       throw InputError(
-          fmt::format("--dt: {} s gives {:.3g} samples over --t-end {} s (at most 5e7)",
-                      opt.output_dt, sc.t_end / opt.output_dt, sc.t_end));
+          fmt::format("--dt: {} s gives {:.3g} samples over --t-end {} s (at most 5e7)", dt,
+                      sc.t_end / dt, sc.t_end));
     // CSV samples and the JSON object on one stdout would be neither valid CSV nor JSON.
     if (a->output == "-" && a->metrics_json)
       throw InputError(
           "--output - and --metrics-json both write to standard output: give "
           "--output FILE for the samples, or drop one of them");
-    opt.store_samples = !a->output.empty();
+    opt.sampling = a->output.empty() ? Sampling::None() : Sampling::Grid(dt);
     const ModelParams params = LoadModelParams(kind, a->params, a->sets);
     RefuseOutputIsInput(a->output, "--output", {a->params});
 

@@ -41,16 +41,15 @@ double NsPerRhs(ModelKind kind) {
 }
 
 void BM_Simulate(benchmark::State& state, ModelKind kind, bool samples) {
-  const ModelParams params(kind);
+  const Model model(ModelParams{kind});
   const Scenario sc = DefaultScenario();
   SimOptions opt;
   opt.rtol = 1e-6;
-  opt.output_dt = 1e-3;
-  opt.store_samples = samples;
+  opt.sampling = samples ? Sampling::Grid(1e-3) : Sampling::None();
   SimData ws;
-  Simulate(params, sc, opt, ws);  // grow the SimData
+  Simulate(model, sc, opt, ws);  // grow the SimData
   for (auto _ : state) {
-    const SimResult& r = Simulate(params, sc, opt, ws);
+    const SimResult& r = Simulate(model, sc, opt, ws);
     benchmark::DoNotOptimize(r.metrics.peak_force);
   }
   const Metrics& m = ws.result.metrics;
@@ -97,7 +96,7 @@ void BM_StepperFloor(benchmark::State& state, ModelKind kind) {
   const Scenario sc = DefaultScenario();
   SimOptions opt;
   opt.rtol = 1e-6;
-  opt.store_samples = false;
+  opt.sampling = Sampling::None();
   SimData ws;
   const int steps = static_cast<int>(Simulate(p, sc, opt, ws).metrics.steps);
   long evals = 0;

@@ -7,9 +7,9 @@ int main() {
   hrimpact::Scenario scenario;
   scenario.robot = {.depth = 0.020, .decel = 3.0};  // stop 20 mm deep, braking at 3 m/s^2
 
-  hrimpact::SimData ws;
-  const hrimpact::SimResult& r =
-      hrimpact::Simulate(hrimpact::ModelParams(hrimpact::PmlaParams{}), scenario, {}, ws);
+  const hrimpact::Model model(hrimpact::ModelParams(hrimpact::PmlaParams{}));  // validated
+  hrimpact::SimData data;  // the result and its buffers
+  const hrimpact::SimResult& r = hrimpact::Simulate(model, scenario, {}, data);
   if (r.status != hrimpact::SimStatus::kOk) {
     std::fprintf(stderr, "simulation failed: %s\n", r.message.c_str());
     return 1;

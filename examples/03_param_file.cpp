@@ -14,7 +14,7 @@ int main() {
   sc.robot = {.depth = 0.030, .decel = 5.0};
   sc.contact = hrimpact::Contact::kUnilateral;  // the arm may leave the robot
   hrimpact::SimOptions options;
-  options.output_dt = 0.02;
+  options.sampling = hrimpact::Sampling::Grid(0.02);
 
   hrimpact::SimData ws;
   const auto& r = hrimpact::Simulate(params, sc, options, ws);

@@ -45,6 +45,7 @@ add_executable(hrimpact_tests
   unit/fmu/fmu_engine_test.cpp
   unit/models/models_property_test.cpp
   unit/models/human_test.cpp
+  unit/models/model_test.cpp
   unit/models/motion_test.cpp
   unit/models/params_test.cpp
   unit/models/pmla_test.cpp

@@ -104,8 +104,7 @@ std::unique_ptr<PyResult> RunSimulate(const SimulateKwargs& k, const double* tim
   const ModelParams params = ParamsArg(r->kind, k.params);
   SimOptions opt;
   opt.rtol = k.rtol;
-  opt.output_dt = k.dt;
-  opt.store_samples = k.samples;
+  opt.sampling = k.samples ? Sampling::Grid(k.dt) : Sampling::None();
   SimData& ws = ThreadSimData();
   {
     pb::gil_scoped_release nogil;

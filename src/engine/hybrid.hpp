@@ -33,8 +33,9 @@ inline constexpr double kRetryMinStep = 1e-12;  // [s] shortest step retried for
 inline constexpr double kEventAim = 1.25;       // next step <= 1.25 x predicted crossing
 inline constexpr double kEventAimFloor = 1e-3;  // ... but >= 1e-3 max_step
 
-/// Output samples of a batch simulation: the uniform grid k·dt (then t_end) or given
-/// sorted times, appended to `out` as the integration passes them.
+/// Output samples of a batch simulation as SimOptions::sampling says: the uniform grid
+/// k·dt (then t_end) or given sorted times >= 0 (Simulate() emits the earlier ones),
+/// appended to `out` as the integration passes them.
 struct SampleGrid {
   const double* times = nullptr;  // given times, or nullptr: the grid
   double dt = 0, t_end = 0;
@@ -43,22 +44,32 @@ struct SampleGrid {
 
   SampleGrid(const SimOptions& opt, double t_end_, std::vector<Sample>& samples)
       : t_end(t_end_), out(&samples) {
-    const bool at_times = opt.sample_times != nullptr;
-    const bool store = opt.store_samples && (opt.output_dt > 0 || at_times);
-    dt = opt.output_dt;
-    if (store && at_times) {
-      times = opt.sample_times;
-      n_grid = n_total = static_cast<long>(opt.n_sample_times);
-    } else if (store) {
+    const Sampling& s = opt.sampling;
+    dt = s.dt;
+    if (s.kind == Sampling::Kind::kTimes) {
+      times = s.times.data();
+      n_grid = n_total = static_cast<long>(s.times.size());
+    } else if (s.kind == Sampling::Kind::kGrid) {
       n_grid = static_cast<long>(std::floor(t_end / dt * (1 + 1e-12))) + 1;
       const bool extra = (n_grid - 1) * dt < t_end * (1 - 1e-12);
       n_total = n_grid + (extra ? 1 : 0);
     }
-    if (store) samples.reserve(static_cast<std::size_t>(n_total));
+    if (n_total > 0) samples.reserve(samples.size() + static_cast<std::size_t>(n_total));
   }
   double Time(long k) const { return times ? times[k] : k < n_grid ? k * dt : t_end; }
   bool Due(double tb) const { return n_out < n_total && Time(n_out) <= tb; }
 };
+
+/// dF/dt at (t, x) in the system's current modes (at t_end: whether the window was cut
+/// short); the extra right-hand side is not counted as work of the integrator.
+template <HybridSystem System>
+double ForceRateAt(const System& sys, double t, const typename System::State& x) {
+  typename System::State dxdt{};
+  const long evals = sys.rhs_evals;
+  sys(x, dxdt, t);
+  sys.rhs_evals = evals;
+  return sys.Observe(t, x, dxdt).dforce;
+}
 
 /// The persistent part of a run: everything a later AdvanceTo() starts from.
 template <class State>
@@ -535,6 +546,7 @@ void HybridRun<System, Sink>::Finish(Metrics& m) {
   m.max_rotation = c_.max_rot;
   m.switches = c_.switches;
   m.steps = c_.steps;
+  m.final_force_rate = ForceRateAt(sys_, c_.t, c_.x);
 }
 
 template <HybridSystem System, class Sink>

@@ -1,11 +1,13 @@
-// Simulate(): validation and dispatch to the model's hybrid system.
+// Simulate(): validation and dispatch to the model's hybrid system; SimulateAt().
 #include "hrimpact/core/simulate.hpp"
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
+#include "hrimpact/core/error.hpp"
 #include "models/models.hpp"
 
 namespace hrimpact {
@@ -63,11 +65,6 @@ std::string_view EventKindName(Event::Kind k) {
   return "unknown";
 }
 
-SimData::SimData() = default;
-SimData::~SimData() = default;
-SimData::SimData(SimData&&) noexcept = default;
-SimData& SimData::operator=(SimData&&) noexcept = default;
-
 std::string ValidateDepthDecel(double depth, double decel) {
   auto bad = [](double v) { return !std::isfinite(v) || v <= 0; };
   if (bad(depth)) return fmt::format("depth must be a finite length > 0 (got {})", depth);
@@ -99,22 +96,43 @@ std::string ValidateScenario(const Scenario& sc) {
   return {};
 }
 
-static std::string ValidateOptions(const SimOptions& o) {
+namespace {
+
+std::string ValidateSampling(const Sampling& s, double t_end) {
+  switch (s.kind) {
+    case Sampling::Kind::kGrid:
+      if (!(std::isfinite(s.dt) && s.dt > 0))
+        return fmt::format("sample dt must be finite and > 0 s (got {})", s.dt);
+      // A sane count (1e8 samples = several GB).
+      if (t_end / s.dt > 5e7)
+        return fmt::format("t_end / dt = {:.3g} samples is too many (at most 5e7)", t_end / s.dt);
+      return {};
+    case Sampling::Kind::kTimes:
+      if (!s.times.empty() && !(s.times.back() <= t_end))
+        return fmt::format("sample time {} s is beyond t_end = {} s", s.times.back(), t_end);
+      if (!std::is_sorted(s.times.begin(), s.times.end()))
+        return "sample times must be sorted ascending";
+      return {};
+    case Sampling::Kind::kNone:
+      return {};
+  }
+  return "unknown sampling";
+}
+
+std::string ValidateOptions(const SimOptions& o, double t_end) {
   if (!(std::isfinite(o.rtol) && o.rtol > 0 && o.rtol < 1))
     return fmt::format("rtol must be in (0, 1) (got {})", o.rtol);
   if (!(std::isfinite(o.atol_scale) && o.atol_scale > 0))
     return fmt::format("atol_scale must be > 0 (got {})", o.atol_scale);
-  if (o.store_samples && !(std::isfinite(o.output_dt)))
-    return fmt::format("output dt must be finite (got {})", o.output_dt);
   if (!(std::isfinite(o.max_step) && o.max_step > 0))
     return fmt::format("max_step must be > 0 (got {})", o.max_step);
   if (!(o.event_tol > 0)) return "event_tol must be > 0";
-  return {};
+  return ValidateSampling(o.sampling, t_end);
 }
 
-const SimResult& Simulate(const ModelParams& params, const Scenario& scenario,
-                          const SimOptions& options, SimData& ws) {
-  SimResult& res = ws.result;
+// The result cleared for a new run, with the figures known before it.
+SimResult& BeginResult(const Scenario& scenario, SimData& data) {
+  SimResult& res = data.result;
   res.status = SimStatus::kOk;
   res.message.clear();
   res.metrics = Metrics{};
@@ -124,26 +142,62 @@ const SimResult& Simulate(const ModelParams& params, const Scenario& scenario,
   res.metrics.t_imp = scenario.robot.kind == MotionKind::kReactive
                           ? std::numeric_limits<double>::quiet_NaN()  // known after the run
                           : scenario.robot.StopTime();
+  return res;
+}
 
+const SimResult& Invalid(SimResult& res, std::string why) {
+  res.status = SimStatus::kInvalidInput;
+  res.message = std::move(why);
+  return res;
+}
+
+}  // namespace
+
+const SimResult& Simulate(const Model& model, const Scenario& scenario, const SimOptions& options,
+                          SimData& data) {
+  SimResult& res = BeginResult(scenario, data);
   std::string why = ValidateScenario(scenario);
-  if (why.empty()) why = params.Validate();
-  if (why.empty()) why = ValidateOptions(options);
-  if (!why.empty()) {
-    res.status = SimStatus::kInvalidInput;
-    res.message = std::move(why);
-    return res;
+  if (why.empty()) why = ValidateOptions(options, scenario.t_end);
+  if (!why.empty()) return Invalid(res, std::move(why));
+  SimOptions opt = options;
+  if (opt.sampling.kind == Sampling::Kind::kTimes) {
+    // Pre-contact times: the arm at rest, the robot approaching at v_init (gap = s < 0);
+    // the engine samples the rest.
+    const std::span<const double> times = opt.sampling.times;
+    const auto first = std::lower_bound(times.begin(), times.end(), 0.0);
+    res.samples.reserve(times.size());
+    for (auto it = times.begin(); it != first; ++it) {
+      const double s = res.metrics.v_init * *it;
+      res.samples.push_back(Sample{*it, s, 0.0, s, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0});
+    }
+    opt.sampling.times = times.subspan(static_cast<std::size_t>(first - times.begin()));
   }
-  // Samples must not exceed a sane count (1e8 samples = several GB).
-  if (options.store_samples && options.output_dt > 0 && scenario.t_end / options.output_dt > 5e7) {
-    res.status = SimStatus::kInvalidInput;
-    res.message = fmt::format("t_end / dt = {:.3g} samples is too many (at most 5e7)",
-                              scenario.t_end / options.output_dt);
-    return res;
-  }
-  if (params.kind() == ModelKind::kPmla)
-    detail::SimulatePmla(params.pmla(), scenario, options, res);
+  if (model.kind() == ModelKind::kPmla)
+    detail::SimulatePmla(model.params().pmla(), model.pmla_constants(), scenario, opt, res);
   else
-    detail::SimulateHuman(params.human(), scenario, options, res);
+    detail::SimulateHuman(model.params().human(), model.human_constants(), scenario, opt, res);
+  return res;
+}
+
+const SimResult& Simulate(const ModelParams& params, const Scenario& scenario,
+                          const SimOptions& options, SimData& data) {
+  try {
+    return Simulate(Model(params), scenario, options, data);
+  } catch (const InputError& e) {
+    return Invalid(BeginResult(scenario, data), e.what());
+  }
+}
+
+const SimResult& SimulateAt(const ModelParams& params, const Scenario& scenario,
+                            const SimOptions& options, SimData& data, std::span<const double> times,
+                            std::vector<Sample>& out) {
+  SimOptions opt = options;
+  opt.sampling = Sampling::At(times);
+  const SimResult& res = Simulate(params, scenario, opt, data);
+  if (res.status == SimStatus::kOk)
+    out.assign(res.samples.begin(), res.samples.end());
+  else
+    out.clear();
   return res;
 }
 

@@ -54,7 +54,7 @@ ValidationReport Validate(const Campaign& c, const ModelParams& params,
   SimData ws;
   std::vector<Sample> samples;
   SimOptions opt;
-  opt.store_samples = false;
+  opt.sampling = Sampling::None();
   for (const Experiment& e : c.experiments) {
     ValidationRow r;
     r.name = e.name;

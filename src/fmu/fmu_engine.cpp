@@ -57,8 +57,8 @@ struct Engine::Impl {
 };
 
 namespace {
-std::string AdvanceBuiltIn(const FmuConfig& c, double t, SimData& ws,
-                           std::vector<Sample>& samples, Outputs& out) {
+std::string AdvanceBuiltIn(const FmuConfig& c, double t, SimData& ws, std::vector<Sample>& samples,
+                           Outputs& out) {
   Scenario sc{.robot = c.Robot(), .contact = c.contact, .t_end = std::max(t, 1e-12)};
   SimOptions opt;
   opt.rtol = c.rtol;

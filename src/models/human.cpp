@@ -36,35 +36,24 @@ struct HumanSystem {
   using Witness = std::array<double, kWitnesses.size()>;
   static constexpr int W(Reset r) { return WitnessIndex(kWitnesses, r); }
 
-  const HumanParams p;  // a copy: next to the stepper on the stack (see performance.md)
+  // Copies of the model's parameters and constants: next to the stepper on the stack
+  // (see performance.md).
+  const HumanParams p;
+  const HumanConstants pre;
   bool unilateral;
-  double Rx, Ry;       // elbow at rest [m]
-  double J_const;      // posture-independent part of J(φ2) [kg m^2]
-  double J_elbow;      // Ĵ [kg m^2]
-  double inv_J_elbow;  // 1/Ĵ (a multiply in the RHS instead of a divide)
-  double J_coupling;   // m2 l1 l2 [kg m^2]
-  double cos_phi0, sin_phi0;
   ArmModes m;  // the robot's motion track, the joints (0 stick, ±1 slip) and the contact
   mutable long rhs_evals = 0;
 
-  HumanSystem(const HumanParams& params, Contact contact, const MotionTrack& track)
-      : p(params), unilateral(contact == Contact::kUnilateral) {
+  HumanSystem(const HumanParams& params, const HumanConstants& constants, Contact contact,
+              const MotionTrack& track)
+      : p(params), pre(constants), unilateral(contact == Contact::kUnilateral) {
     m.track = track;
-    Rx = -p.l1 * std::cos(p.phi0);
-    Ry = -p.l1 * std::sin(p.phi0);
-    J_const = 0.25 * (p.m1 * p.r1 * p.r1 + p.m2 * p.r2 * p.r2) + p.m1 * p.l1 * p.l1 / 3 +
-              p.m2 * p.l2 * p.l2 / 12 + p.m2 * (p.l1 * p.l1 + 0.25 * p.l2 * p.l2);
-    J_elbow = 0.25 * p.m2 * p.r2 * p.r2 + p.m2 * p.l2 * p.l2 / 3;
-    inv_J_elbow = 1.0 / J_elbow;
-    J_coupling = p.m2 * p.l1 * p.l2;
-    cos_phi0 = std::cos(p.phi0);
-    sin_phi0 = std::sin(p.phi0);
   }
 
   /// Shoulder inertia J(φ2), eq. 21 (with the cylinder's (1/12) m l² [choice]).
   /// From cos φ2, sin φ2 (no further trigonometry): cos(φ0 + φ2) expanded.
   double JShoulder(double c2, double s2) const {
-    return J_const - J_coupling * (cos_phi0 * c2 - sin_phi0 * s2);
+    return pre.J_const - pre.J_coupling * (pre.cos_phi0 * c2 - pre.sin_phi0 * s2);
   }
 
   void Robot(double t, double& s, double& sd, double& sdd) const { m.track.Eval(t, s, sd, sdd); }
@@ -87,7 +76,7 @@ struct HumanSystem {
     SinCos(q[2], s2, c2);
     k.c2 = c2;
     k.s2 = s2;
-    const double ax = Rx + p.r * c2, ay = Ry - p.r * s2;
+    const double ax = pre.Rx + p.r * c2, ay = pre.Ry - p.r * s2;
     k.Px = c1 * ax + s1 * ay;
     k.Py = -s1 * ax + c1 * ay;
     k.c12 = c1 * c2 - s1 * s2;
@@ -96,7 +85,7 @@ struct HumanSystem {
     // before sin/cos are: the RHS's latency is the chain angle -> force -> torque.
     const double lever2 = p.r * k.c12;
     k.vel = k.Px * q[1] + lever2 * q[3];
-    k.x = k.Py + (s - Ry);
+    k.x = k.Py + (s - pre.Ry);
     k.xd = sd - k.vel;
     k.f_raw = p.Kr * k.x + p.br * k.xd;
     k.f = (!unilateral || m.pushing) ? k.f_raw : 0.0;
@@ -120,7 +109,7 @@ struct HumanSystem {
     const double inv_J = 1.0 / JShoulder(k.c2, k.s2);
     dq[1] = m.joint[0] != 0 ? (k.Q1 - (p.b1 * q[1] + p.K1 * m.joint[0])) * inv_J : 0.0;
     dq[2] = m.joint[1] != 0 ? q[3] : 0.0;
-    dq[3] = m.joint[1] != 0 ? (k.Q2 - (p.b2 * q[3] + p.K2 * m.joint[1])) * inv_J_elbow : 0.0;
+    dq[3] = m.joint[1] != 0 ? (k.Q2 - (p.b2 * q[3] + p.K2 * m.joint[1])) * pre.inv_J_elbow : 0.0;
   }
 
   [[gnu::flatten]] void Witnesses(double t, const State& q, Witness& g) const {
@@ -210,7 +199,7 @@ struct HumanSystem {
     const double w1 = q[1], w2 = q[3];
     const double Pxd = k.Py * w1 - p.r * k.s12 * w2;
     Observables o;
-    o.disp = Ry - k.Py;
+    o.disp = pre.Ry - k.Py;
     o.vel = k.vel;
     o.ddisp = k.vel;
     o.dvel = Pxd * w1 + k.Px * dq[1] - p.r * k.s12 * (w1 + w2) * w2 + p.r * k.c12 * dq[3];
@@ -222,45 +211,53 @@ struct HumanSystem {
 
   Sample MakeSample(double t, const State& q) const {
     const Kin k = KinAt(t, q);
-    return Sample{t,    k.s,  k.f,       k.x,   q[0],       q[1],
-                  q[2], q[3], Ry - k.Py, k.vel, m.joint[0], m.joint[1]};
+    return Sample{t,    k.s,  k.f,           k.x,   q[0],       q[1],
+                  q[2], q[3], pre.Ry - k.Py, k.vel, m.joint[0], m.joint[1]};
   }
 
   bool Stationary() const { return m.track.at_rest() && m.joint[0] == 0 && m.joint[1] == 0; }
   // The witness equal to the observable force in this mode (unilateral, pushing), or -1.
   int ForceWitness() const { return unilateral && m.pushing ? W(Reset::kContact) : -1; }
-  void Finish(double t, const State& q, Metrics& out) const {
-    // dF/dt at t_end in the final modes (says whether the window was cut short); the
-    // extra right-hand side is not counted as work of the integrator.
-    State dq{};
-    const long evals = rhs_evals;
-    (*this)(q, dq, t);
-    rhs_evals = evals;
-    out.final_force_rate = Observe(t, q, dq).dforce;
-  }
+  // No metrics of its own (the driver computes the final force rate).
+  void Finish(double, const State&, Metrics&) const {}
 };
 
 static_assert(HybridSystem<HumanSystem<false>> && HybridSystem<HumanSystem<true>>);
 
 template <bool kDetect>
-void RunHuman(const HumanParams& p, const Scenario& sc, const SimOptions& opt, SimResult& res) {
-  HumanSystem<kDetect> sys(p, sc.contact, MotionTrack(sc.robot));
+void RunHuman(const HumanParams& p, const HumanConstants& k, const Scenario& sc,
+              const SimOptions& opt, SimResult& res) {
+  HumanSystem<kDetect> sys(p, k, sc.contact, MotionTrack(sc.robot));
   RunHybrid(sys, sc, opt, res);
   MotionMetrics(sys.m.track, sc.t_end, res.metrics);
 }
 
 }  // namespace
 
-void SimulateHuman(const HumanParams& p, const Scenario& sc, const SimOptions& opt,
-                   SimResult& res) {
+HumanConstants DeriveHuman(const HumanParams& p) {
+  HumanConstants k;
+  k.Rx = -p.l1 * std::cos(p.phi0);
+  k.Ry = -p.l1 * std::sin(p.phi0);
+  k.J_const = 0.25 * (p.m1 * p.r1 * p.r1 + p.m2 * p.r2 * p.r2) + p.m1 * p.l1 * p.l1 / 3 +
+              p.m2 * p.l2 * p.l2 / 12 + p.m2 * (p.l1 * p.l1 + 0.25 * p.l2 * p.l2);
+  k.J_elbow = 0.25 * p.m2 * p.r2 * p.r2 + p.m2 * p.l2 * p.l2 / 3;
+  k.inv_J_elbow = 1.0 / k.J_elbow;
+  k.J_coupling = p.m2 * p.l1 * p.l2;
+  k.cos_phi0 = std::cos(p.phi0);
+  k.sin_phi0 = std::sin(p.phi0);
+  return k;
+}
+
+void SimulateHuman(const HumanParams& p, const HumanConstants& k, const Scenario& sc,
+                   const SimOptions& opt, SimResult& res) {
   if (sc.robot.kind == MotionKind::kReactive)
-    RunHuman<true>(p, sc, opt, res);
+    RunHuman<true>(p, k, sc, opt, res);
   else
-    RunHuman<false>(p, sc, opt, res);
+    RunHuman<false>(p, k, sc, opt, res);
 }
 
 double HumanRhsProbe(const HumanParams& p, const Scenario& sc, long n) {
-  HumanSystem<false> sys(p, sc.contact, MotionTrack(sc.robot));
+  HumanSystem<false> sys(p, DeriveHuman(p), sc.contact, MotionTrack(sc.robot));
   sys.m.joint = {1, 1};  // both joints slipping: the full right-hand side
   HumanSystem<false>::State q{0.01, 0.2, 0.02, 0.5}, dq{};
   double t = 0.01, acc = 0;
@@ -276,7 +273,7 @@ double HumanRhsProbe(const HumanParams& p, const Scenario& sc, long n) {
 
 double HumanStepperProbe(const HumanParams& p, const Scenario& sc, int steps, double rtol,
                          long& rhs_evals) {
-  HumanSystem<false> sys(p, sc.contact, MotionTrack(sc.robot));
+  HumanSystem<false> sys(p, DeriveHuman(p), sc.contact, MotionTrack(sc.robot));
   sys.m.joint = {1, 1};
   const double chk = BareSteps(sys, {0.01, 0.2, 0.02, 0.5}, 0.01, steps, rtol);
   rhs_evals += sys.rhs_evals;
@@ -287,9 +284,9 @@ std::unique_ptr<SessionEngine> MakeHumanEngine(const HumanParams& p, Contact con
                                                const SimOptions& opt, bool detect) {
   if (detect)
     return std::make_unique<SessionEngineT<HumanSystem<true>>>(
-        HumanSystem<true>(p, contact, MotionTrack{}), opt);
+        HumanSystem<true>(p, DeriveHuman(p), contact, MotionTrack{}), opt);
   return std::make_unique<SessionEngineT<HumanSystem<false>>>(
-      HumanSystem<false>(p, contact, MotionTrack{}), opt);
+      HumanSystem<false>(p, DeriveHuman(p), contact, MotionTrack{}), opt);
 }
 
 }  // namespace hrimpact::detail

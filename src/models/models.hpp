@@ -5,7 +5,9 @@
 
 namespace hrimpact::detail {
 
-void SimulatePmla(const PmlaParams& p, const Scenario& sc, const SimOptions& opt, SimResult& res);
-void SimulateHuman(const HumanParams& p, const Scenario& sc, const SimOptions& opt, SimResult& res);
+void SimulatePmla(const PmlaParams& p, const PmlaConstants& k, const Scenario& sc,
+                  const SimOptions& opt, SimResult& res);
+void SimulateHuman(const HumanParams& p, const HumanConstants& k, const Scenario& sc,
+                   const SimOptions& opt, SimResult& res);
 
 }  // namespace hrimpact::detail

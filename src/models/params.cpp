@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <stdexcept>
 
 #include "hrimpact/core/error.hpp"
 
@@ -61,6 +62,24 @@ std::optional<ModelKind> ParseModelKind(std::string_view name) {
   return std::nullopt;
 }
 
+ModelParams::ModelParams(ModelKind kind) {
+  if (kind == ModelKind::kHuman) p_ = HumanParams{};
+}
+
+// The held parameters, or std::logic_error: asking a model for the other model's
+// parameters is a programming error (a default set would silently simulate the wrong arm).
+template <class P, class V>
+static P& Held(V& v, std::string_view asked, ModelKind kind) {
+  if (P* p = std::get_if<std::remove_const_t<P>>(&v)) return *p;
+  throw std::logic_error(fmt::format("{} parameters asked of a {} model", asked, ModelName(kind)));
+}
+const PmlaParams& ModelParams::pmla() const { return Held<const PmlaParams>(p_, "pmla", kind()); }
+const HumanParams& ModelParams::human() const {
+  return Held<const HumanParams>(p_, "human", kind());
+}
+PmlaParams& ModelParams::pmla() { return Held<PmlaParams>(p_, "pmla", kind()); }
+HumanParams& ModelParams::human() { return Held<HumanParams>(p_, "human", kind()); }
+
 std::span<const ParamInfo> ModelParams::InfoFor(ModelKind kind) {
   if (kind == ModelKind::kPmla) return kPmlaInfo;
   return kHumanInfo;
@@ -74,14 +93,14 @@ int ModelParams::IndexOf(std::string_view name) const {
 }
 
 double ModelParams::Get(std::size_t i) const {
-  return kind_ == ModelKind::kPmla ? pmla_.*kPmlaMembers.at(i) : human_.*kHumanMembers.at(i);
+  return kind() == ModelKind::kPmla ? pmla().*kPmlaMembers.at(i) : human().*kHumanMembers.at(i);
 }
 
 void ModelParams::Set(std::size_t i, double v) {
-  if (kind_ == ModelKind::kPmla)
-    pmla_.*kPmlaMembers.at(i) = v;
+  if (kind() == ModelKind::kPmla)
+    pmla().*kPmlaMembers.at(i) = v;
   else
-    human_.*kHumanMembers.at(i) = v;
+    human().*kHumanMembers.at(i) = v;
 }
 
 static std::string Known(const ModelParams& p) {
@@ -96,16 +115,16 @@ static std::string Known(const ModelParams& p) {
 double ModelParams::Get(std::string_view name) const {
   const int i = IndexOf(name);
   if (i < 0)
-    throw InputError(fmt::format("unknown {} parameter '{}' (expected one of {})", ModelName(kind_),
-                                 name, Known(*this)));
+    throw InputError(fmt::format("unknown {} parameter '{}' (expected one of {})",
+                                 ModelName(kind()), name, Known(*this)));
   return Get(static_cast<std::size_t>(i));
 }
 
 void ModelParams::Set(std::string_view name, double v) {
   const int i = IndexOf(name);
   if (i < 0)
-    throw InputError(fmt::format("unknown {} parameter '{}' (expected one of {})", ModelName(kind_),
-                                 name, Known(*this)));
+    throw InputError(fmt::format("unknown {} parameter '{}' (expected one of {})",
+                                 ModelName(kind()), name, Known(*this)));
   Set(static_cast<std::size_t>(i), v);
 }
 
@@ -128,12 +147,12 @@ std::string ModelParams::Validate() const {
       return fmt::format("parameter {} = {:g} [{}] is absurdly large", info[i].name, v,
                          info[i].unit);
   }
-  if (kind_ == ModelKind::kHuman) {
-    if (human_.r > human_.l2)
+  if (const HumanParams* h = std::get_if<HumanParams>(&p_)) {
+    if (h->r > h->l2)
       return fmt::format("parameter r = {:g} m must not exceed the lower arm length l2 = {:g} m",
-                         human_.r, human_.l2);
-    if (human_.phi0 >= 3.14159265358979)
-      return fmt::format("parameter phi0 = {:g} rad must be < pi", human_.phi0);
+                         h->r, h->l2);
+    if (h->phi0 >= 3.14159265358979)
+      return fmt::format("parameter phi0 = {:g} rad must be < pi", h->phi0);
   }
   return {};
 }

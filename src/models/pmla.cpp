@@ -31,18 +31,17 @@ struct PmlaSystem {
   static constexpr bool kEnergy = N == 5;
   static constexpr int W(Reset r) { return WitnessIndex(kWitnesses, r); }
 
-  const PmlaParams p;  // a copy: next to the stepper on the stack (see performance.md)
+  // Copies of the model's parameters and constants: next to the stepper on the stack
+  // (see performance.md).
+  const PmlaParams p;
+  const PmlaConstants pre;
   bool unilateral;
-  double Ns;
-  double inv_J;  // 1/J (a multiply in the RHS instead of a divide)
-  ArmModes m;    // the robot's motion track, the elbow (joint[0]) and the contact
+  ArmModes m;  // the robot's motion track, the elbow (joint[0]) and the contact
   mutable long rhs_evals = 0;
 
-  PmlaSystem(const PmlaParams& params, Contact contact, const MotionTrack& track)
-      : p(params),
-        unilateral(contact == hrimpact::Contact::kUnilateral),
-        Ns(params.PL * params.Kcoul * (1 + params.Kstat)),
-        inv_J(1.0 / params.J) {
+  PmlaSystem(const PmlaParams& params, const PmlaConstants& constants, Contact contact,
+             const MotionTrack& track)
+      : p(params), pre(constants), unilateral(contact == hrimpact::Contact::kUnilateral) {
     m.track = track;
   }
 
@@ -66,15 +65,15 @@ struct PmlaSystem {
   double ForceAt(double t, double phi, double omega) const { return KinAt(t, phi, omega).f; }
   // Friction torque N in slip direction d (eq. 11-12), with |ω| = d ω:
   //   N = PL (d Kcoul (1 + Kstat exp(-Kstri d ω)) + Kvisc ω),
-  // expanded with the mode's constants (SetElbow) so that after the exp only a
-  // multiply-add remains on the RHS's critical path.
+  // expanded with the mode's constants (SetElbow: the model's, times d) so that after
+  // the exp only a multiply-add remains on the RHS's critical path.
   double fr_coul = 0, fr_stat = 0, fr_rate = 0, fr_visc = 0;
   void SetElbow(int d) {
     m.joint[0] = d;
-    fr_coul = p.PL * p.Kcoul * d;
-    fr_stat = p.PL * p.Kcoul * p.Kstat * d;
-    fr_rate = -p.Kstri * d;
-    fr_visc = p.PL * p.Kvisc;
+    fr_coul = pre.fr_coul * d;
+    fr_stat = pre.fr_stat * d;
+    fr_rate = pre.fr_rate * d;
+    fr_visc = pre.fr_visc;
   }
   double Friction(double omega) const {
     return fr_stat * std::exp(fr_rate * omega) + (fr_coul + fr_visc * omega);
@@ -100,7 +99,7 @@ struct PmlaSystem {
     const double f = ForceAt(t, phi, omega);
     const double n_fr = Friction(omega);
     dxdt[0] = omega;
-    dxdt[1] = (p.r * f - p.b * omega - n_fr) * inv_J;
+    dxdt[1] = (p.r * f - p.b * omega - n_fr) * pre.inv_J;
     if constexpr (kEnergy) {
       dxdt[2] = p.r * f * omega;
       dxdt[3] = p.b * omega * omega;
@@ -112,7 +111,7 @@ struct PmlaSystem {
                    std::array<double, kWitnesses.size()>& g) const {
     const int elbow = m.joint[0];
     g[W(Reset::kMotionBreak)] = m.track.BreakWitness(t);
-    g[W(Reset::kElbow)] = elbow == 0 ? Ns - std::abs(p.r * k.f) : elbow * x[1];
+    g[W(Reset::kElbow)] = elbow == 0 ? pre.Ns - std::abs(p.r * k.f) : elbow * x[1];
     if (!unilateral)
       g[W(Reset::kContact)] = 1.0;
     else
@@ -170,7 +169,7 @@ struct PmlaSystem {
     }
     x[1] = 0.0;
     const double rf = p.r * ForceAt(t, x[0], 0.0);
-    if (std::abs(rf) <= Ns) {
+    if (std::abs(rf) <= pre.Ns) {
       SetElbow(0);
       events.push_back({t, Event::Kind::kSlipToStick, 0});
     } else {
@@ -193,7 +192,7 @@ struct PmlaSystem {
     // (at t = 0: r br v_init >= Ns).
     if (m.joint[0] == 0) {
       const double rf = p.r * ForceAt(t, x[0], x[1]);
-      if (std::abs(rf) >= Ns && rf != 0) SetElbow(rf > 0 ? 1 : -1);
+      if (std::abs(rf) >= pre.Ns && rf != 0) SetElbow(rf > 0 ? 1 : -1);
     }
     return n;
   }
@@ -216,14 +215,7 @@ struct PmlaSystem {
   // The witness equal to the observable force in this mode (unilateral, pushing), or -1.
   int ForceWitness() const { return unilateral && m.pushing ? W(Reset::kContact) : -1; }
 
-  void Finish(double t, const State& x, Metrics& out) const {
-    // dF/dt at t_end in the final modes (says whether the window was cut short); the
-    // extra right-hand side is not counted as work of the integrator.
-    State dxdt{};
-    const long evals = rhs_evals;
-    (*this)(x, dxdt, t);
-    rhs_evals = evals;
-    out.final_force_rate = Observe(t, x, dxdt).dforce;
+  void Finish(double /*t*/, const State& x, Metrics& out) const {
     if constexpr (kEnergy) {
       out.work_robot = x[2];
       out.dissipated_damper = x[3];
@@ -236,23 +228,34 @@ struct PmlaSystem {
 static_assert(HybridSystem<PmlaSystem<2, false>> && HybridSystem<PmlaSystem<5, true>>);
 
 template <std::size_t N, bool kDetect>
-void RunPmla(const PmlaParams& p, const Scenario& sc, const SimOptions& opt, SimResult& res) {
-  PmlaSystem<N, kDetect> sys(p, sc.contact, MotionTrack(sc.robot));
+void RunPmla(const PmlaParams& p, const PmlaConstants& k, const Scenario& sc, const SimOptions& opt,
+             SimResult& res) {
+  PmlaSystem<N, kDetect> sys(p, k, sc.contact, MotionTrack(sc.robot));
   RunHybrid(sys, sc, opt, res);
   MotionMetrics(sys.m.track, sc.t_end, res.metrics);
 }
 }  // namespace
 
-void SimulatePmla(const PmlaParams& p, const Scenario& sc, const SimOptions& opt, SimResult& res) {
+PmlaConstants DerivePmla(const PmlaParams& p) {
+  return {.inv_J = 1.0 / p.J,
+          .Ns = p.PL * p.Kcoul * (1 + p.Kstat),
+          .fr_coul = p.PL * p.Kcoul,
+          .fr_stat = p.PL * p.Kcoul * p.Kstat,
+          .fr_rate = -p.Kstri,
+          .fr_visc = p.PL * p.Kvisc};
+}
+
+void SimulatePmla(const PmlaParams& p, const PmlaConstants& k, const Scenario& sc,
+                  const SimOptions& opt, SimResult& res) {
   const bool detect = sc.robot.kind == MotionKind::kReactive;
   if (opt.track_energy)
-    detect ? RunPmla<5, true>(p, sc, opt, res) : RunPmla<5, false>(p, sc, opt, res);
+    detect ? RunPmla<5, true>(p, k, sc, opt, res) : RunPmla<5, false>(p, k, sc, opt, res);
   else
-    detect ? RunPmla<2, true>(p, sc, opt, res) : RunPmla<2, false>(p, sc, opt, res);
+    detect ? RunPmla<2, true>(p, k, sc, opt, res) : RunPmla<2, false>(p, k, sc, opt, res);
 }
 
 double PmlaRhsProbe(const PmlaParams& p, const Scenario& sc, long n) {
-  PmlaSystem<2, false> sys(p, sc.contact, MotionTrack(sc.robot));
+  PmlaSystem<2, false> sys(p, DerivePmla(p), sc.contact, MotionTrack(sc.robot));
   sys.SetElbow(1);  // slipping: the full right-hand side (contact, Stribeck friction)
   PmlaSystem<2, false>::State x{0.01, 0.3}, dx{};
   double t = 0.01, acc = 0;
@@ -274,7 +277,7 @@ double PmlaStepperProbe(const PmlaParams& p, const Scenario& sc, int steps, doub
   // would stick (past ω = 0 the slip mode's Stribeck term grows without bound).
   PmlaParams q = p;
   q.PL = 0;
-  PmlaSystem<2, false> sys(q, sc.contact, MotionTrack(sc.robot));
+  PmlaSystem<2, false> sys(q, DerivePmla(q), sc.contact, MotionTrack(sc.robot));
   sys.SetElbow(1);
   const double chk = BareSteps(sys, {0.01, 0.3}, 0.01, steps, rtol);
   rhs_evals += sys.rhs_evals;
@@ -285,9 +288,9 @@ std::unique_ptr<SessionEngine> MakePmlaEngine(const PmlaParams& p, Contact conta
                                               const SimOptions& opt, bool detect) {
   if (detect)
     return std::make_unique<SessionEngineT<PmlaSystem<2, true>>>(
-        PmlaSystem<2, true>(p, contact, MotionTrack{}), opt);
+        PmlaSystem<2, true>(p, DerivePmla(p), contact, MotionTrack{}), opt);
   return std::make_unique<SessionEngineT<PmlaSystem<2, false>>>(
-      PmlaSystem<2, false>(p, contact, MotionTrack{}), opt);
+      PmlaSystem<2, false>(p, DerivePmla(p), contact, MotionTrack{}), opt);
 }
 
 }  // namespace hrimpact::detail

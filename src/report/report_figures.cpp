@@ -261,8 +261,7 @@ Grid GridFromModel(const ModelParams& params, const std::string& label) {
   for (int j = 0; j <= 16; ++j) g.decels.push_back(1.0 + 0.25 * j);
   SimData ws;
   SimOptions opt;
-  opt.store_samples = false;
-  opt.output_dt = 0;
+  opt.sampling = Sampling::None();
   for (double a : g.decels)
     for (double h : g.depths_mm) {
       Scenario sc;

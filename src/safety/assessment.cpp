@@ -153,7 +153,7 @@ Assessment Assess(const ModelParams& params, const Scenario& sc, const IsoData& 
                   const AssessOptions& o, SimData& ws) {
   (void)ResolveRegion(iso, o);  // bad input fails before simulating
   SimOptions opt;
-  opt.store_samples = false;
+  opt.sampling = Sampling::None();
   Assessment a = JudgeRun(params, sc, Simulate(params, sc, opt, ws), iso, o);
   if (!o.energy || a.status != SimStatus::kOk) return a;
   const EnergyResult e = EnergyTransferred(params, sc, opt, ws);

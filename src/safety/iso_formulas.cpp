@@ -103,8 +103,7 @@ EnergyResult EnergyTransferred(const ModelParams& params, const Scenario& scenar
   const double t_stop = std::min(sc.robot.StopTime(), sc.t_end);
   sc.t_end = t_stop;  // s' = 0 afterwards: nothing more is transferred
   SimOptions opt = options;
-  opt.store_samples = true;
-  opt.output_dt = t_stop / std::max(intervals, 2);
+  opt.sampling = Sampling::Grid(t_stop / std::max(intervals, 2));
   const SimResult& res = Simulate(params, sc, opt, ws);
   out.status = res.status;
   out.message = res.message;

@@ -27,7 +27,7 @@ class Search {
   Search(const ModelParams& params, const Scenario& sc, const IsoData& iso, const AssessOptions& o,
          const LimitOptions& lim, const SimOptions& sim, SimData& ws, LimitResult& out)
       : params_(params), sc_(sc), iso_(iso), o_(o), lim_(lim), sim_(sim), ws_(ws), out_(out) {
-    sim_.store_samples = false;
+    sim_.sampling = Sampling::None();
   }
 
   // False when the simulation failed numerically (the search stops, out_ says why).

@@ -160,8 +160,7 @@ IndexRange PartRange(std::size_t total, std::size_t k, std::size_t n) {
 
 void RunChunk(const SweepPlan& plan, IndexRange range, SimData& ws, std::vector<SweepRow>& rows) {
   SimOptions opt = plan.options;
-  opt.store_samples = false;
-  opt.sample_times = nullptr;
+  opt.sampling = Sampling::None();
   ModelParams params;
   Scenario sc;
   for (std::size_t i = range.begin; i < range.end; ++i) {

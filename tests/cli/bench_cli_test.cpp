@@ -23,7 +23,7 @@ TEST(CliBench, JsonCountsMatchTheSimulation) {
     // The default scenario of the speed benchmark, metrics only, as Simulate runs it.
     SimOptions opt;
     opt.rtol = 1e-6;
-    opt.store_samples = false;
+    opt.sampling = Sampling::None();
     SimData ws;
     const Metrics& ref =
         Simulate(ModelParams(kind), Scenario{.robot = {.depth = 0.02, .decel = 3.0}}, opt, ws)

@@ -165,7 +165,7 @@ TEST(SafetyCli, LimitJsonKeysAndNullWhenNotReached) {
   hrimpact::Scenario sc;
   sc.robot = {.depth = h * 1.005, .decel = 5};
   hrimpact::SimOptions opt;
-  opt.store_samples = false;
+  opt.sampling = hrimpact::Sampling::None();
   const hrimpact::ModelParams human(hrimpact::ModelKind::kHuman);
   EXPECT_GT(hrimpact::Simulate(human, sc, opt, ws).metrics.peak_force, 72);
   sc.robot.depth = h;

@@ -219,7 +219,7 @@ double Address(const void* p) { return static_cast<double>(reinterpret_cast<std:
 
 const SimResult& RunRequest(const Request& req) {
   SimOptions opt;
-  opt.output_dt = req.dt;
+  opt.sampling = Sampling::Grid(req.dt);
   opt.rtol = req.rtol;
   const SimResult& res = Simulate(req.params, req.scenario, opt, SharedSimData());
   cli::ThrowIfFailed(res);

@@ -7,6 +7,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <variant>
 #include <vector>
 
 namespace hrimpact {
@@ -63,22 +64,25 @@ struct ParamInfo {
   double upper;     ///< default upper bound for fits
 };
 
-/// Parameters of either model, addressable by name. A small value type (no heap).
+/// Parameters of either model, addressable by name. A small value type (no heap) holding
+/// exactly one model's parameters: pmla() on a human model (or human() on a PMLA) is a
+/// programming error and throws std::logic_error, never a silent default.
 class ModelParams {
  public:
   ModelParams() = default;
-  explicit ModelParams(ModelKind kind) : kind_(kind) {}
-  explicit ModelParams(const PmlaParams& p) : kind_(ModelKind::kPmla), pmla_(p) {}
-  explicit ModelParams(const HumanParams& p) : kind_(ModelKind::kHuman), human_(p) {}
+  explicit ModelParams(ModelKind kind);
+  explicit ModelParams(const PmlaParams& p) : p_(p) {}
+  explicit ModelParams(const HumanParams& p) : p_(p) {}
 
-  ModelKind kind() const { return kind_; }
-  const PmlaParams& pmla() const { return pmla_; }
-  const HumanParams& human() const { return human_; }
-  PmlaParams& pmla() { return pmla_; }
-  HumanParams& human() { return human_; }
+  ModelKind kind() const { return p_.index() == 0 ? ModelKind::kPmla : ModelKind::kHuman; }
+  /// The parameters of this kind; throw std::logic_error on the other kind.
+  const PmlaParams& pmla() const;
+  const HumanParams& human() const;
+  PmlaParams& pmla();
+  HumanParams& human();
 
   /// Descriptions of this model's parameters, in the order of docs/model.md's table.
-  std::span<const ParamInfo> Info() const { return InfoFor(kind_); }
+  std::span<const ParamInfo> Info() const { return InfoFor(kind()); }
   static std::span<const ParamInfo> InfoFor(ModelKind kind);
   /// Number of parameters.
   std::size_t size() const { return Info().size(); }
@@ -98,9 +102,7 @@ class ModelParams {
   std::string Validate() const;
 
  private:
-  ModelKind kind_ = ModelKind::kPmla;
-  PmlaParams pmla_{};
-  HumanParams human_{};
+  std::variant<PmlaParams, HumanParams> p_{};
 };
 
 }  // namespace hrimpact

@@ -1,11 +1,16 @@
-// Hybrid simulation of one impact: scenario, options, per-thread data, result (docs/model.md §1–§4, §7).
+// Hybrid simulation of one impact: scenario, options, per-thread data, result
+// (docs/model.md §1–§4, §7).
 //
 // Usage (allocation-free in a loop once the SimData has grown to size):
 //
-//   hrimpact::SimData ws;
+//   const hrimpact::Model model(params);  // validated once; throws InputError
+//   hrimpact::SimData data;               // one per thread
 //   hrimpact::Scenario sc{.robot = {.depth = 0.02, .decel = 3.0}};
-//   const hrimpact::SimResult& res = hrimpact::Simulate(params, sc, {}, ws);
+//   const hrimpact::SimResult& res = hrimpact::Simulate(model, sc, {}, data);
 //   if (res.status == hrimpact::SimStatus::kOk) use(res.metrics.peak_force);
+//
+// Samples: SimOptions::sampling is Sampling::Grid(dt) (the default, 1 ms), At(times)
+// (e.g. measured times) or None() (metrics only, the fastest).
 #pragma once
 
 #include <cstdint>
@@ -16,6 +21,7 @@
 #include <string_view>
 #include <vector>
 
+#include "hrimpact/core/model.hpp"
 #include "hrimpact/core/motion.hpp"
 #include "hrimpact/core/params.hpp"
 
@@ -36,22 +42,35 @@ struct Scenario {
   double t_end = 0.5;  ///< end time [s], > 0
 };
 
+/// Which output samples a simulation stores: one option, three kinds.
+struct Sampling {
+  enum class Kind : std::uint8_t {
+    kGrid,   ///< t = 0, dt, 2 dt, ... <= t_end, and t_end
+    kTimes,  ///< the given times
+    kNone,   ///< metrics only (the fastest)
+  };
+  Kind kind = Kind::kGrid;
+  double dt = 1e-3;  ///< kGrid: the spacing [s], finite and > 0
+  /// kTimes: sorted ascending, <= t_end; times < 0 give the pre-contact rest state (the
+  /// robot approaching at v_init). Not owned: must outlive the Simulate() call.
+  std::span<const double> times{};
+
+  static Sampling Grid(double dt) { return {Kind::kGrid, dt, {}}; }
+  static Sampling At(std::span<const double> times) { return {Kind::kTimes, 0.0, times}; }
+  static Sampling None() { return {Kind::kNone, 0.0, {}}; }
+};
+
 /// How it is simulated.
 struct SimOptions {
-  double rtol = 1e-8;         ///< relative tolerance of the dopri5 error control
-  double atol_scale = 1e-2;   ///< absolute tolerance = rtol * atol_scale [rad, rad/s]
-  double output_dt = 1e-3;    ///< sample spacing [s]; <= 0 stores no samples
-  bool store_samples = true;  ///< false: metrics only (fastest)
-  double max_step = 5e-3;     ///< largest integration step [s] (bounds missed events)
-  double event_tol = 1e-12;   ///< event time tolerance [s] (spec: <= 1e-9 s)
-  long max_steps = 200000;    ///< step budget before giving up
-  int max_switches = 10000;   ///< chattering guard: mode switches allowed
+  double rtol = 1e-8;        ///< relative tolerance of the dopri5 error control
+  double atol_scale = 1e-2;  ///< absolute tolerance = rtol * atol_scale [rad, rad/s]
+  Sampling sampling{};       ///< the samples stored: a 1 ms grid unless set
+  double max_step = 5e-3;    ///< largest integration step [s] (bounds missed events)
+  double event_tol = 1e-12;  ///< event time tolerance [s] (spec: <= 1e-9 s)
+  long max_steps = 200000;   ///< step budget before giving up
+  int max_switches = 10000;  ///< chattering guard: mode switches allowed
   /// Extra quadrature states for the PMLA energy balance (tests, diagnostics).
   bool track_energy = false;
-  /// Samples at these sorted times in [0, t_end] instead of the output_dt grid (used by
-  /// SimulateAt; not owned, must outlive the call). nullptr: the uniform grid.
-  const double* sample_times = nullptr;
-  std::size_t n_sample_times = 0;
 };
 
 /// Outcome of a simulation; anything but kOk means the metrics are incomplete.
@@ -137,25 +156,30 @@ struct SimResult {
   SimStatus status = SimStatus::kOk;
   std::string message;  ///< empty when kOk; otherwise the cause and the time
   Metrics metrics;
-  std::vector<Sample> samples;  ///< at t = 0, dt, 2dt, ... <= t_end (and t_end)
+  std::vector<Sample> samples;  ///< as SimOptions::sampling says
   std::vector<Event> events;    ///< every located switch, in time order
 };
 
-/// Per-thread scratch: holds the result buffers so that repeated simulations do not
-/// allocate. Not shareable between threads; cheap to create.
+/// Per-thread data of a simulation (MuJoCo's mjData beside the shared mjModel): the result
+/// with its sample and event buffers, which keep their capacity so that repeated
+/// simulations do not allocate. The integrator's state lives on the stack during a call,
+/// next to the model's constants, where the right-hand side reads it fastest. Not
+/// shareable between threads; cheap to create.
 class SimData {
  public:
-  SimData();
-  ~SimData();
-  SimData(SimData&&) noexcept;
-  SimData& operator=(SimData&&) noexcept;
   SimResult result;
 };
 
-/// Simulates one impact of `params`' model in `scenario`. Never throws on numerical
-/// failure: the status says what happened. Invalid input gives kInvalidInput.
+/// Simulates one impact of `model` in `scenario`: the entry point. Never throws: a
+/// numerical failure is a status, an invalid scenario or option gives kInvalidInput.
+const SimResult& Simulate(const Model& model, const Scenario& scenario, const SimOptions& options,
+                          SimData& data);
+
+/// The same for parameters that change at every call (a fit's evaluations, a sweep over
+/// parameters): builds the Model and maps its InputError to kInvalidInput, so that such
+/// callers keep one status contract instead of an exception per rejected point.
 const SimResult& Simulate(const ModelParams& params, const Scenario& scenario,
-                          const SimOptions& options, SimData& ws);
+                          const SimOptions& options, SimData& data);
 
 /// The one check of a robot motion, for every command that takes one (simulate, sweep
 /// axes, synth, assess, limit): stop depth h in (0, kMaxStopDepth] m, deceleration a in
@@ -168,12 +192,11 @@ std::string ValidateDepthDecel(double depth, double decel);
 /// Checks a scenario; empty string when valid, otherwise a one-line reason.
 std::string ValidateScenario(const Scenario& scenario);
 
-/// Simulates like Simulate() and evaluates the solution's dense output at `times` [s]
-/// (sorted ascending, any spacing; times < 0 give the pre-contact rest state, times
-/// > scenario.t_end are not allowed). `out` receives one Sample per time; metrics are
-/// those of Simulate() over [0, t_end]. Returns the result (its samples are not used).
+/// Simulate() with Sampling::At(times) (any other sampling in `options` is replaced),
+/// the samples copied to `out`: the form of callers that keep their own sample buffer
+/// (fits, synthetic campaigns, co-simulation). `out` is cleared on failure.
 const SimResult& SimulateAt(const ModelParams& params, const Scenario& scenario,
-                            const SimOptions& options, SimData& ws, std::span<const double> times,
+                            const SimOptions& options, SimData& data, std::span<const double> times,
                             std::vector<Sample>& out);
 
 }  // namespace hrimpact

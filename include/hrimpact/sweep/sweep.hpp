@@ -60,7 +60,7 @@ struct SweepPlan {
   SimOptions options = [] {
     SimOptions o;
     o.rtol = 1e-6;
-    o.store_samples = false;
+    o.sampling = Sampling::None();
     return o;
   }();
   /// The swept inputs, in column order: normally depth, decel, then parameters.

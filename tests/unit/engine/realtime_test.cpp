@@ -102,7 +102,7 @@ TEST(Realtime, BuiltInMotionAdvancedInStepsMatchesBatch) {
   Scenario sc{.robot = RobotMotion::Reactive(rp), .t_end = 0.3};
   SimData ws;
   SimOptions opt;
-  opt.store_samples = false;
+  opt.sampling = Sampling::None();
   const Metrics mb = Simulate(ModelParams(ModelKind::kPmla), sc, opt, ws).metrics;
   RealtimeSession s({.params = ModelParams(ModelKind::kPmla), .motion = sc.robot});
   EXPECT_EQ(s.AdvanceTo(0).status, TickStatus::kOk);
@@ -134,7 +134,7 @@ TEST(Realtime, BuiltInTicksAtAnyTimeFollowTheBatchSteps) {
         RobotMotion::Reactive({.speed = 0.3, .detect_force = 25, .latency = 0.008, .brake = 4})}) {
     Scenario sc{.robot = motion, .t_end = 0.3};
     SimOptions opt;
-    opt.output_dt = 0.7e-3;  // ticks at no knot or break of either motion
+    opt.sampling = Sampling::Grid(0.7e-3);  // ticks at no knot or break of either motion
     SimData ws;
     const SimResult& batch = Simulate(ModelParams(ModelKind::kPmla), sc, opt, ws);
     ASSERT_EQ(batch.status, SimStatus::kOk);

@@ -64,7 +64,7 @@ TEST_P(AllocTest, NoAllocationOnceTheSimDataHasGrown) {
   const ModelParams params(c.kind);
   SimOptions opt;
   opt.rtol = 1e-6;
-  opt.store_samples = c.samples;
+  opt.sampling = c.samples ? Sampling::Grid(1e-3) : Sampling::None();
   SimData ws;
   // Warm-up: the first calls grow the SimData's sample and event buffers.
   Scenario warm{.robot = {.depth = 0.03, .decel = 1.0}, .contact = c.contact, .t_end = 0.5};

@@ -4,10 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace hrimpact {
@@ -27,28 +29,32 @@ void ExpectRel(double value, double expected, double rel, const char* what) {
       << what << ": got " << value << ", expected " << expected;
 }
 
-// docs/model.md §8, to 0.05 %.
-TEST(Conformance, PmlaH20A3) {
-  SimData ws;
-  const auto& r = Simulate(ModelParams(PmlaParams{}), MakeScenario(0.020, 3.0), {}, ws);
+// docs/model.md §8, to 0.05 %: peak F [N], its time [ms], max disp [mm], peak vel [m/s],
+// F(t_end) [N].
+struct ConformanceCase {
+  ModelParams params;
+  std::array<double, 5> want;
+};
+class Conformance : public testing::TestWithParam<ConformanceCase> {};
+TEST_P(Conformance, H20A3) {
+  SimData data;
+  const Model model(GetParam().params);
+  const auto& r = Simulate(model, MakeScenario(0.020, 3.0), {}, data);
   ASSERT_EQ(r.status, SimStatus::kOk) << r.message;
-  ExpectRel(r.metrics.peak_force, 35.656, 5e-4, "peak F");
-  ExpectRel(r.metrics.t_peak_force * 1e3, 27.66, 5e-4, "t of peak");
-  ExpectRel(r.metrics.max_disp * 1e3, 20.170, 5e-4, "max disp");
-  ExpectRel(r.metrics.peak_vel, 0.39887, 5e-4, "peak vel");
-  ExpectRel(r.metrics.final_force, -0.8507, 5e-4, "F(t_end)");
+  const Metrics& m = r.metrics;
+  const std::array<double, 5> got{m.peak_force, m.t_peak_force * 1e3, m.max_disp * 1e3, m.peak_vel,
+                                  m.final_force};
+  const char* what[] = {"peak F", "t of peak", "max disp", "peak vel", "F(t_end)"};
+  for (std::size_t i = 0; i < got.size(); ++i) ExpectRel(got[i], GetParam().want[i], 5e-4, what[i]);
 }
-
-TEST(Conformance, HumanH20A3) {
-  SimData ws;
-  const auto& r = Simulate(ModelParams(HumanParams{}), MakeScenario(0.020, 3.0), {}, ws);
-  ASSERT_EQ(r.status, SimStatus::kOk) << r.message;
-  ExpectRel(r.metrics.peak_force, 50.800, 5e-4, "peak F");
-  ExpectRel(r.metrics.t_peak_force * 1e3, 28.10, 5e-4, "t of peak");
-  ExpectRel(r.metrics.max_disp * 1e3, 19.886, 5e-4, "max disp");
-  ExpectRel(r.metrics.peak_vel, 0.33888, 5e-4, "peak vel");
-  ExpectRel(r.metrics.final_force, 1.0484, 5e-4, "F(t_end)");
-}
+INSTANTIATE_TEST_SUITE_P(Models, Conformance,
+                         testing::Values(ConformanceCase{ModelParams(PmlaParams{}),
+                                                         {35.656, 27.66, 20.170, 0.39887, -0.8507}},
+                                         ConformanceCase{ModelParams(HumanParams{}),
+                                                         {50.800, 28.10, 19.886, 0.33888, 1.0484}}),
+                         [](const testing::TestParamInfo<ConformanceCase>& i) {
+                           return std::string(ModelName(i.param.params.kind()));
+                         });
 
 // Kinematics (docs/model.md §1): s(t_imp) = h, s'(t_imp) = 0, v_init = sqrt(2ah).
 TEST(Robot, StopsAtDepth) {
@@ -81,22 +87,28 @@ TEST(Robot, SimulationRecordsStopEvent) {
   for (const auto& s : r.samples) EXPECT_NEAR(s.s, sc.robot.Position(s.t), 1e-15);
 }
 
-// A stuck arm never moves and F follows Kr s + br s' exactly.
+// A stuck arm never moves (no joint, no displacement) and F follows Kr s + br s' exactly.
+void ExpectStuckFollowsRobot(const SimResult& r, const Scenario& sc, double Kr, double br) {
+  ASSERT_EQ(r.status, SimStatus::kOk) << r.message;
+  ASSERT_GT(r.samples.size(), 400u);
+  for (const auto& s : r.samples) {
+    EXPECT_EQ(s.phi1, 0.0);
+    EXPECT_EQ(s.omega1, 0.0);
+    EXPECT_EQ(s.phi2, 0.0);
+    EXPECT_EQ(s.disp, 0.0);
+    EXPECT_EQ(s.mode1, 0);
+    const double f = Kr * sc.robot.Position(s.t) + br * sc.robot.Speed(s.t);
+    EXPECT_NEAR(s.force, f, 1e-12 * std::max(1.0, std::abs(f)));
+  }
+}
+
 TEST(Analytic, StuckPmlaFollowsRobot) {
   PmlaParams p;
   p.Kcoul = 1e9;
   SimData ws;
   const auto sc = MakeScenario(0.03, 2.0);
   const auto& r = Simulate(ModelParams(p), sc, {}, ws);
-  ASSERT_EQ(r.status, SimStatus::kOk);
-  ASSERT_GT(r.samples.size(), 400u);
-  for (const auto& s : r.samples) {
-    EXPECT_EQ(s.phi1, 0.0);
-    EXPECT_EQ(s.omega1, 0.0);
-    EXPECT_EQ(s.mode1, 0);
-    const double f = p.Kr * sc.robot.Position(s.t) + p.br * sc.robot.Speed(s.t);
-    EXPECT_NEAR(s.force, f, 1e-12 * std::max(1.0, std::abs(f)));
-  }
+  ExpectStuckFollowsRobot(r, sc, p.Kr, p.br);
   // Continuous peak = analytic maximum of Kr s + br s' (at s' = 0 side or interior).
   // d/dt (Kr s + br s') = Kr s' - br a = 0 at s' = br a / Kr.
   const double a = sc.robot.decel, v0 = sc.robot.ContactSpeed();
@@ -113,15 +125,7 @@ TEST(Analytic, StuckHumanFollowsRobot) {
   p.K2 = 1e9;
   SimData ws;
   const auto sc = MakeScenario(0.02, 3.0);
-  const auto& r = Simulate(ModelParams(p), sc, {}, ws);
-  ASSERT_EQ(r.status, SimStatus::kOk);
-  for (const auto& s : r.samples) {
-    EXPECT_EQ(s.phi1, 0.0);
-    EXPECT_EQ(s.phi2, 0.0);
-    EXPECT_EQ(s.disp, 0.0);
-    const double f = p.Kr * sc.robot.Position(s.t) + p.br * sc.robot.Speed(s.t);
-    EXPECT_NEAR(s.force, f, 1e-12 * std::max(1.0, std::abs(f)));
-  }
+  ExpectStuckFollowsRobot(Simulate(ModelParams(p), sc, {}, ws), sc, p.Kr, p.br);
 }
 
 // Zero friction and damping: the PMLA's small-angle motion is the forced oscillator
@@ -137,7 +141,7 @@ TEST(Analytic, FrictionlessPmlaIsForcedOscillator) {
   const auto sc = MakeScenario(h, a, Contact::kBilateral, 0.3);
   SimOptions opt;
   opt.rtol = 1e-10;
-  opt.output_dt = 1e-4;
+  opt.sampling = Sampling::Grid(1e-4);
   SimData ws;
   const auto& r = Simulate(ModelParams(p), sc, opt, ws);
   ASSERT_EQ(r.status, SimStatus::kOk) << r.message;
@@ -179,7 +183,7 @@ TEST(Energy, PmlaBalanceHolds) {
     p.br = k.br;
     SimOptions opt;
     opt.track_energy = true;
-    opt.store_samples = false;
+    opt.sampling = Sampling::None();
     opt.rtol = 1e-10;
     SimData ws;
     const auto& r = Simulate(ModelParams(p), MakeScenario(k.h, k.a, k.c, 0.3), opt, ws);
@@ -226,7 +230,7 @@ TEST(Events, SlipToStickIsConsistent) {
   PmlaParams p;
   SimData ws;
   SimOptions opt;
-  opt.output_dt = 1e-5;
+  opt.sampling = Sampling::Grid(1e-5);
   const auto& r = Simulate(ModelParams(p), MakeScenario(0.03, 2.0), opt, ws);
   ASSERT_EQ(r.status, SimStatus::kOk);
   int sticks = 0;
@@ -245,7 +249,7 @@ TEST(Convergence, HalvingRtol) {
       SimOptions o1, o2;
       o1.rtol = rtol;
       o2.rtol = rtol / 2;
-      o1.store_samples = o2.store_samples = false;
+      o1.sampling = o2.sampling = Sampling::None();
       SimData ws;
       const double f1 =
           Simulate(ModelParams(kind), MakeScenario(0.02, 3.0), o1, ws).metrics.peak_force;
@@ -261,9 +265,9 @@ TEST(Convergence, HalvingRtol) {
 TEST(Metrics, IndependentOfOutputRate) {
   for (ModelKind kind : {ModelKind::kPmla, ModelKind::kHuman}) {
     SimOptions coarse, fine, none;
-    coarse.output_dt = 2e-2;
-    fine.output_dt = 1e-5;
-    none.store_samples = false;
+    coarse.sampling = Sampling::Grid(2e-2);
+    fine.sampling = Sampling::Grid(1e-5);
+    none.sampling = Sampling::None();
     SimData w1, w2, w3;
     const auto sc = MakeScenario(0.025, 4.0, Contact::kUnilateral);
     const auto& a = Simulate(ModelParams(kind), sc, coarse, w1);
@@ -289,7 +293,7 @@ TEST(Contact, UnilateralNeverPulls) {
   p.Kcoul = 20;  // a loosely held arm swings away from the robot and loses contact
   SimData ws;
   SimOptions opt;
-  opt.output_dt = 1e-4;
+  opt.sampling = Sampling::Grid(1e-4);
   const auto& r = Simulate(ModelParams(p), MakeScenario(0.03, 5.0, Contact::kUnilateral), opt, ws);
   ASSERT_EQ(r.status, SimStatus::kOk) << r.message;
   int lost = 0;
@@ -317,7 +321,7 @@ TEST(Contact, UnilateralContactLossInsideOneStepIsFound) {
   SimData ws;
   SimOptions opt;
   opt.rtol = 1e-6;
-  opt.output_dt = 1e-4;
+  opt.sampling = Sampling::Grid(1e-4);
   const auto& r =
       Simulate(ModelParams(h),
                MakeScenario(0.02005243071153772, 4.152004400149067, Contact::kUnilateral), opt, ws);
@@ -373,7 +377,7 @@ TEST(Events, SameSequenceAsAFineReferenceOnFoundCases) {
     const Scenario sc = MakeScenario(c.depth, c.decel, c.contact);
     SimOptions def;
     def.rtol = 1e-6;
-    def.store_samples = false;
+    def.sampling = Sampling::None();
     SimOptions fine = def;
     fine.rtol = 1e-8;
     fine.max_step = 1e-4;
@@ -434,7 +438,7 @@ TEST(Reference, WholeGridAgrees) {
   int rows = 0;
   SimData ws;
   SimOptions opt;
-  opt.store_samples = false;
+  opt.sampling = Sampling::None();
   opt.rtol = 1e-10;
   while (std::getline(in, line)) {
     std::vector<std::string> f;
@@ -470,15 +474,14 @@ namespace {
 // returns within one step) once tripped the chattering guard. Fitted PMLA parameters
 // (fminsearch on a synthetic campaign), h = 30 mm, a = 5 m/s².
 TEST(Events, ShortReversalExcursionDoesNotChatter) {
-  PmlaParams p;
-  p.Kr = 6442.06;
-  p.br = 19.4621;
-  p.b = 0.234012;
-  p.PL = 0.0197221;
-  p.Kcoul = 79.9761;
-  p.Kvisc = 5.15783;
-  p.Kstat = 0.490115;
-  p.Kstri = 9.08523;
+  const PmlaParams p{.Kr = 6442.06,
+                     .br = 19.4621,
+                     .b = 0.234012,
+                     .PL = 0.0197221,
+                     .Kcoul = 79.9761,
+                     .Kvisc = 5.15783,
+                     .Kstat = 0.490115,
+                     .Kstri = 9.08523};
   double peak_ref = 0;
   for (double rtol : {1e-10, 1e-8, 1e-7, 1e-6}) {
     SimOptions opt;
@@ -493,6 +496,58 @@ TEST(Events, ShortReversalExcursionDoesNotChatter) {
     if (rtol <= 1e-7) EXPECT_TRUE(reversal) << "rtol " << rtol;
     if (peak_ref == 0) peak_ref = r.metrics.peak_force;
     EXPECT_NEAR(r.metrics.peak_force, peak_ref, 10 * rtol * peak_ref);
+  }
+}
+
+// Sampling is one option: a grid, given times (before contact: the rest state), or none;
+// the metrics do not depend on it.
+TEST(Sampling, GridTimesNone) {
+  const Model model(ModelParams(ModelKind::kHuman));
+  const Scenario sc = MakeScenario(0.02, 3.0, Contact::kUnilateral);
+  SimData grid_data, at_data, none_data;
+  SimOptions opt;
+  opt.sampling = Sampling::Grid(1e-3);
+  const SimResult& grid = Simulate(model, sc, opt, grid_data);
+  ASSERT_EQ(grid.status, SimStatus::kOk) << grid.message;
+  EXPECT_EQ(grid.samples.size(), 501u);
+  const std::vector<double> times{-0.002, -0.001, 0.0, 0.1, 0.25, 0.5};
+  opt.sampling = Sampling::At(times);
+  const SimResult& at = Simulate(model, sc, opt, at_data);
+  ASSERT_EQ(at.samples.size(), times.size());
+  EXPECT_EQ(at.samples[0].force, 0.0);
+  EXPECT_EQ(at.samples[0].s, -0.002 * sc.robot.ContactSpeed());
+  for (std::size_t i = 2; i < times.size(); ++i) {
+    const Sample& g = grid.samples[static_cast<std::size_t>(std::lround(times[i] * 1e3))];
+    EXPECT_EQ(at.samples[i].t, times[i]);
+    EXPECT_EQ(at.samples[i].force, g.force) << times[i];
+    EXPECT_EQ(at.samples[i].phi2, g.phi2) << times[i];
+  }
+  opt.sampling = Sampling::None();
+  const SimResult& none = Simulate(model, sc, opt, none_data);
+  EXPECT_TRUE(none.samples.empty());
+  for (const SimResult* r : {&at, &none}) {
+    EXPECT_EQ(r->metrics.peak_force, grid.metrics.peak_force);
+    EXPECT_EQ(r->metrics.steps, grid.metrics.steps);
+  }
+}
+
+TEST(Sampling, InvalidIsRefused) {
+  const Model model(ModelParams(ModelKind::kPmla));
+  const Scenario sc = MakeScenario(0.02, 3.0);
+  const std::vector<double> unsorted{0.2, 0.1}, late{0.1, 0.6};
+  const std::pair<Sampling, const char*> cases[] = {
+      {Sampling::Grid(0.0), "sample dt must be finite and > 0 s"},
+      {Sampling::Grid(std::nan("")), "sample dt must be finite"},
+      {Sampling::Grid(1e-9), "samples is too many"},
+      {Sampling::At(unsorted), "sample times must be sorted ascending"},
+      {Sampling::At(late), "sample time 0.6 s is beyond t_end = 0.5 s"}};
+  SimData data;
+  for (const auto& [sampling, why] : cases) {
+    SimOptions opt;
+    opt.sampling = sampling;
+    const SimResult& r = Simulate(model, sc, opt, data);
+    EXPECT_EQ(r.status, SimStatus::kInvalidInput) << why;
+    EXPECT_NE(r.message.find(why), std::string::npos) << r.message;
   }
 }
 

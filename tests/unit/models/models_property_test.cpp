@@ -101,7 +101,7 @@ TEST(PropertySimulate, FiniteOutputsAndBoundedSwitches) {
       const Scenario sc = RandomScenario(rng);
       const std::string where = Describe(p, sc);
       SimOptions opt;
-      opt.output_dt = 2e-3;
+      opt.sampling = Sampling::Grid(2e-3);
       const SimResult& r = Simulate(p, sc, opt, ws);
       if (r.status != SimStatus::kOk) {
         // A failure must say why and when; it is not a valid-input case.
@@ -162,7 +162,7 @@ TEST(PropertySimulate, PmlaEnergyBalance) {
     const std::string where = Describe(p, sc);
     SimOptions opt;
     opt.track_energy = true;
-    opt.store_samples = false;
+    opt.sampling = Sampling::None();
     opt.rtol = 1e-10;
     const SimResult& r = Simulate(p, sc, opt, ws);
     ASSERT_EQ(r.status, SimStatus::kOk) << where << ": " << r.message;
@@ -195,8 +195,7 @@ TEST(PropertySimulate, MetricsIndependentOfOutputRate) {
       std::vector<std::size_t> n_events;
       for (double dt : {0.0, 1e-3, 7.3e-4, 0.05}) {
         SimOptions opt;
-        opt.store_samples = dt > 0;
-        opt.output_dt = dt;
+        opt.sampling = dt > 0 ? Sampling::Grid(dt) : Sampling::None();
         const SimResult& r = Simulate(p, sc, opt, ws);
         ASSERT_EQ(r.status, SimStatus::kOk) << where << " dt=" << dt << ": " << r.message;
         ms.push_back(r.metrics);
@@ -229,8 +228,8 @@ TEST(PropertySimulate, SamplesAgreeAcrossRates) {
     const ModelParams p = RandomParams(kind, rng);
     const Scenario sc = RandomScenario(rng);
     SimOptions fine, coarse;
-    fine.output_dt = 1e-3;
-    coarse.output_dt = 1e-2;
+    fine.sampling = Sampling::Grid(1e-3);
+    coarse.sampling = Sampling::Grid(1e-2);
     const SimResult& a = Simulate(p, sc, fine, ws_fine);
     const SimResult& b = Simulate(p, sc, coarse, ws_coarse);
     ASSERT_EQ(a.status, SimStatus::kOk) << a.message;
@@ -267,13 +266,13 @@ TEST(PropertySimulate, StiffSlipAfterLongStickIsIntegrated) {
   SimOptions small;
   small.max_step = 1e-5;
   small.max_steps = 10000000;
-  small.store_samples = false;
+  small.sampling = Sampling::None();
   SimData ws;
   const SimResult& ref = Simulate(ModelParams(p), sc, small, ws);
   ASSERT_EQ(ref.status, SimStatus::kOk) << ref.message;
   const Metrics want = ref.metrics;
   SimOptions def;
-  def.store_samples = false;
+  def.sampling = Sampling::None();
   const SimResult& r = Simulate(ModelParams(p), sc, def, ws);
   if (r.status == SimStatus::kNonFinite)
     GTEST_SKIP() << "known core bug (src/engine/hybrid.hpp): NaN trial step accepted after a long "

@@ -26,7 +26,7 @@ void ExpectSameMetrics(const Metrics& a, const Metrics& b, double rel) {
 }
 
 const SimResult& RunSim(ModelKind kind, const Scenario& sc, SimData& ws, SimOptions opt = {}) {
-  opt.store_samples = false;
+  opt.sampling = Sampling::None();
   const SimResult& r = Simulate(ModelParams(kind), sc, opt, ws);
   EXPECT_EQ(r.status, SimStatus::kOk) << r.message;
   return r;

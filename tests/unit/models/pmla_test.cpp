@@ -24,7 +24,7 @@ constexpr PmlaParams kFrictionless{.br = 2.0, .b = 0.01, .Kcoul = 1e-9, .Kvisc =
 TEST(Pmla, FrictionlessFreeResponseIsTheLinearSpringDamper) {
   const PmlaParams p = kFrictionless;
   SimOptions o;
-  o.output_dt = 1e-4;
+  o.sampling = Sampling::Grid(1e-4);
   o.rtol = 1e-10;
   // 0.5 mm: φ ≈ h/r = 3 mrad, where sin φ = φ to 1e-6.
   const SimResult res = SimulateDecel(ModelParams(p), 0.5e-3, 3.0, 0.8, o);

@@ -309,7 +309,7 @@ TEST(IsoModel, EnergyBalancesThePmlaWorkAndTheTissue) {
   ASSERT_EQ(e.status, SimStatus::kOk);
   SimOptions opt;
   opt.track_energy = true;
-  opt.store_samples = false;
+  opt.sampling = Sampling::None();
   const double arm = Simulate(p, sc, opt, ws).metrics.work_robot;
   EXPECT_GT(e.work, arm);
   EXPECT_GT(arm, 0.5 * e.work);
