@@ -10,6 +10,7 @@
 
 #include "hrimpact/core/error.hpp"
 #include "hrimpact/core/metrics_json.hpp"
+#include "hrimpact/core/model.hpp"
 #include "hrimpact/core/motion.hpp"
 #include "hrimpact/core/params.hpp"
 #include "hrimpact/core/realtime.hpp"
