@@ -8,30 +8,16 @@
 
 #include "engine/session_engine.hpp"
 #include "hrimpact/core/error.hpp"
+#include "util/name_table.hpp"
 
 namespace hrimpact {
 
-std::string_view TickStatusName(TickStatus s) {
-  switch (s) {
-    case TickStatus::kOk:
-      return "ok";
-    case TickStatus::kFirst:
-      return "first";
-    case TickStatus::kLate:
-      return "late";
-    case TickStatus::kNonFinite:
-      return "non_finite";
-    case TickStatus::kBadStart:
-      return "bad_start";
-    case TickStatus::kWrongMode:
-      return "wrong_mode";
-    case TickStatus::kOverBudget:
-      return "over_budget";
-    case TickStatus::kFailed:
-      return "failed";
-  }
-  return "unknown";
-}
+namespace {
+constexpr auto kTickStatusNames = util::MakeNameTable<TickStatus::kFailed>(
+    "ok", "first", "late", "non_finite", "bad_start", "wrong_mode", "over_budget", "failed");
+}  // namespace
+
+std::string_view TickStatusName(TickStatus s) { return kTickStatusNames.Name(s); }
 
 namespace {
 

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "models/models.hpp"
+#include "util/name_table.hpp"
 
 namespace hrimpact {
 
@@ -19,49 +20,17 @@ std::optional<Contact> ParseContact(std::string_view name) {
   return std::nullopt;
 }
 
-std::string_view SimStatusName(SimStatus s) {
-  switch (s) {
-    case SimStatus::kOk:
-      return "ok";
-    case SimStatus::kTooManySteps:
-      return "too_many_steps";
-    case SimStatus::kStepUnderflow:
-      return "step_underflow";
-    case SimStatus::kNonFinite:
-      return "non_finite";
-    case SimStatus::kTooManySwitches:
-      return "too_many_switches";
-    case SimStatus::kInvalidInput:
-      return "invalid_input";
-  }
-  return "unknown";
-}
+namespace {
+constexpr auto kSimStatusNames = util::MakeNameTable<SimStatus::kInvalidInput>(
+    "ok", "too_many_steps", "step_underflow", "non_finite", "too_many_switches", "invalid_input");
+constexpr auto kEventKindNames = util::MakeNameTable<Event::Kind::kKnot>(
+    "robot_stop", "stick_to_slip", "slip_to_stick", "reversal", "contact_lost", "contact_regained",
+    "detect", "brake_start", "retract_full", "knot");
+}  // namespace
 
-std::string_view EventKindName(Event::Kind k) {
-  switch (k) {
-    case Event::Kind::kRobotStop:
-      return "robot_stop";
-    case Event::Kind::kStickToSlip:
-      return "stick_to_slip";
-    case Event::Kind::kSlipToStick:
-      return "slip_to_stick";
-    case Event::Kind::kReversal:
-      return "reversal";
-    case Event::Kind::kContactLost:
-      return "contact_lost";
-    case Event::Kind::kContactRegained:
-      return "contact_regained";
-    case Event::Kind::kDetect:
-      return "detect";
-    case Event::Kind::kBrakeStart:
-      return "brake_start";
-    case Event::Kind::kRetractFull:
-      return "retract_full";
-    case Event::Kind::kKnot:
-      return "knot";
-  }
-  return "unknown";
-}
+std::string_view SimStatusName(SimStatus s) { return kSimStatusNames.Name(s); }
+
+std::string_view EventKindName(Event::Kind k) { return kEventKindNames.Name(k); }
 
 Workspace::Workspace() = default;
 Workspace::~Workspace() = default;

@@ -11,6 +11,7 @@
 
 #include "fmi2_instance.hpp"
 #include "fmu/fmu_vr.hpp"
+#include "util/name_table.hpp"
 
 namespace hrimpact::fmu {
 
@@ -40,21 +41,9 @@ const FmuVariable* Instance::Find(fmi2ValueReference vr) const {
 
 namespace {
 
-const char* StateName(State s) {
-  switch (s) {
-    case State::kInstantiated:
-      return "instantiated";
-    case State::kInitializationMode:
-      return "initialization mode";
-    case State::kStepComplete:
-      return "step complete";
-    case State::kTerminated:
-      return "terminated";
-    case State::kError:
-      return "error";
-  }
-  return "?";
-}
+constexpr auto kStateNames = hrimpact::util::MakeNameTable<State::kError>(
+    "instantiated", "initialization mode", "step complete", "terminated", "error");
+std::string_view StateName(State s) { return kStateNames.Name(s, "?"); }
 
 // The local path of a file: URI ("file:///a/b", "file:/a/b", "file://localhost/a/b"),
 // percent-decoded; empty when it is no file URI.

@@ -12,6 +12,7 @@
 #include "hrimpact/data/params_io.hpp"
 #include "hrimpact/fmu/fmu.hpp"
 #include "util/message_text.hpp"
+#include "util/name_table.hpp"
 
 namespace hrimpact {
 namespace {
@@ -187,22 +188,14 @@ void AppendVariable(const FmuVariable& v, std::size_t index, std::string& out) {
 
 }  // namespace
 
-std::string_view FmuMotionName(FmuMotion m) {
-  switch (m) {
-    case FmuMotion::kDriven:
-      return "driven";
-    case FmuMotion::kDecel:
-      return "decel";
-    case FmuMotion::kReactive:
-      return "reactive";
-  }
-  return "?";
-}
+namespace {
+constexpr auto kFmuMotionNames =
+    util::MakeNameTable<FmuMotion::kReactive>("driven", "decel", "reactive");
+}  // namespace
 
+std::string_view FmuMotionName(FmuMotion m) { return kFmuMotionNames.Name(m, "?"); }
 std::optional<FmuMotion> ParseFmuMotion(std::string_view name) {
-  for (FmuMotion m : {FmuMotion::kDriven, FmuMotion::kDecel, FmuMotion::kReactive})
-    if (FmuMotionName(m) == name) return m;
-  return std::nullopt;
+  return kFmuMotionNames.Parse(name);
 }
 
 std::vector<FmuVariable> FmuVariables(const FmuConfig& c) {

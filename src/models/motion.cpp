@@ -7,25 +7,18 @@
 
 #include "hrimpact/core/error.hpp"
 #include "hrimpact/core/simulate.hpp"
+#include "util/name_table.hpp"
 
 namespace hrimpact {
 
-std::string_view MotionKindName(MotionKind k) {
-  switch (k) {
-    case MotionKind::kDecel:
-      return "decel";
-    case MotionKind::kReactive:
-      return "reactive";
-    case MotionKind::kProfile:
-      return "profile";
-  }
-  return "unknown";
-}
+namespace {
+constexpr auto kMotionKindNames =
+    util::MakeNameTable<MotionKind::kProfile>("decel", "reactive", "profile");
+}  // namespace
+
+std::string_view MotionKindName(MotionKind k) { return kMotionKindNames.Name(k); }
 std::optional<MotionKind> ParseMotionKind(std::string_view name) {
-  if (name == "decel") return MotionKind::kDecel;
-  if (name == "reactive") return MotionKind::kReactive;
-  if (name == "profile") return MotionKind::kProfile;
-  return std::nullopt;
+  return kMotionKindNames.Parse(name);
 }
 std::string_view AfterStopName(AfterStop a) { return a == AfterStop::kHold ? "hold" : "retract"; }
 std::optional<AfterStop> ParseAfterStop(std::string_view name) {

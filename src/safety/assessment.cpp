@@ -9,20 +9,15 @@
 #include <nlohmann/json.hpp>
 
 #include "hrimpact/core/error.hpp"
+#include "util/name_table.hpp"
 
 namespace hrimpact {
 
-std::string_view VerdictName(Verdict v) {
-  switch (v) {
-    case Verdict::kPass:
-      return "PASS";
-    case Verdict::kFail:
-      return "FAIL";
-    case Verdict::kInvalid:
-      return "INVALID";
-  }
-  return "INVALID";
-}
+namespace {
+constexpr auto kVerdictNames = util::MakeNameTable<Verdict::kInvalid>("PASS", "FAIL", "INVALID");
+}  // namespace
+
+std::string_view VerdictName(Verdict v) { return kVerdictNames.Name(v, "INVALID"); }
 
 namespace {
 

@@ -12,6 +12,7 @@
 #include "hrimpact/core/error.hpp"
 #include "util/from_chars.hpp"
 #include "util/message_text.hpp"
+#include "util/name_table.hpp"
 
 namespace hrimpact {
 namespace {
@@ -135,31 +136,13 @@ double ParseIn(std::string_view text, Quantity q, double bare_to_si, std::string
 
 std::span<const UnitInfo> Units() { return kUnits; }
 
-std::string_view QuantityName(Quantity q) {
-  switch (q) {
-    case Q::kLength:
-      return "length";
-    case Q::kTime:
-      return "time";
-    case Q::kSpeed:
-      return "speed";
-    case Q::kAcceleration:
-      return "acceleration";
-    case Q::kForce:
-      return "force";
-    case Q::kStiffness:
-      return "stiffness";
-    case Q::kAngle:
-      return "angle";
-    case Q::kArea:
-      return "area";
-    case Q::kMass:
-      return "mass";
-    case Q::kFrequency:
-      return "frequency";
-  }
-  return "quantity";
-}
+namespace {
+constexpr auto kQuantityNames =
+    util::MakeNameTable<Q::kFrequency>("length", "time", "speed", "acceleration", "force",
+                                       "stiffness", "angle", "area", "mass", "frequency");
+}  // namespace
+
+std::string_view QuantityName(Quantity q) { return kQuantityNames.Name(q, "quantity"); }
 
 std::optional<UnitInfo> FindUnit(std::string_view symbol, std::optional<Quantity> quantity) {
   for (const UnitInfo& u : kUnits)
