@@ -20,30 +20,14 @@
 #include <string_view>
 
 #include "hrimpact/core/error.hpp"
-#include "hrimpact/core/units.hpp"
-#if __has_include("hrimpact/core/motion.hpp")
 #include "hrimpact/core/motion.hpp"
-#define HRIMPACT_FUZZ_HAVE_PROFILE 1
-#endif
-#include "hrimpact/data/params_io.hpp"
-#if __has_include("hrimpact/safety/iso.hpp")
-#include "hrimpact/safety/iso.hpp"
-#define HRIMPACT_FUZZ_HAVE_ISO 1
-#endif
-#if __has_include("hrimpact/data/csv.hpp")
-#include "hrimpact/data/csv.hpp"
-#define HRIMPACT_FUZZ_HAVE_CSV 1
-#endif
-#if __has_include("hrimpact/data/campaign.hpp")
+#include "hrimpact/core/units.hpp"
 #include "hrimpact/data/campaign.hpp"
-#define HRIMPACT_FUZZ_HAVE_CAMPAIGN 1
-#endif
-
-#if __has_include("hrimpact/report/plot.hpp")
+#include "hrimpact/data/csv.hpp"
+#include "hrimpact/data/params_io.hpp"
 #include "hrimpact/report/plot.hpp"
+#include "hrimpact/safety/iso.hpp"
 #include "util/message_text.hpp"
-#define HRIMPACT_FUZZ_HAVE_PLOT 1
-#endif
 
 #ifndef HRIMPACT_FUZZ_FAIL
 #define HRIMPACT_FUZZ_FAIL(msg) std::abort()
@@ -61,6 +45,18 @@ inline void CheckMessage(const InputError& e, std::string_view prefix = "") {
   Check(!msg.empty(), "empty error message");
   Check(msg.find('\n') == std::string_view::npos, "error message spans several lines");
   Check(msg.substr(0, prefix.size()) == prefix, "error message does not name the source");
+}
+
+/// What `parse()` returns, or nullopt when it refuses the input with a good message
+/// (one line, prefixed by `file`).
+template <class Parse>
+auto Parsed(Parse parse, std::string_view file) -> std::optional<decltype(parse())> {
+  try {
+    return parse();
+  } catch (const InputError& e) {
+    CheckMessage(e, file);
+    return std::nullopt;
+  }
 }
 
 /// Unit parser. First byte: ParseLength (even) or ParseNumber with a unit; rest: text.
@@ -90,13 +86,10 @@ inline int Params(const uint8_t* data, size_t size) {
   if (data[0] % 3 == 1) expected = ModelKind::kPmla;
   if (data[0] % 3 == 2) expected = ModelKind::kHuman;
   const std::string_view text(reinterpret_cast<const char*>(data + 1), size - 1);
-  ParamFile f;
-  try {
-    f = ParseParamText(text, "fuzz.toml", expected);
-  } catch (const InputError& e) {
-    CheckMessage(e, "fuzz.toml");
-    return 0;
-  }
+  const auto parsed =
+      Parsed([&] { return ParseParamText(text, "fuzz.toml", expected); }, "fuzz.toml");
+  if (!parsed) return 0;
+  const ParamFile& f = *parsed;
   Check(f.params.Validate().empty(), "accepted parameters do not validate");
   const std::string again = FormatParamFile(f.params, f.bounds);
   const ParamFile g = ParseParamText(again, "roundtrip.toml");
@@ -106,7 +99,6 @@ inline int Params(const uint8_t* data, size_t size) {
   return 0;
 }
 
-#ifdef HRIMPACT_FUZZ_HAVE_ISO
 /// ISO/TS 15066 body-model data file.
 inline int Iso(const uint8_t* data, size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
@@ -126,19 +118,13 @@ inline int Iso(const uint8_t* data, size_t size) {
   }
   return 0;
 }
-#endif
 
-#ifdef HRIMPACT_FUZZ_HAVE_CSV
 /// CSV reader: ParseCsv, then every column through CsvTable::Column.
 inline int Csv(const uint8_t* data, size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
-  CsvTable tab;
-  try {
-    tab = ParseCsv(text, "fuzz.csv");
-  } catch (const InputError& e) {
-    CheckMessage(e, "fuzz.csv");
-    return 0;
-  }
+  const auto parsed = Parsed([&] { return ParseCsv(text, "fuzz.csv"); }, "fuzz.csv");
+  if (!parsed) return 0;
+  const CsvTable& tab = *parsed;
   Check(tab.columns.size() == tab.header.size(), "columns != header");
   for (std::size_t c = 0; c < tab.header.size(); ++c) {
     Check(tab.columns[c].size() == tab.rows(), "ragged column");
@@ -155,9 +141,7 @@ inline int Csv(const uint8_t* data, size_t size) {
   }
   return 0;
 }
-#endif
 
-#ifdef HRIMPACT_FUZZ_HAVE_CAMPAIGN
 /// Campaign folder: the input is campaign.toml, optionally followed by "\n---\n" and
 /// the content of e.csv, written to a private temporary folder and loaded.
 inline int CampaignFiles(const uint8_t* data, size_t size) {
@@ -189,9 +173,7 @@ inline int CampaignFiles(const uint8_t* data, size_t size) {
   }
   return 0;
 }
-#endif
 
-#ifdef HRIMPACT_FUZZ_HAVE_PLOT
 /// gnuplot label literal. First byte: enhanced (odd) or plain text; rest: the label.
 /// The literal is one single-quoted gnuplot string that nothing can end early (every
 /// interior ' doubled), with no control byte (a newline ends a gnuplot command) and valid
@@ -222,9 +204,7 @@ inline int GnuplotLabel(const uint8_t* data, size_t size) {
   if (!enhanced && clean) Check(back == label, "plain text does not read back as itself");
   return 0;
 }
-#endif
 
-#ifdef HRIMPACT_FUZZ_HAVE_PROFILE
 /// Profile CSV (a robot motion's knots). First byte: the column mapping (even: the
 /// default t, s[, v]; odd: time_ms, pos_mm[, vel] scaled to SI); rest: the file. Accepted
 /// knots are what the engine relies on: t strictly increasing from 0, s_0 = 0, at least
@@ -240,13 +220,9 @@ inline int Profile(const uint8_t* data, size_t size) {
     cols.s_scale = 1e-3;
   }
   const std::string_view text(reinterpret_cast<const char*>(data + 1), size - 1);
-  ProfileKnots k;
-  try {
-    k = ParseProfileCsv(text, "fuzz.csv", cols);
-  } catch (const InputError& e) {
-    CheckMessage(e, "fuzz.csv");
-    return 0;
-  }
+  auto parsed = Parsed([&] { return ParseProfileCsv(text, "fuzz.csv", cols); }, "fuzz.csv");
+  if (!parsed) return 0;
+  ProfileKnots& k = *parsed;
   const std::size_t n = k.t.size();
   Check(n >= 2 && k.s.size() == n && k.v.size() == n, "knot arrays of different lengths");
   Check(k.t[0] == 0 && k.s[0] == 0, "profile does not start at t = 0, s = 0");
@@ -260,6 +236,5 @@ inline int Profile(const uint8_t* data, size_t size) {
   Check(m.StopTime() == m.profile->t.back(), "stop time is not the last knot");
   return 0;
 }
-#endif
 
 }  // namespace hrimpact::fuzz

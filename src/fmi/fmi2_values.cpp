@@ -241,6 +241,20 @@ constexpr std::initializer_list<State> kAnyState = {
     State::kInstantiated, State::kInitializationMode, State::kStepComplete, State::kTerminated,
     State::kError};
 
+// A status query (fmi2Get*Status): the answer when the kind is one the FMU reports on,
+// otherwise fmi2Discard with a warning saying which kinds it reports.
+template <class T>
+fmi2Status StatusReply(fmi2Component c, bool reported, T* value, T answer, const char* why) {
+  auto* inst = static_cast<Instance*>(c);
+  if (inst == nullptr) return fmi2Error;
+  if (reported && value != nullptr) {
+    *value = answer;
+    return fmi2OK;
+  }
+  inst->Log(fmi2Discard, kLogWarning, why);
+  return fmi2Discard;
+}
+
 }  // namespace
 }  // namespace hrimpact::fmu
 
@@ -379,43 +393,26 @@ fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReferenc
   return inst->Error("fmi2GetRealOutputDerivatives: not supported (maxOutputDerivativeOrder = 0)");
 }
 
-fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind, fmi2Status*) {
-  auto* inst = static_cast<fmu::Instance*>(c);
-  if (inst == nullptr) return fmi2Error;
-  inst->Log(fmi2Discard, fmu::kLogWarning, "fmi2GetStatus: no asynchronous step to report on");
-  return fmi2Discard;
+fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind, fmi2Status* value) {
+  return fmu::StatusReply(c, false, value, fmi2OK,
+                          "fmi2GetStatus: no asynchronous step to report on");
 }
 fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real* value) {
   auto* inst = static_cast<fmu::Instance*>(c);
-  if (inst == nullptr) return fmi2Error;
-  if (s == fmi2LastSuccessfulTime && value != nullptr) {
-    *value = inst->time;
-    return fmi2OK;
-  }
-  inst->Log(fmi2Discard, fmu::kLogWarning, "fmi2GetRealStatus: only fmi2LastSuccessfulTime");
-  return fmi2Discard;
+  return fmu::StatusReply(c, s == fmi2LastSuccessfulTime, value, inst ? inst->time : 0.0,
+                          "fmi2GetRealStatus: only fmi2LastSuccessfulTime");
 }
-fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind, fmi2Integer*) {
-  auto* inst = static_cast<fmu::Instance*>(c);
-  if (inst == nullptr) return fmi2Error;
-  inst->Log(fmi2Discard, fmu::kLogWarning, "fmi2GetIntegerStatus: no integer status");
-  return fmi2Discard;
+fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind, fmi2Integer* value) {
+  return fmu::StatusReply(c, false, value, 0, "fmi2GetIntegerStatus: no integer status");
 }
 fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boolean* value) {
-  auto* inst = static_cast<fmu::Instance*>(c);
-  if (inst == nullptr) return fmi2Error;
-  if (s == fmi2Terminated && value != nullptr) {
-    *value = fmi2False;  // the FMU never asks to stop the simulation
-    return fmi2OK;
-  }
-  inst->Log(fmi2Discard, fmu::kLogWarning, "fmi2GetBooleanStatus: only fmi2Terminated");
-  return fmi2Discard;
+  // fmi2Terminated is always false: the FMU never asks to stop the simulation.
+  return fmu::StatusReply(c, s == fmi2Terminated, value, fmi2False,
+                          "fmi2GetBooleanStatus: only fmi2Terminated");
 }
-fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind, fmi2String*) {
-  auto* inst = static_cast<fmu::Instance*>(c);
-  if (inst == nullptr) return fmi2Error;
-  inst->Log(fmi2Discard, fmu::kLogWarning, "fmi2GetStringStatus: no string status");
-  return fmi2Discard;
+fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind, fmi2String* value) {
+  return fmu::StatusReply<fmi2String>(c, false, value, nullptr,
+                                      "fmi2GetStringStatus: no string status");
 }
 
 }  // extern "C"

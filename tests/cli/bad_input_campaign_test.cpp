@@ -102,21 +102,11 @@ std::vector<BadCase> CampaignCases1() {
 std::vector<BadCase> CampaignCases2() {
   return {
       {"CsvNaNCell",
-       Campaign(kCampaign,
-                [] {
-                  const std::string l = CsvLine(20);
-                  return CsvWithLine(20, l.substr(0, l.find(',')) + ",nan" +
-                                             l.substr(l.find(',', l.find(',') + 1)));
-                }),
+       Campaign(kCampaign, [] { return CsvWithForceCell(20, "nan"); }),
        kFit,
        {"h20_a3.csv:20:", "NaN in column 'force'"}},
       {"CsvTextCell",
-       Campaign(kCampaign,
-                [] {
-                  const std::string l = CsvLine(30);
-                  return CsvWithLine(30, l.substr(0, l.find(',')) + ",abc" +
-                                             l.substr(l.find(',', l.find(',') + 1)));
-                }),
+       Campaign(kCampaign, [] { return CsvWithForceCell(30, "abc"); }),
        kFit,
        {"h20_a3.csv:30:", "non-numeric cell 'abc' in column 'force'"}},
       {"CsvShortRow",

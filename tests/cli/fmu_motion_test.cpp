@@ -15,31 +15,8 @@
 namespace hrimpact {
 namespace {
 
+using testing::ExpectRel;
 using testing::UnpackedFmu;
-
-struct MotionRun {
-  double peak_force = 0, max_disp = 0, final_force = 0;
-};
-
-MotionRun RunBuiltIn(UnpackedFmu& f, double h, double t_end) {
-  fmi2Component c = f.Instantiate("run");
-  EXPECT_NE(c, nullptr);
-  EXPECT_EQ(f.fmi2SetupExperiment(c, fmi2False, 0, 0, fmi2True, t_end), fmi2OK);
-  EXPECT_EQ(f.fmi2EnterInitializationMode(c), fmi2OK);
-  EXPECT_EQ(f.fmi2ExitInitializationMode(c), fmi2OK);
-  const long n = std::lround(t_end / h);
-  for (long k = 0; k < n; ++k)
-    EXPECT_EQ(f.fmi2DoStep(c, k * h, std::min(h, t_end - k * h), fmi2True), fmi2OK);
-  MotionRun r{f.Real(c, "peak_force"), f.Real(c, "max_disp"), f.Real(c, "force")};
-  EXPECT_EQ(f.fmi2Terminate(c), fmi2OK);
-  f.fmi2FreeInstance(c);
-  return r;
-}
-
-void ExpectRel(double got, double want, double tol, const std::string& what) {
-  EXPECT_LE(std::abs(got - want), tol * std::max(1e-12, std::abs(want)))
-      << what << ": " << got << " vs " << want;
-}
 
 TEST(FmuMotion, ReactiveEqualsSimulateAtEveryStepSize) {
   for (const std::string contact : {"bilateral", "unilateral"}) {
@@ -59,13 +36,7 @@ TEST(FmuMotion, ReactiveEqualsSimulateAtEveryStepSize) {
     Workspace ws;
     const SimResult& ref = Simulate(ModelParams(ModelKind::kHuman), sc, {}, ws);
     ASSERT_EQ(ref.status, SimStatus::kOk) << ref.message;
-    for (double h : {1e-3, 1e-2}) {
-      SCOPED_TRACE(h);
-      const MotionRun r = RunBuiltIn(f, h, 0.5);
-      ExpectRel(r.peak_force, ref.metrics.peak_force, 1e-9, "peak force");
-      ExpectRel(r.max_disp, ref.metrics.max_disp, 1e-9, "max disp");
-      ExpectRel(r.final_force, ref.metrics.final_force, 1e-9, "final force");
-    }
+    testing::ExpectCoSimEqualsBatch(f, ref.metrics);
   }
 }
 
@@ -88,11 +59,8 @@ TEST(FmuMotion, DrivenFedAProfilesKnotsEqualsRt) {
   ASSERT_EQ(header.rfind("t,force,render_force,peak_force,x,disp,vel,status", 0), 0u) << header;
 
   UnpackedFmu f = UnpackedFmu::Make("driven", "--model pmla --motion driven");
-  fmi2Component c = f.Instantiate("driven");
+  fmi2Component c = f.Start("driven");
   ASSERT_NE(c, nullptr);
-  ASSERT_EQ(f.fmi2SetupExperiment(c, fmi2False, 0, 0, fmi2False, 0), fmi2OK);
-  ASSERT_EQ(f.fmi2EnterInitializationMode(c), fmi2OK);
-  ASSERT_EQ(f.fmi2ExitInitializationMode(c), fmi2OK);
   double peak_rt = 0;
   for (std::size_t i = 0; i + 1 < t.size(); ++i) {
     ASSERT_EQ(f.SetReal(c, "s", m.Position(t[i])), fmi2OK);
@@ -124,11 +92,8 @@ TEST(FmuMotion, DrivenFedAProfilesKnotsEqualsRt) {
 TEST(FmuMotion, ReactiveRollsBackExactlyOverTheDetection) {
   UnpackedFmu f = UnpackedFmu::Make(
       "reactive_state", "--model human --motion reactive --speed 0.3 --detect-force 30");
-  fmi2Component c = f.Instantiate("state");
+  fmi2Component c = f.Start("state");
   ASSERT_NE(c, nullptr);
-  ASSERT_EQ(f.fmi2SetupExperiment(c, fmi2False, 0, 0, fmi2False, 0), fmi2OK);
-  ASSERT_EQ(f.fmi2EnterInitializationMode(c), fmi2OK);
-  ASSERT_EQ(f.fmi2ExitInitializationMode(c), fmi2OK);
   double t = 0;
   for (int k = 0; k < 5; ++k, t += 1e-3) ASSERT_EQ(f.fmi2DoStep(c, t, 1e-3, fmi2True), fmi2OK);
   fmi2FMUstate saved = nullptr;
@@ -169,11 +134,8 @@ TEST(FmuMotion, ReactiveRollsBackExactlyOverTheDetection) {
 // fmi2Error with the reason, and leaves the instance usable.
 TEST(FmuMotion, DrivenRefusedTickIsAnError) {
   UnpackedFmu f = UnpackedFmu::Make("driven_bad", "--model pmla --motion driven");
-  fmi2Component c = f.Instantiate("bad");
+  fmi2Component c = f.Start("bad");
   ASSERT_NE(c, nullptr);
-  ASSERT_EQ(f.fmi2SetupExperiment(c, fmi2False, 0, 0, fmi2False, 0), fmi2OK);
-  ASSERT_EQ(f.fmi2EnterInitializationMode(c), fmi2OK);
-  ASSERT_EQ(f.fmi2ExitInitializationMode(c), fmi2OK);
   ASSERT_EQ(f.SetReal(c, "s", 0.01), fmi2OK);
   testing::FmuLog().clear();
   EXPECT_EQ(f.fmi2DoStep(c, 0, 1e-3, fmi2True), fmi2Error);

@@ -183,33 +183,25 @@ TEST(SafetyCli, DomainWarningOnceOnStderr) {
 }
 
 TEST(SafetyCli, UnknownRegionSiteAndBadInputsExitTwo) {
-  CliRun r = Cli("iso speed --region elbow --robot-mass 10");
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("hrimpact: --region: unknown body region 'elbow' (expected one of abdomen, "
-                       "back-shoulders, chest, face, hand, lower-arm, lower-legs, neck, pelvis, "
-                       "skull-forehead, thighs-knees, upper-arm"),
-            std::string::npos)
-      << r.err;
-  r = Cli("assess --model pmla --depth 20mm --decel 3 --region lower-arm --site humerus");
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("hrimpact: --site: unknown specific area 'humerus' of region 'lower-arm'"),
-            std::string::npos)
-      << r.err;
-  r = Cli("limit --model pmla --decel 3 --region knee");
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("unknown body region 'knee'"), std::string::npos) << r.err;
-  r = Cli("iso speed --region lower-arm --robot-mass 10 --contact clamped");
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("--contact: unknown contact type 'clamped'"), std::string::npos) << r.err;
-  r = Cli("iso speed --region lower-arm --robot-mass -3");
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("--robot-mass: must be a finite number > 0"), std::string::npos) << r.err;
-  r = Cli("assess --model pmla --depth 20mm --decel 3 --region lower-arm --area 0");
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("--area: must be a finite number > 0"), std::string::npos) << r.err;
-  r = Cli("limit --model pmla --decel 3 --region lower-arm --max-depth 2furlongs");
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("--max-depth"), std::string::npos) << r.err;
+  const std::pair<const char*, const char*> cases[] = {
+      {"iso speed --region elbow --robot-mass 10",
+       "hrimpact: --region: unknown body region 'elbow' (expected one of abdomen, "
+       "back-shoulders, chest, face, hand, lower-arm, lower-legs, neck, pelvis, "
+       "skull-forehead, thighs-knees, upper-arm"},
+      {"assess --model pmla --depth 20mm --decel 3 --region lower-arm --site humerus",
+       "hrimpact: --site: unknown specific area 'humerus' of region 'lower-arm'"},
+      {"limit --model pmla --decel 3 --region knee", "unknown body region 'knee'"},
+      {"iso speed --region lower-arm --robot-mass 10 --contact clamped",
+       "--contact: unknown contact type 'clamped'"},
+      {"iso speed --region lower-arm --robot-mass -3", "--robot-mass: must be a finite number > 0"},
+      {"assess --model pmla --depth 20mm --decel 3 --region lower-arm --area 0",
+       "--area: must be a finite number > 0"},
+      {"limit --model pmla --decel 3 --region lower-arm --max-depth 2furlongs", "--max-depth"}};
+  for (const auto& [args, says] : cases) {
+    const CliRun r = Cli(args);
+    EXPECT_EQ(r.code, 2) << args;
+    EXPECT_NE(r.err.find(says), std::string::npos) << args << "\n" << r.err;
+  }
 }
 
 TEST(SafetyCli, BadDataFilesExitTwoWithFileLineColumn) {

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include "test_files.hpp"
 
@@ -29,15 +30,21 @@ int RunCli(const std::string& args, std::string* err = nullptr) {
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
 
-TEST(SweepCli, ThreadsOneAndTwoWriteIdenticalFiles) {
+// The output files of `args` run with 1 and with 2 threads.
+std::pair<std::string, std::string> OneAndTwoThreads(const std::string& args,
+                                                     const std::string& stem) {
   const std::string dir = ::testing::TempDir();
-  const std::string f1 = dir + "sweep_t1.csv", f2 = dir + "sweep_t2.csv";
-  const std::string common =
+  const std::string f1 = dir + stem + "_t1.csv", f2 = dir + stem + "_t2.csv";
+  EXPECT_EQ(RunCli(args + " --threads 1 --output " + f1), 0);
+  EXPECT_EQ(RunCli(args + " --threads 2 --output " + f2), 0);
+  return {Slurp(f1), Slurp(f2)};
+}
+
+TEST(SweepCli, ThreadsOneAndTwoWriteIdenticalFiles) {
+  const auto [a, b] = OneAndTwoThreads(
       "sweep --model human --depth 10mm:30mm:10mm --decel 1:5:1 --set Kr=8000:10000:1000 "
-      "--set K1=0.5 --quiet";
-  ASSERT_EQ(RunCli(common + " --threads 1 --output " + f1), 0);
-  ASSERT_EQ(RunCli(common + " --threads 2 --output " + f2), 0);
-  const std::string a = Slurp(f1), b = Slurp(f2);
+      "--set K1=0.5 --quiet",
+      "sweep");
   EXPECT_EQ(a, b);
   std::istringstream in(a);
   std::string header, line;
@@ -56,15 +63,12 @@ TEST(SweepCli, ThreadsOneAndTwoWriteIdenticalFiles) {
 }
 
 TEST(SweepCli, RandomIndependentOfThreads) {
-  const std::string dir = ::testing::TempDir();
-  const std::string f1 = dir + "sweep_r1.csv", f2 = dir + "sweep_r2.csv";
-  const std::string common =
+  const auto [a, b] = OneAndTwoThreads(
       "sweep --model pmla --depth 5mm:30mm --decel 1:5 --set br=10:30 --random 50 --seed 3 "
-      "--contact unilateral --quiet";
-  ASSERT_EQ(RunCli(common + " --threads 1 --output " + f1), 0);
-  ASSERT_EQ(RunCli(common + " --threads 2 --output " + f2), 0);
-  EXPECT_EQ(Slurp(f1), Slurp(f2));
-  EXPECT_NE(Slurp(f1).find(",pmla,unilateral,"), std::string::npos);
+      "--contact unilateral --quiet",
+      "sweep_random");
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a.find(",pmla,unilateral,"), std::string::npos);
 }
 
 TEST(SweepCli, BadInputExitsTwoNamingTheFlag) {

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <ostream>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -49,26 +50,31 @@ void Replay(const std::string& target, Target fn, std::size_t at_least) {
   }
 }
 
-TEST(FuzzRegression, Units) { Replay("units", fuzz::Units, 10); }
-TEST(FuzzRegression, Params) { Replay("params", fuzz::Params, 4); }
-#ifdef HRIMPACT_FUZZ_HAVE_ISO
-TEST(FuzzRegression, Iso) { Replay("iso", fuzz::Iso, 1); }
-#endif
-#ifdef HRIMPACT_FUZZ_HAVE_CSV
-TEST(FuzzRegression, Csv) { Replay("csv", fuzz::Csv, 2); }
-#endif
-#ifdef HRIMPACT_FUZZ_HAVE_CAMPAIGN
-TEST(FuzzRegression, Campaign) { Replay("campaign", fuzz::CampaignFiles, 2); }
-#endif
-#ifdef HRIMPACT_FUZZ_HAVE_PLOT
-TEST(FuzzRegression, GnuplotLabel) { Replay("gnuplot", fuzz::GnuplotLabel, 4); }
-#endif
-#ifdef HRIMPACT_FUZZ_HAVE_PROFILE
-TEST(FuzzRegression, Profile) { Replay("profile", fuzz::Profile, 6); }
-#endif
+// Each target with its seed folder and the seeds it must keep.
+struct Seeds {
+  const char* folder;
+  Target fn;
+  std::size_t at_least;
+};
+constexpr Seeds kSeeds[] = {{"units", fuzz::Units, 10},
+                            {"params", fuzz::Params, 4},
+                            {"iso", fuzz::Iso, 1},
+                            {"csv", fuzz::Csv, 2},
+                            {"campaign", fuzz::CampaignFiles, 2},
+                            {"gnuplot", fuzz::GnuplotLabel, 4},
+                            {"profile", fuzz::Profile, 6}};
+
+void PrintTo(const Seeds& s, std::ostream* os) { *os << s.folder; }
+
+class FuzzRegression : public ::testing::TestWithParam<Seeds> {};
+
+TEST_P(FuzzRegression, Replay) { Replay(GetParam().folder, GetParam().fn, GetParam().at_least); }
+
+INSTANTIATE_TEST_SUITE_P(Targets, FuzzRegression, ::testing::ValuesIn(kSeeds),
+                         [](const auto& info) { return std::string(info.param.folder); });
 
 // The checks themselves can fail: a multi-line message is caught.
-TEST(FuzzRegression, ContractDetectsAMultiLineMessage) {
+TEST(FuzzContract, DetectsAMultiLineMessage) {
   EXPECT_THROW(fuzz::CheckMessage(InputError("a\nb")), std::logic_error);
   EXPECT_NO_THROW(fuzz::CheckMessage(InputError("f.toml:1:1: bad"), "f.toml"));
   EXPECT_THROW(fuzz::CheckMessage(InputError("other: bad"), "f.toml"), std::logic_error);

@@ -106,6 +106,12 @@ inline std::string CsvLine(int line) {
   for (int n = 1; n <= line; ++n) std::getline(in, l);
   return l;
 }
+// The CSV with the second cell (the force) of line `line` replaced by `cell`.
+inline std::string CsvWithForceCell(int line, const std::string& cell) {
+  const std::string l = CsvLine(line);
+  const auto a = l.find(','), b = l.find(',', a + 1);
+  return CsvWithLine(line, l.substr(0, a + 1) + cell + l.substr(b));
+}
 
 // ---- The cases ----------------------------------------------------------------------
 

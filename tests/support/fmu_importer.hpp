@@ -4,12 +4,17 @@
 #pragma once
 
 #include <dlfcn.h>
+#include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdarg>
 #include <map>
+#include <optional>
 #include <regex>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cli_support.hpp"
@@ -119,6 +124,25 @@ struct UnpackedFmu {
                            logging ? fmi2True : fmi2False);
   }
 
+  /// Instantiate, set up (stop time t_end when given), set `params`, initialize; a test
+  /// failure (and nullptr) when any of these calls fails.
+  fmi2Component Start(const std::string& instance_name, std::optional<double> t_end = {},
+                      const std::vector<std::pair<std::string, double>>& params = {}) {
+    fmi2Component c = Instantiate(instance_name);
+    EXPECT_NE(c, nullptr) << "fmi2Instantiate " << instance_name;
+    if (c == nullptr) return nullptr;
+    const bool ok =
+        fmi2SetupExperiment(c, fmi2False, 0, 0, t_end ? fmi2True : fmi2False, t_end.value_or(0)) ==
+            fmi2OK &&
+        std::all_of(params.begin(), params.end(),
+                    [&](const auto& p) { return SetReal(c, p.first, p.second) == fmi2OK; }) &&
+        fmi2EnterInitializationMode(c) == fmi2OK && fmi2ExitInitializationMode(c) == fmi2OK;
+    EXPECT_TRUE(ok) << "setting up and initializing " << instance_name;
+    if (ok) return c;
+    fmi2FreeInstance(c);
+    return nullptr;
+  }
+
   fmi2ValueReference Vr(const std::string& name) const {
     auto it = vr.find(name);
     if (it == vr.end()) throw std::runtime_error("no variable " + name);
@@ -135,5 +159,50 @@ struct UnpackedFmu {
     return fmi2SetReal(c, &r, 1, &x);
   }
 };
+
+/// What a co-simulation run to t_end reports.
+struct CoSimRun {
+  double peak_force = 0, max_disp = 0, final_force = 0;
+  std::vector<double> force;  // at each communication point after the start
+};
+
+/// Start, step to t_end by h, terminate, free.
+inline CoSimRun RunCoSim(UnpackedFmu& f, double h, double t_end,
+                         const std::vector<std::pair<std::string, double>>& params = {}) {
+  CoSimRun r;
+  fmi2Component c = f.Start("run", t_end, params);
+  if (c == nullptr) return r;
+  const long n = std::lround(t_end / h);
+  for (long k = 0; k < n; ++k) {
+    const double t = k * h;
+    EXPECT_EQ(f.fmi2DoStep(c, t, std::min(h, t_end - t), fmi2True), fmi2OK) << "t = " << t;
+    r.force.push_back(f.Real(c, "force"));
+  }
+  r.peak_force = f.Real(c, "peak_force");
+  r.max_disp = f.Real(c, "max_disp");
+  r.final_force = f.Real(c, "force");
+  EXPECT_EQ(f.fmi2Terminate(c), fmi2OK);
+  f.fmi2FreeInstance(c);
+  return r;
+}
+
+/// |got - want| <= tol |want| (an absolute 1e-12 near zero).
+inline void ExpectRel(double got, double want, double tol, const std::string& what) {
+  EXPECT_LE(std::abs(got - want), tol * std::max(1e-12, std::abs(want)))
+      << what << ": " << got << " vs " << want;
+}
+
+/// The FMU's built-in motion, stepped by 1 ms and by 10 ms to 0.5 s, reports the batch
+/// simulation's peak force, maximum displacement and final force to 1e-9.
+template <class BatchMetrics>
+void ExpectCoSimEqualsBatch(UnpackedFmu& f, const BatchMetrics& ref) {
+  for (double h : {1e-3, 1e-2}) {
+    SCOPED_TRACE(h);
+    const CoSimRun r = RunCoSim(f, h, 0.5);
+    ExpectRel(r.peak_force, ref.peak_force, 1e-9, "peak force");
+    ExpectRel(r.max_disp, ref.max_disp, 1e-9, "max disp");
+    ExpectRel(r.final_force, ref.final_force, 1e-9, "final force");
+  }
+}
 
 }  // namespace hrimpact::testing

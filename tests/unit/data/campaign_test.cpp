@@ -61,21 +61,18 @@ TEST(CampaignTest, ErrorsNameFileLineColumn) {
                   extra);
   };
   write_toml("");
-  WriteText(d / "e1.csv", "t,force\n0,0\n0.001,0\n0.002,x1\n");
-  std::string e = ErrorOfLoad(d.string());
-  EXPECT_NE(e.find("e1.csv:4:7: non-numeric cell 'x1' in column 'force'"), std::string::npos) << e;
-  WriteText(d / "e1.csv", "t,force\n0,0\n0.001,0\n0.001,1\n");
-  e = ErrorOfLoad(d.string());
-  EXPECT_NE(e.find("e1.csv:4:1: time not strictly increasing"), std::string::npos) << e;
-  WriteText(d / "e1.csv", "t,force\n0,0\n0.001,0\n0.002,0\n0.003,0\n");
-  e = ErrorOfLoad(d.string());
-  EXPECT_NE(e.find("e1.csv:1:3: no onset found"), std::string::npos) << e;
-  WriteText(d / "e1.csv", "t,Fz\n0,0\n0.001,0\n0.002,0\n");
-  e = ErrorOfLoad(d.string());
-  EXPECT_NE(e.find("e1.csv:1:1: missing column 'force'"), std::string::npos) << e;
-  WriteText(d / "e1.csv", "");
-  e = ErrorOfLoad(d.string());
-  EXPECT_NE(e.find("e1.csv:1:1: empty file"), std::string::npos) << e;
+  const std::pair<const char*, const char*> csv_cases[] = {
+      {"t,force\n0,0\n0.001,0\n0.002,x1\n", "e1.csv:4:7: non-numeric cell 'x1' in column 'force'"},
+      {"t,force\n0,0\n0.001,0\n0.001,1\n", "e1.csv:4:1: time not strictly increasing"},
+      {"t,force\n0,0\n0.001,0\n0.002,0\n0.003,0\n", "e1.csv:1:3: no onset found"},
+      {"t,Fz\n0,0\n0.001,0\n0.002,0\n", "e1.csv:1:1: missing column 'force'"},
+      {"", "e1.csv:1:1: empty file"}};
+  std::string e;
+  for (const auto& [csv, says] : csv_cases) {
+    WriteText(d / "e1.csv", csv);
+    e = ErrorOfLoad(d.string());
+    EXPECT_NE(e.find(says), std::string::npos) << e;
+  }
   write_toml("colour = 3\n");
   e = ErrorOfLoad(d.string());
   EXPECT_NE(e.find("campaign.toml:7:1: unknown experiment key 'colour'"), std::string::npos) << e;

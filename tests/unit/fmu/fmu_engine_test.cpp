@@ -10,42 +10,10 @@
 namespace hrimpact {
 namespace {
 
+using testing::CoSimRun;
 using testing::FmuLog;
+using testing::RunCoSim;
 using testing::UnpackedFmu;
-
-struct CoSimRun {
-  double peak_force = 0, max_disp = 0, final_force = 0;
-  std::vector<double> force;  // at each communication point after the start
-};
-
-// Instantiate, set up, initialize, step to t_end by h, terminate, free.
-CoSimRun RunCoSim(UnpackedFmu& f, double h, double t_end,
-                  const std::vector<std::pair<std::string, double>>& params = {}) {
-  fmi2Component c = f.Instantiate("run");
-  EXPECT_NE(c, nullptr);
-  EXPECT_EQ(f.fmi2SetupExperiment(c, fmi2False, 0, 0, fmi2True, t_end), fmi2OK);
-  for (const auto& [name, value] : params) EXPECT_EQ(f.SetReal(c, name, value), fmi2OK);
-  EXPECT_EQ(f.fmi2EnterInitializationMode(c), fmi2OK);
-  EXPECT_EQ(f.fmi2ExitInitializationMode(c), fmi2OK);
-  CoSimRun r;
-  const long n = std::lround(t_end / h);
-  for (long k = 0; k < n; ++k) {
-    const double t = k * h;
-    EXPECT_EQ(f.fmi2DoStep(c, t, std::min(h, t_end - t), fmi2True), fmi2OK) << "t = " << t;
-    r.force.push_back(f.Real(c, "force"));
-  }
-  r.peak_force = f.Real(c, "peak_force");
-  r.max_disp = f.Real(c, "max_disp");
-  r.final_force = f.Real(c, "force");
-  EXPECT_EQ(f.fmi2Terminate(c), fmi2OK);
-  f.fmi2FreeInstance(c);
-  return r;
-}
-
-void ExpectRel(double got, double want, double tol, const char* what) {
-  EXPECT_LE(std::abs(got - want), tol * std::max(1.0, std::abs(want)))
-      << what << ": " << got << " vs " << want;
-}
 
 TEST(FmuCoSim, DecelEqualsSimulateAtEveryStepSize) {
   UnpackedFmu f = UnpackedFmu::Make("decel", "--model pmla --motion decel --depth 20mm --decel 3");
@@ -53,13 +21,7 @@ TEST(FmuCoSim, DecelEqualsSimulateAtEveryStepSize) {
   Workspace ws;
   const SimResult& ref = Simulate(ModelParams(ModelKind::kPmla), sc, {}, ws);
   ASSERT_EQ(ref.status, SimStatus::kOk);
-  for (double h : {1e-3, 1e-2}) {
-    SCOPED_TRACE(h);
-    const CoSimRun r = RunCoSim(f, h, 0.5);
-    ExpectRel(r.peak_force, ref.metrics.peak_force, 1e-9, "peak force");
-    ExpectRel(r.max_disp, ref.metrics.max_disp, 1e-9, "max disp");
-    ExpectRel(r.final_force, ref.metrics.final_force, 1e-9, "final force");
-  }
+  testing::ExpectCoSimEqualsBatch(f, ref.metrics);
 }
 
 TEST(FmuCoSim, TwoInstancesWithDifferentParametersDoNotInterfere) {
@@ -67,14 +29,8 @@ TEST(FmuCoSim, TwoInstancesWithDifferentParametersDoNotInterfere) {
   const CoSimRun solo_a = RunCoSim(f, 1e-3, 0.2);
   const CoSimRun solo_b = RunCoSim(f, 1e-3, 0.2, {{"Kr", 12000.0}});
   ASSERT_NE(solo_a.peak_force, solo_b.peak_force);  // the parameter matters
-  fmi2Component a = f.Instantiate("a"), b = f.Instantiate("b");
+  fmi2Component a = f.Start("a"), b = f.Start("b", {}, {{"Kr", 12000.0}});
   ASSERT_TRUE(a && b);
-  for (fmi2Component c : {a, b}) {
-    ASSERT_EQ(f.fmi2SetupExperiment(c, fmi2False, 0, 0, fmi2False, 0), fmi2OK);
-    if (c == b) ASSERT_EQ(f.SetReal(b, "Kr", 12000.0), fmi2OK);
-    ASSERT_EQ(f.fmi2EnterInitializationMode(c), fmi2OK);
-    ASSERT_EQ(f.fmi2ExitInitializationMode(c), fmi2OK);
-  }
   for (std::size_t k = 0; k < solo_a.force.size(); ++k) {  // interleaved steps
     ASSERT_EQ(f.fmi2DoStep(a, k * 1e-3, 1e-3, fmi2True), fmi2OK);
     ASSERT_EQ(f.fmi2DoStep(b, k * 1e-3, 1e-3, fmi2True), fmi2OK);
@@ -87,10 +43,8 @@ TEST(FmuCoSim, TwoInstancesWithDifferentParametersDoNotInterfere) {
 
 TEST(FmuCoSim, GetSetStateRollsBackExactly) {
   UnpackedFmu f = UnpackedFmu::Make("state", "--model pmla --motion decel --depth 20mm --decel 3");
-  fmi2Component c = f.Instantiate("state");
-  ASSERT_EQ(f.fmi2SetupExperiment(c, fmi2False, 0, 0, fmi2False, 0), fmi2OK);
-  ASSERT_EQ(f.fmi2EnterInitializationMode(c), fmi2OK);
-  ASSERT_EQ(f.fmi2ExitInitializationMode(c), fmi2OK);
+  fmi2Component c = f.Start("state");
+  ASSERT_NE(c, nullptr);
   double t = 0;
   for (; t < 0.0195; t += 1e-3) ASSERT_EQ(f.fmi2DoStep(c, t, 1e-3, fmi2False), fmi2OK);
   fmi2FMUstate saved = nullptr;

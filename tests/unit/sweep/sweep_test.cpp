@@ -239,40 +239,28 @@ TEST(SweepAxisParse, RangesUnitsAndErrors) {
   EXPECT_EQ(d.Count(), 6u);
   EXPECT_EQ(ParseSweepAxis("decel", "3", ModelKind::kPmla, false, "--decel").Count(), 1u);
   EXPECT_EQ(ParseSweepAxis("r", "10cm:20cm:5cm", ModelKind::kHuman, false, "--set r").Count(), 3u);
-  auto msg = [](auto&& f) {
-    try {
-      f();
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
+  struct Bad {
+    const char* name;
+    const char* spec;
+    bool random;
+    const char* flag;
+    const char* says;
   };
-  EXPECT_NE(msg([] {
-              ParseSweepAxis("depth", "5mm:30mm", ModelKind::kPmla, false, "--depth");
-            }).find("--depth"),
-            std::string::npos);
-  EXPECT_NE(msg([] {
-              ParseSweepAxis("depth", "30mm:5mm:5mm", ModelKind::kPmla, false, "--depth");
-            }).find("below"),
-            std::string::npos);
-  EXPECT_NE(msg([] {
-              ParseSweepAxis("Kx", "1:2:1", ModelKind::kPmla, false, "--set Kx");
-            }).find("unknown"),
-            std::string::npos);
-  EXPECT_NE(
-      msg([] { ParseSweepAxis("Kr", "0:10:5", ModelKind::kPmla, false, "--set Kr"); }).find("> 0"),
-      std::string::npos);
-  EXPECT_NE(
-      msg([] { ParseSweepAxis("Kr", "1:10:0", ModelKind::kPmla, false, "--set Kr"); }).find("step"),
-      std::string::npos);
-  EXPECT_NE(msg([] {
-              ParseSweepAxis("Kr", "1:10:2", ModelKind::kPmla, true, "--set Kr");
-            }).find("--random"),
-            std::string::npos);
-  EXPECT_NE(msg([] {
-              ParseSweepAxis("depth", "1:2:3:4", ModelKind::kPmla, false, "--depth");
-            }).find("not a range"),
-            std::string::npos);
+  for (const Bad& c : {Bad{"depth", "5mm:30mm", false, "--depth", "--depth"},
+                       Bad{"depth", "30mm:5mm:5mm", false, "--depth", "below"},
+                       Bad{"Kx", "1:2:1", false, "--set Kx", "unknown"},
+                       Bad{"Kr", "0:10:5", false, "--set Kr", "> 0"},
+                       Bad{"Kr", "1:10:0", false, "--set Kr", "step"},
+                       Bad{"Kr", "1:10:2", true, "--set Kr", "--random"},
+                       Bad{"depth", "1:2:3:4", false, "--depth", "not a range"}}) {
+    SCOPED_TRACE(c.spec);
+    try {
+      ParseSweepAxis(c.name, c.spec, ModelKind::kPmla, c.random, c.flag);
+      ADD_FAILURE() << "accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(c.says), std::string::npos) << e.what();
+    }
+  }
   EXPECT_EQ(ParseSweepAxis("Kstat", "0:1:0.5", ModelKind::kPmla, false, "--set Kstat").Count(), 3u);
 }
 
