@@ -99,14 +99,8 @@ TEST(FmuMotion, ReactiveRollsBackExactlyOverTheDetection) {
   fmi2FMUstate saved = nullptr;
   ASSERT_EQ(f.fmi2GetFMUstate(c, &saved), fmi2OK);
   auto run_on = [&, t0 = t] {
-    std::vector<double> out;
-    double tt = t0;
-    for (int k = 0; k < 60; ++k, tt += 2e-3) {
-      EXPECT_EQ(f.fmi2DoStep(c, tt, 2e-3, fmi2True), fmi2OK);
-      for (const char* name : {"force", "s", "x", "disp", "vel", "peak_force", "max_disp"})
-        out.push_back(f.Real(c, name));
-    }
-    return out;
+    return testing::StepAndRead(f, c, t0, 60, 2e-3, fmi2True,
+                                {"force", "s", "x", "disp", "vel", "peak_force", "max_disp"});
   };
   const std::vector<double> first = run_on();
   ASSERT_GT(first[first.size() - 2], 30.0);  // detected inside the run (peak > F_det)

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdarg>
+#include <initializer_list>
 #include <map>
 #include <optional>
 #include <regex>
@@ -184,6 +185,19 @@ inline CoSimRun RunCoSim(UnpackedFmu& f, double h, double t_end,
   EXPECT_EQ(f.fmi2Terminate(c), fmi2OK);
   f.fmi2FreeInstance(c);
   return r;
+}
+
+/// Steps `n` times by h from t0 and reads `names` after each step, all in one vector.
+inline std::vector<double> StepAndRead(UnpackedFmu& f, fmi2Component c, double t0, int n, double h,
+                                       fmi2Boolean no_set_state_prior,
+                                       std::initializer_list<const char*> names) {
+  std::vector<double> out;
+  double t = t0;
+  for (int k = 0; k < n; ++k, t += h) {
+    EXPECT_EQ(f.fmi2DoStep(c, t, h, no_set_state_prior), fmi2OK) << "t = " << t;
+    for (const char* name : names) out.push_back(f.Real(c, name));
+  }
+  return out;
 }
 
 /// |got - want| <= tol |want| (an absolute 1e-12 near zero).

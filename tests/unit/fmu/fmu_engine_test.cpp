@@ -51,14 +51,8 @@ TEST(FmuCoSim, GetSetStateRollsBackExactly) {
   ASSERT_EQ(f.fmi2GetFMUstate(c, &saved), fmi2OK);
   const double t_saved = t;
   auto run_on = [&] {
-    std::vector<double> out;
-    double tt = t_saved;
-    for (int k = 0; k < 30; ++k, tt += 1e-3) {
-      EXPECT_EQ(f.fmi2DoStep(c, tt, 1e-3, fmi2False), fmi2OK);
-      for (const char* name : {"force", "x", "disp", "vel", "phi", "omega", "peak_force"})
-        out.push_back(f.Real(c, name));
-    }
-    return out;
+    return testing::StepAndRead(f, c, t_saved, 30, 1e-3, fmi2False,
+                                {"force", "x", "disp", "vel", "phi", "omega", "peak_force"});
   };
   const std::vector<double> first = run_on();
   ASSERT_EQ(f.fmi2SetFMUstate(c, saved), fmi2OK);
