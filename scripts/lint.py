@@ -1,6 +1,8 @@
 #!/usr/bin/env python3
 """Source-shape rules the build keeps (docs/architecture.md): every C++ file is
-clang-format clean, no source file is over 600 lines and no function body over 120.
+clang-format clean, no source file is over 600 lines and no function body over 120, and
+every repository path a file names (such as docs/model.md or hrimpact/core/simulate.hpp)
+exists (a generated header: its .in template).
 
 Usage: scripts/lint.py [--clang-format PATH]   (run from anywhere; exit 1 on a violation)
 
@@ -19,9 +21,37 @@ ROOT = pathlib.Path(__file__).resolve().parent.parent
 MAX_FILE_LINES = 600
 MAX_FUNCTION_LINES = 120
 CXX = re.compile(r"\.(cpp|hpp|h|cc)$")
-SKIP = ("third_party/",)
+SKIP = ("third_party/", "node_modules/")
 HEAD = re.compile(r"\)\s*(const)?\s*(noexcept)?\s*(override)?\s*(->\s*[\w:<>,\s*&]+)?\s*\{\s*$")
 NOT_FUNCTION = re.compile(r"^\s*(if|for|while|switch|catch|else|do)\b|^\s*}?\s*else\b|=\s*\[|\(\s*\[")
+
+
+# A path into the repository as comments and docs name it; placeholders (<dir>, {name},
+# *) end the match, so patterns are not checked.
+REFERENCE = re.compile(
+    r"(?<![\w/.-])((?:docs|src|include|tests|apps|examples|scripts|fuzz|viewer|python|bench)"
+    r"/[\w./-]+\.(?:md|cpp|hpp|h|py|pyi|toml|js|svg|sh|ipynb|html)"
+    r"|hrimpact/(?:core|data|estimation|sweep|safety|report|fmu|util)/\w+\.hpp)(?![\w<{*])")
+TEXT = re.compile(r"\.(cpp|hpp|h|cc|py|pyi|md|js|txt|cmake|sh|toml)$|(^|/)(Makefile|CMakeLists\.txt)$")
+
+
+def tracked(pattern):
+    out = subprocess.run(["git", "ls-files"], cwd=ROOT, capture_output=True, text=True,
+                         check=True).stdout.split()
+    return [f for f in out if pattern.search(f) and not f.startswith(SKIP)]
+
+
+def missing_references(path):
+    """(line, reference) of each repository path `path` names that does not exist."""
+    found = []
+    for n, line in enumerate((ROOT / path).read_text(errors="replace").splitlines(), 1):
+        for m in REFERENCE.finditer(line):
+            ref = m.group(1).rstrip(".")
+            base = ROOT / "include" if ref.startswith("hrimpact/") else ROOT
+            candidates = (base / ref, base / (ref + ".in"), (ROOT / path).parent / ref)
+            if not any(c.exists() for c in candidates):
+                found.append((n, ref))
+    return found
 
 
 def tracked_sources():
@@ -86,6 +116,9 @@ def main():
         for start, length in long_functions(f):
             problems.append(f"{f}:{start}: function body of {length} lines "
                             f"(at most {MAX_FUNCTION_LINES}: split it into named steps)")
+    for f in tracked(TEXT):
+        for n, ref in missing_references(f):
+            problems.append(f"{f}:{n}: names {ref}, which does not exist")
     fmt = subprocess.run([args.clang_format, "--dry-run", "--Werror", *files], cwd=ROOT,
                          capture_output=True, text=True)
     if fmt.returncode != 0:

@@ -1,4 +1,4 @@
-// Bounded reads, atomic outputs and the temp-path registry (hrimpact/file_io.hpp).
+// Bounded reads, atomic outputs and the temp-path registry (hrimpact/util/file_io.hpp).
 #include "hrimpact/util/file_io.hpp"
 
 #include <fcntl.h>
