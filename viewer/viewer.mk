@@ -16,9 +16,10 @@ EM_CXXFLAGS := -std=c++20 -O3 -DNDEBUG -DFMT_HEADER_ONLY $(EM_EXCEPTIONS) -Iincl
 # SINGLE_FILE: the .wasm is embedded in the JavaScript (the page opens from file://).
 EM_LDFLAGS  := -O3 --bind $(EM_EXCEPTIONS) -sSINGLE_FILE=1 -sMODULARIZE=1 \
   -sEXPORT_NAME=createHrimpactModule -sALLOW_MEMORY_GROWTH=1 -sENVIRONMENT=web,node
-VIEWER_LIB_SRCS := $(addprefix src/,engine/simulate.cpp engine/realtime.cpp models/pmla.cpp \
-  models/human.cpp models/params.cpp models/motion.cpp models/profile.cpp data/params_io.cpp \
-  data/campaign.cpp data/csv.cpp util/units.cpp util/file_io.cpp core/metrics_json.cpp \
+VIEWER_LIB_SRCS := $(addprefix src/,engine/simulate.cpp engine/realtime.cpp models/model.cpp \
+  models/pmla.cpp models/human.cpp models/params.cpp models/motion.cpp models/profile.cpp \
+  data/params_io.cpp data/campaign.cpp data/csv.cpp util/units.cpp util/file_io.cpp \
+  core/metrics_json.cpp \
   safety/iso_data.cpp safety/iso_formulas.cpp safety/assessment.cpp safety/run_checks.cpp) \
   apps/cli_common.cpp apps/motion_flags.cpp
 VIEWER_WASM_SRCS := $(wildcard viewer/wasm/*.cpp)

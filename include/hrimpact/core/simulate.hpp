@@ -177,7 +177,7 @@ const SimResult& Simulate(const Model& model, const Scenario& scenario, const Si
 
 /// The same for parameters that change at every call (a fit's evaluations, a sweep over
 /// parameters): builds the Model and maps its InputError to kInvalidInput, so that such
-/// callers keep one status contract instead of an exception per rejected point.
+/// callers treat a rejected point as a status, as they treat a numerical failure.
 const SimResult& Simulate(const ModelParams& params, const Scenario& scenario,
                           const SimOptions& options, SimData& data);
 
