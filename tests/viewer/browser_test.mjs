@@ -8,6 +8,7 @@ import { mkdtempSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join, resolve } from 'node:path';
 import { pathToFileURL } from 'node:url';
+import { RenderScale } from '../../viewer/src/pacing.js';
 import { launchBrowser, openViewer, relDiff } from './support.mjs';
 
 const [pageArg, cli, shotArg] = process.argv.slice(2);
@@ -51,7 +52,12 @@ try {
   check('no network request', blocked.length === 0, blocked.join(' '));
 
   // 2. The WebGL canvas is not blank.
+  // Drawn and read in one task: the page does not preserve its drawing buffer past the
+  // frame that shows it.
   const variance = await tab.evaluate(() => {
+    const v = window.hrimpactViewer;
+    v.scene.dirty = true;
+    v.scene.render();
     const gl = document.querySelector('#scene canvas');
     const c = document.createElement('canvas');
     c.width = gl.width; c.height = gl.height;
@@ -149,6 +155,37 @@ try {
     change.peak === change.direct, JSON.stringify(change));
   check('control change redraws the plot', change.redraws > change.before.redraws, JSON.stringify(change));
   check('the controls\' request takes the binary path', change.binary === change.before.binary + 1, JSON.stringify(change));
+
+  // 4b. Playback draws the scene only when a pose moves something by half a pixel or
+  // more; a pause returns to full resolution.
+  const redraw = await tab.evaluate(async () => {
+    const v = window.hrimpactViewer;
+    const frames = (n) => new Promise((r) => { let k = 0; const f = () => (++k >= n ? r() : requestAnimationFrame(f)); requestAnimationFrame(f); });
+    const t = v.run.metrics.t_peak_force;
+    v.seek(0.5 * t); await frames(3);
+    const r0 = v.renders;
+    v.seek(0.5 * t + 1e-7); await frames(3);  // the tool moves ~0.04 µm
+    const r1 = v.renders;
+    v.seek(t); await frames(3);
+    const r2 = v.renders;
+    v.play(true); await frames(40); v.play(false); await frames(3);
+    return { still: r1 - r0, moved: r2 - r1, scale: v.renderScale(),
+      canvas: document.querySelector('#scene canvas').width, css: document.querySelector('#scene canvas').clientWidth };
+  });
+  check('a sub-pixel pose change is not redrawn', redraw.still === 0, JSON.stringify(redraw));
+  check('a moved pose is redrawn once', redraw.moved === 1, JSON.stringify(redraw));
+  check('paused: full resolution', redraw.scale === 1 && redraw.canvas === redraw.css, JSON.stringify(redraw));
+  const pacing = (() => {
+    const s = new RenderScale({ min: 0.5 });
+    const run = (dts) => dts.map((d) => s.frame(d)).at(-1);
+    const steady = run(Array(90).fill(16.7));
+    const dropped = run(Array.from({ length: 30 }, (_, i) => (i % 10 === 0 ? 50 : 16.7)));
+    const stays = run(Array(300).fill(16.7));
+    s.restart();
+    return { steady, dropped, stays, restarted: s.value };
+  })();
+  check('render scale: 1 while frames keep up, min after dropped frames until restarted',
+    pacing.steady === 1 && pacing.dropped === 0.5 && pacing.stays === 0.5 && pacing.restarted === 1, JSON.stringify(pacing));
 
   // 5. The verdict badge shows the library's assessment, the CLI's `assess` verdict.
   const badge = await tab.evaluate(() => document.getElementById('badge').textContent);

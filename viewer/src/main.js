@@ -5,18 +5,25 @@ import { Controls } from './controls.js';
 import { Plot } from './plots.js';
 import { Scene } from './scene.js';
 import { Drive } from './drive.js';
+import { RenderScale } from './pacing.js';
 
 window.hrimpact = api;
 
 // State the tests and the benchmark read (window.hrimpactViewer).
 const viewer = { simulations: 0, frames: 0, renders: 0, fps: 0, run: null, request: null, error: '' };
+viewer.renderScale = () => scene.scale;
 window.hrimpactViewer = viewer;
 
 const $ = (id) => document.getElementById(id);
 let controls; let scene; let plots; let drive;
 let playing = false; let tPlay = 0; let lastWall = 0;
+const renderScale = new RenderScale();
+let rate = 0.02; // playback speed (the #rate control)
 
-// Linear interpolation of the samples at time t (display only, between 1 ms samples).
+// Linear interpolation of the samples at time t (display only, between 1 ms samples),
+// into one reused object (a playback frame allocates nothing).
+const SHOWN = ['s', 'x', 'force', 'disp', 'vel', 'phi1', 'phi2'];
+const shownState = {};
 function stateAt(samples, t) {
   const ts = samples.t;
   const n = ts.length;
@@ -25,8 +32,8 @@ function stateAt(samples, t) {
   while (i > 0 && ts[i] > t) --i;
   while (i < n - 2 && ts[i + 1] < t) ++i;
   const u = n > 1 ? Math.max(0, Math.min(1, (t - ts[i]) / (ts[i + 1] - ts[i]))) : 0;
-  const out = {};
-  for (const k of ['s', 'x', 'force', 'disp', 'vel', 'phi1', 'phi2']) {
+  const out = shownState;
+  for (const k of SHOWN) {
     out[k] = samples[k][i] + u * (samples[k][Math.min(i + 1, n - 1)] - samples[k][i]);
   }
   return out;
@@ -112,10 +119,13 @@ function frame(now) {
   lastWall = now;
   viewer.frames += 1;
   if (dtWall > 0) viewer.fps = 0.9 * viewer.fps + 0.1 / dtWall;
+  const animating = drive.active || (playing && viewer.run);
+  if (animating) scene.setScale(renderScale.frame(dtWall * 1000));
+  else if (scene.scale !== 1) { renderScale.restart(); scene.setScale(1); }
   if (drive.active) {
     drive.frame(dtWall);
   } else if (playing && viewer.run) {
-    tPlay += dtWall * Number($('rate').value);
+    tPlay += dtWall * rate;
     if (tPlay > viewer.run.metrics.t_end) tPlay = 0;
     drawAt(tPlay);
   }
@@ -138,6 +148,8 @@ async function start() {
   controls = new Controls($('form'), api, catalog, rerun);
   drive = new Drive({ api, scene, controls, panel: $('drivepanel'), button: $('drive'), viewer });
   viewer.drive = drive;
+  rate = Number($('rate').value);
+  $('rate').addEventListener('change', () => { rate = Number($('rate').value); });
   $('play').addEventListener('click', () => {
     playing = !playing;
     $('play').textContent = playing ? 'Pause' : 'Play';
