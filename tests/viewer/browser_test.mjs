@@ -8,7 +8,6 @@ import { mkdtempSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join, resolve } from 'node:path';
 import { pathToFileURL } from 'node:url';
-import { RenderScale } from '../../viewer/src/pacing.js';
 import { launchBrowser, openViewer, relDiff } from './support.mjs';
 
 const [pageArg, cli, shotArg] = process.argv.slice(2);
@@ -175,15 +174,15 @@ try {
   check('a sub-pixel pose change is not redrawn', redraw.still === 0, JSON.stringify(redraw));
   check('a moved pose is redrawn once', redraw.moved === 1, JSON.stringify(redraw));
   check('paused: full resolution', redraw.scale === 1 && redraw.canvas === redraw.css, JSON.stringify(redraw));
-  const pacing = (() => {
-    const s = new RenderScale({ min: 0.5 });
+  const pacing = await tab.evaluate(() => {
+    const s = new window.hrimpactViewer.RenderScale({ min: 0.5 });
     const run = (dts) => dts.map((d) => s.frame(d)).at(-1);
     const steady = run(Array(90).fill(16.7));
     const dropped = run(Array.from({ length: 30 }, (_, i) => (i % 10 === 0 ? 50 : 16.7)));
     const stays = run(Array(300).fill(16.7));
     s.restart();
     return { steady, dropped, stays, restarted: s.value };
-  })();
+  });
   check('render scale: 1 while frames keep up, min after dropped frames until restarted',
     pacing.steady === 1 && pacing.dropped === 0.5 && pacing.stays === 0.5 && pacing.restarted === 1, JSON.stringify(pacing));
 

@@ -176,6 +176,8 @@ export const api = {
     } while (i < n);
     return out;
   },
+  /** Bytes of the module's heap in use (malloc's count; tests look for leaks). */
+  heapInUse() { return mod.heapInUse(); },
   /** The drive's knots as a profile CSV. */
   profileCsv(knots) { return mod.profileCsv(knots); },
 };

@@ -12,6 +12,7 @@ window.hrimpact = api;
 // State the tests and the benchmark read (window.hrimpactViewer).
 const viewer = { simulations: 0, frames: 0, renders: 0, fps: 0, run: null, request: null, error: '' };
 viewer.renderScale = () => scene.scale;
+viewer.RenderScale = RenderScale;
 window.hrimpactViewer = viewer;
 
 const $ = (id) => document.getElementById(id);

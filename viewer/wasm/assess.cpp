@@ -20,6 +20,7 @@ std::string AssessJson(const std::string& request) {
   o.site = fields.value("site", std::string());
   o.area = cli::ParseArea(FieldText(fields, "area"), "area");
   o.allow_other_region = fields.value("allow_other_region", false);
+  o.energy = fields.value("energy", true);
   const Assessment a = Assess(req.params, req.scenario, BundledIso(), o, SharedWorkspace());
   return AssessmentJson(a, /*indent=*/-1);
 }

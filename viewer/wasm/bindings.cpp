@@ -21,6 +21,7 @@
 // it leaks what those frames held (a few hundred bytes per refused request).
 #include <emscripten/bind.h>
 #include <emscripten/val.h>
+#include <malloc.h>
 
 #include <nlohmann/json.hpp>
 #include <string>
@@ -116,6 +117,9 @@ std::string ExperimentImpl(const std::string& request) {
   return ExperimentJson(ParseObject(request)).dump();
 }
 
+// Bytes of the module's heap in use (malloc's count): a leak shows as growth.
+double HeapInUse() { return static_cast<double>(mallinfo().uordblks); }
+
 }  // namespace
 }  // namespace hrimpact::wasm
 
@@ -138,4 +142,5 @@ EMSCRIPTEN_BINDINGS(hrimpact) {
   emscripten::function("sessionTicksBuffered", &SessionTicksBuffered);
   emscripten::function("sessionReset", &SessionReset);
   emscripten::function("profileCsv", &ProfileCsv);
+  emscripten::function("heapInUse", &HeapInUse);
 }
