@@ -3,7 +3,8 @@
 // 1. one simulation in the page (window.hrimpact.simulate, 1 kHz samples, the scenario
 //    and tolerance of `hrimpact bench`) against the native tool's median; the JSON path
 //    (simulateJson) and the page's own request (all parameters given) beside it;
-// 2. playback frame rate (slow motion, scene + three plots redrawn every frame);
+// 2. playback: frame rate, scene renders, the page's work and the browser's CPU per frame
+//    (slow motion from the impact), with the adaptive render scale and at full resolution;
 // 3. drive mode: session ticks per second of wall time (real time is 1000), in the page
 //    and of the session alone (ticks sent in one batch, no rendering).
 import { execFileSync } from 'node:child_process';
@@ -16,26 +17,45 @@ const page = resolve(process.argv[2] ?? 'out/viewer/index.html');
 const cli = process.argv[3] ?? 'build/bin/hrimpact';
 const REQUEST = { model: 'pmla', depth: 0.02, decel: 3, t_end: 0.5, rtol: 1e-6 };
 
+function parentOf(pid) {
+  try { return readFileSync(`/proc/${pid}/stat`, 'utf8').split(') ')[1].split(' ')[1]; } catch { return '0'; }
+}
+// The browser's own processes (renderers, GPU process, ...: forked by its zygote), not
+// another browser's on the same machine.
+function browserProcesses(browserPid) {
+  const descends = (pid) => {
+    for (let p = pid, k = 0; p !== '0' && p !== '1' && k < 10; p = parentOf(p), ++k) if (p === String(browserPid)) return true;
+    return false;
+  };
+  return readdirSync('/proc').filter((d) => /^\d+$/.test(d) && descends(d));
+}
 // CPU time [ns] of the renderer processes' main threads, where the page's JavaScript and
 // WebAssembly run: the in-page figure comparable with the native tool's thread CPU time,
 // whatever else the machine runs (Linux /proc schedstat; the main thread's id is the
 // process id).
 function rendererMainThreads(browserPid) {
-  const parent = (pid) => {
-    try { return readFileSync(`/proc/${pid}/stat`, 'utf8').split(') ')[1].split(' ')[1]; } catch { return '0'; }
-  };
-  const descends = (pid) => {  // renderers are forked by the browser's zygote
-    for (let p = pid, k = 0; p !== '0' && p !== '1' && k < 10; p = parent(p), ++k) if (p === String(browserPid)) return true;
-    return false;
-  };
   const found = [];
-  for (const pid of readdirSync('/proc').filter((d) => /^\d+$/.test(d))) {
+  for (const pid of browserProcesses(browserPid)) {
     try {
       const cmd = readFileSync(`/proc/${pid}/cmdline`, 'utf8');
-      if (cmd.includes('--type=renderer') && descends(pid)) found.push(`/proc/${pid}/task/${pid}/schedstat`);
+      if (cmd.includes('--type=renderer')) found.push(`/proc/${pid}/task/${pid}/schedstat`);
     } catch { /* gone */ }
   }
   return found;
+}
+// CPU time [ms] of the browser's processes by type (renderer, gpu-process, ...): where a
+// frame's drawing goes (the page submits WebGL calls; SwiftShader draws in the GPU
+// process, the compositor presents).
+function processCpuMs(browserPid) {
+  const out = {};
+  for (const pid of browserProcesses(browserPid)) {
+    try {
+      const type = (/--type=([a-z-]+)/.exec(readFileSync(`/proc/${pid}/cmdline`, 'utf8')) ?? [null, 'browser'])[1];
+      const f = readFileSync(`/proc/${pid}/stat`, 'utf8').split(') ')[1].split(' ');
+      out[type] = (out[type] ?? 0) + ((Number(f[11]) + Number(f[12])) * 1000) / 100;  // USER_HZ ticks
+    } catch { /* gone */ }
+  }
+  return out;
 }
 function cpuNs(files) {
   return files.reduce((sum, f) => { try { return sum + Number(readFileSync(f, 'utf8').split(' ')[0]); } catch { return sum; } }, 0);
@@ -77,17 +97,36 @@ try {
   // sends it), over the native run's window.
   const pageRequest = await tab.evaluate(() => window.hrimpactViewer.request);
   const simPage = await timeCalls('simulate', { ...pageRequest, rtol: 1e-6, t_end: 0.5 });
-  // Playback: frames per second and scene renders per second while playing at 1/50.
-  const fps = await tab.evaluate(async () => {
-    const v = window.hrimpactViewer;
-    v.play(true);
-    await new Promise((r) => setTimeout(r, 500));
-    const f0 = v.frames; const r0 = v.renders; const t0 = performance.now();
-    await new Promise((r) => setTimeout(r, 3000));
-    v.play(false);
-    const s = (performance.now() - t0) / 1000;
-    return { frames_per_s: (v.frames - f0) / s, scene_renders_per_s: (v.renders - r0) / s };
-  });
+  // Playback at 1/50 from t = 0 (the impact): frames per second (requestAnimationFrame
+  // callbacks), scene renders per second, the page's own work per frame [ms], and the CPU
+  // time of the browser's processes per frame [ms]; with the adaptive render scale and
+  // pinned at full resolution.
+  const playback = async (adaptive) => {
+    const cpu0 = processCpuMs(browser.process().pid);
+    const r = await tab.evaluate(async (adaptive) => {
+      const v = window.hrimpactViewer;
+      v.adaptiveScale = adaptive;
+      v.seek(0);
+      v.play(true);
+      await new Promise((r) => setTimeout(r, 500));
+      const f0 = v.frames; const r0 = v.renders; const w0 = v.workMs; const t0 = performance.now();
+      await new Promise((r) => setTimeout(r, 3000));
+      const scale = v.renderScale();
+      v.play(false);
+      v.adaptiveScale = true;
+      const s = (performance.now() - t0) / 1000; const frames = v.frames - f0;
+      return { frames_per_s: frames / s, scene_renders_per_s: (v.renders - r0) / s,
+        page_work_ms_per_frame: (v.workMs - w0) / frames, render_scale: scale, frames };
+    }, adaptive);
+    const cpu1 = processCpuMs(browser.process().pid);
+    // 3.5 s of playing, counted at the frame rate measured (the first 0.5 s included).
+    const frames = r.frames_per_s * 3.5;
+    r.cpu_ms_per_frame = Object.fromEntries(Object.keys(cpu1).map((k) => [k, +((cpu1[k] - (cpu0[k] ?? 0)) / frames).toFixed(2)]));
+    delete r.frames;
+    return r;
+  };
+  const fps = await playback(true);
+  const fpsFull = await playback(false);
   const drive = await tab.evaluate(async () => {
     const v = window.hrimpactViewer;
     document.getElementById('drive').click();
@@ -128,6 +167,7 @@ try {
     ratio_cpu_page_request: simPage.cpu_us / nativeUs.cpu_us,
     renderer_main_threads: threads.length,
     playback_fps: fps,
+    playback_fps_full_resolution: fpsFull,
     drive,
   }, null, 2));
 } finally {

@@ -9,7 +9,28 @@ VIEWER_OBJ  := $(VIEWER_OUT)/obj
 EM_ENV      := NODE_PATH=/usr/share/nodejs
 EMXX        ?= em++
 # C++ exceptions are caught in one function only (viewer/wasm/bindings.cpp says why).
-EM_EXCEPTIONS := -sEXCEPTION_CATCHING_ALLOWED=[hrimpact_wasm_guard]
+# The functions below also run their destructors when a refusal unwinds through them,
+# so that a refused session start (or a refused parameter, model or contact name) leaks
+# nothing: the real-time session's constructor (its state, ~3 kB), the page's
+# sessionStart and its request parsing, and the parsers of a parameter setting, a model
+# and a contact name. Their cost is paid where a call with live objects is made: once per
+# drive, and on a simulation only in the parameter setting (two calls per parameter that
+# differs from the model's default). Mangled names: the allow list matches symbol names.
+EM_NLOHMANN := N8nlohmann16json_abi_v3_11_210basic_jsonINSt3__23mapENS5_6vectorENS5_12basic_stringIcNS5_11char_traitsIcEENS5_9allocatorIcEEEEbxydSB_NS3_14adl_serializerENS7_IhNSB_IhEEEEEE
+EM_STRING := NSt3__212basic_stringIcNS1_11char_traitsIcEENS1_9allocatorIcEEEE
+EM_UNWIND_CLEAN := \
+  _ZN8hrimpact15RealtimeSessionC1ERKNS_14RealtimeConfigE \
+  _ZN8hrimpact15RealtimeSessionC2ERKNS_14RealtimeConfigE \
+  _ZN8hrimpact4wasm12SessionStartERK$(EM_STRING) \
+  _ZN8hrimpact4wasm11ParseObjectERK$(EM_STRING) \
+  _ZN8hrimpact4wasm10LoadParamsENS_9ModelKindERK$(EM_NLOHMANN) \
+  _ZN8hrimpact4wasm12_GLOBAL__N_19ParamSetsERK$(EM_NLOHMANN) \
+  _ZN8hrimpact4wasm12_GLOBAL__N_16NumberERK$(EM_NLOHMANN)PKcd \
+  _ZN8hrimpact12ApplySettingERNS_11ModelParamsENSt3__217basic_string_viewIcNS2_11char_traitsIcEEEES6_ \
+  _ZN8hrimpact3cli14ParseModelFlagERK$(EM_STRING) \
+  _ZN8hrimpact3cli16ParseContactFlagERK$(EM_STRING)
+EM_COMMA := ,
+EM_EXCEPTIONS := -sEXCEPTION_CATCHING_ALLOWED=[hrimpact_wasm_guard$(EM_COMMA)$(subst $() $(),$(EM_COMMA),$(strip $(EM_UNWIND_CLEAN)))]
 # -idirafter: Debian's headers (Boost, fmt, toml++, nlohmann) after emscripten's libc.
 EM_CXXFLAGS := -std=c++20 -O3 -DNDEBUG -DFMT_HEADER_ONLY $(EM_EXCEPTIONS) -Iinclude -Isrc -Iapps \
   -DHRIMPACT_DATA_DIR='"/data"' -idirafter /usr/include -Wno-deprecated-declarations

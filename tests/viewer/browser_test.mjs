@@ -186,9 +186,32 @@ try {
   check('render scale: 1 while frames keep up, min after dropped frames until restarted',
     pacing.steady === 1 && pacing.dropped === 0.5 && pacing.stays === 0.5 && pacing.restarted === 1, JSON.stringify(pacing));
 
-  // 5. The verdict badge shows the library's assessment, the CLI's `assess` verdict.
-  const badge = await tab.evaluate(() => document.getElementById('badge').textContent);
-  check('verdict badge', ['PASS', 'FAIL', 'INVALID'].includes(badge), badge);
+  // 5. The verdict badge shows the library's assessment, the CLI's `assess` verdict: the
+  // controls set to a case (a contact area, so the pressures count), the badge against
+  // `hrimpact assess --json` of the same flags.
+  const badge = await tab.evaluate(() => {
+    const set = (id, value) => {
+      const e = document.getElementById(id);
+      e.value = value;
+      e.dispatchEvent(new Event('change', { bubbles: true }));
+    };
+    set('model', 'human'); set('depth', '25'); set('decel', '4'); set('area', '2');
+    const v = window.hrimpactViewer;
+    return { text: document.getElementById('badge').textContent,
+      detail: document.getElementById('badge-detail').textContent, a: v.assessment, req: v.request };
+  });
+  try {
+    const r = badge.req;
+    const sets = Object.entries(r.params).flatMap(([k, x]) => ['--set', `${k}=${x}`]);
+    const ref = cliJson(['assess', '--model', r.model, '--contact', r.contact, '--depth', String(r.depth),
+      '--decel', String(r.decel), '--region', r.region, '--area', String(r.area), ...sets, '--json']);
+    check('verdict badge = CLI assess', badge.text === ref.verdict && badge.a.verdict === ref.verdict &&
+      badge.a.governing === ref.governing && relDiff(badge.a.margin, ref.margin) <= 1e-9 &&
+      badge.detail.includes(ref.governing),
+      `badge ${badge.text} (${badge.detail}), CLI ${ref.verdict} ${ref.governing} ${ref.margin}`);
+  } catch (e) {
+    check('verdict badge = CLI assess', false, e.message.split('\n')[0]);
+  }
   try {
     const req = { model: 'human', depth: 0.03, decel: 5, region: 'lower-arm', area: 0.5 };
     const a = await tab.evaluate((r) => window.hrimpact.assess(r), req);
@@ -243,6 +266,30 @@ try {
       motion: reason(() => window.hrimpact.simulate({ model: 'pmla', motion: 'reactive', speed: 0.2, brake: 3 })),
     };
   });
+  // 6c. A refused session start leaks nothing: the module's heap in use (malloc's count)
+  // is the same before and after 1000 refusals of each kind.
+  const leaks = await tab.evaluate(() => {
+    const h = window.hrimpact;
+    const cases = {
+      'haptic scale': { model: 'pmla', haptic_scale: 2 }, 'force max': { model: 'pmla', force_max: -1 },
+      'parameter value': { model: 'pmla', params: { Kr: -5 } }, 'parameter name': { model: 'human', params: { nope: 1 } },
+      'parameter type': { model: 'pmla', params: { Kr: 'stiff' } }, model: { model: 'elbow' },
+      contact: { model: 'pmla', contact: 'sticky' }, 'not an object': [1],
+    };
+    const out = {};
+    for (const [name, c] of Object.entries(cases)) {
+      const start = () => { try { h.sessionStart(c); return null; } catch (e) { return e.message; } };
+      const reason = start();
+      const before = h.heapInUse();
+      for (let i = 0; i < 1000; ++i) start();
+      out[name] = { reason, bytes: h.heapInUse() - before };
+    }
+    return out;
+  });
+  for (const [name, x] of Object.entries(leaks)) {
+    check(`1000 refused session starts (${name}) leak nothing`, x.reason !== null && x.bytes === 0,
+      `${x.bytes} bytes more in use; refusal: ${x.reason}`);
+  }
   check('refused session names the haptic scale', /haptic scale/.test(refused.session ?? ''), refused.session);
   check('refused reactive names --detect-force', /--detect-force/.test(refused.motion ?? ''), refused.motion);
 

@@ -10,7 +10,11 @@ import { RenderScale } from './pacing.js';
 window.hrimpact = api;
 
 // State the tests and the benchmark read (window.hrimpactViewer).
-const viewer = { simulations: 0, frames: 0, renders: 0, fps: 0, run: null, request: null, error: '' };
+// workMs: the page's own time in its animation frames (JavaScript and WebGL calls; the
+// drawing itself happens in the browser's GPU process). adaptiveScale: false pins the
+// scene at full resolution while animating (benchmarks compare both).
+const viewer = { simulations: 0, frames: 0, renders: 0, fps: 0, workMs: 0, adaptiveScale: true,
+  run: null, request: null, error: '' };
 viewer.renderScale = () => scene.scale;
 viewer.RenderScale = RenderScale;
 window.hrimpactViewer = viewer;
@@ -40,10 +44,13 @@ function stateAt(samples, t) {
   return out;
 }
 
+// The badge shows the verdict, its governing limit and margin: the informative energy
+// criteria (a second simulation on a 20 000-interval grid, ~95 % of an assessment's
+// time) are not part of the verdict and are left out; window.hrimpact.assess has them.
 function showBadge(req) {
   const badge = $('badge'); const detail = $('badge-detail');
   try {
-    const a = api.assess(req);
+    const a = api.assess({ ...req, energy: false });
     const verdict = a.verdict ?? (a.pass ? 'PASS' : 'FAIL');
     badge.className = `badge ${verdict}`;
     badge.textContent = verdict;
@@ -116,12 +123,13 @@ function drawAt(t) {
 }
 
 function frame(now) {
+  const t0 = performance.now();
   const dtWall = lastWall ? (now - lastWall) / 1000 : 0;
   lastWall = now;
   viewer.frames += 1;
   if (dtWall > 0) viewer.fps = 0.9 * viewer.fps + 0.1 / dtWall;
   const animating = drive.active || (playing && viewer.run);
-  if (animating) scene.setScale(renderScale.frame(dtWall * 1000));
+  if (animating && viewer.adaptiveScale) scene.setScale(renderScale.frame(dtWall * 1000));
   else if (scene.scale !== 1) { renderScale.restart(); scene.setScale(1); }
   if (drive.active) {
     drive.frame(dtWall);
@@ -132,6 +140,7 @@ function frame(now) {
   }
   // The scene is drawn only when something in it moved (a pose, the camera, a resize).
   if (scene.render()) viewer.renders += 1;
+  viewer.workMs += performance.now() - t0;
   requestAnimationFrame(frame);
 }
 

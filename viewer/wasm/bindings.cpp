@@ -17,8 +17,10 @@
 // Exceptions: emscripten's C++ exceptions cost a JavaScript round trip per call made
 // where a destructor might have to run, which made each request ~100x slower than
 // native. Only Guarded() catches (EXCEPTION_CATCHING_ALLOWED in viewer/viewer.mk); a
-// refused input unwinds straight to it without running the destructors in between, so
-// it leaks what those frames held (a few hundred bytes per refused request).
+// refused input unwinds to it without running the destructors in between, except in the
+// few functions viewer.mk lists: a refused session start leaks nothing (the browser test
+// counts heapInUse() over 1000), a refused simulation what the motion and unit parsers'
+// frames held (tens of bytes).
 #include <emscripten/bind.h>
 #include <emscripten/val.h>
 #include <malloc.h>
