@@ -54,9 +54,11 @@ function placed(geo, { x = 0, y = 0, z = 0, rx = 0, rz = 0 }) {
   return geo.translate(x, y, z);
 }
 
-// Force colour: blue (0 N) -> yellow -> red (at `full` N).
+// Force colour: blue (0 N) -> yellow -> red (at `full` N), in 64 steps: finer ones are
+// not told apart on screen, and each step redraws the scene (pose()).
+const COLOR_STEPS = 64;
 export function forceColor(force, full, target = new THREE.Color()) {
-  const u = Math.max(0, Math.min(1, force / full));
+  const u = Math.round(COLOR_STEPS * Math.max(0, Math.min(1, force / full))) / COLOR_STEPS;
   return target.setHSL(0.62 * (1 - u), 0.85, 0.5);
 }
 
