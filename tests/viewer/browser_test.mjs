@@ -197,8 +197,10 @@ try {
     };
     set('model', 'human'); set('depth', '25'); set('decel', '4'); set('area', '2');
     const v = window.hrimpactViewer;
-    return { text: document.getElementById('badge').textContent,
+    const shown = { text: document.getElementById('badge').textContent,
       detail: document.getElementById('badge-detail').textContent, a: v.assessment, req: v.request };
+    set('area', '');
+    return shown;
   });
   try {
     const r = badge.req;

@@ -19,8 +19,8 @@
 // native. Only Guarded() catches (EXCEPTION_CATCHING_ALLOWED in viewer/viewer.mk); a
 // refused input unwinds to it without running the destructors in between, except in the
 // few functions viewer.mk lists: a refused session start leaks nothing (the browser test
-// counts heapInUse() over 1000), a refused simulation what the motion and unit parsers'
-// frames held (tens of bytes).
+// counts heapInUse() over 1000); a refused simulation or assessment still leaks what the
+// frames in between held (~70 bytes for a refused depth, ~600 for an unknown region).
 #include <emscripten/bind.h>
 #include <emscripten/val.h>
 #include <malloc.h>
