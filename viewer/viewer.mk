@@ -73,7 +73,13 @@ $(VIEWER_OUT)/fits/human_S1.toml: $(HRIMPACT_CLI) $(wildcard data/campaigns/huma
 	$(HRIMPACT_CLI) fit --campaign data/campaigns/human/S1 --train h20_a3 \
 	  --start data/campaigns/human/S1/start.toml --quiet --output $@
 
+# A name of EM_UNWIND_CLEAN that no object defines (a function renamed or retyped) would
+# silently bring the leak back: the link refuses it.
+EMNM ?= emnm
 $(VIEWER_OUT)/hrimpact_wasm.js: $(VIEWER_OBJS) $(VIEWER_FITS) $(VIEWER_DATA)
+	@defined="$$($(EM_ENV) $(EMNM) $(VIEWER_OBJS) | awk '$$2 == "T" || $$2 == "t" {print $$3}')"; \
+	for n in $(EM_UNWIND_CLEAN); do echo "$$defined" | grep -qxF "$$n" || \
+	  { echo "viewer/viewer.mk: EM_UNWIND_CLEAN names $$n, which no object defines" >&2; exit 1; }; done
 	$(EM_ENV) $(EMXX) $(EM_LDFLAGS) $(VIEWER_OBJS) $(EM_EMBED) -o $@
 
 node_modules/.package-lock.json: package.json package-lock.json
