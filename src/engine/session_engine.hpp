@@ -94,7 +94,10 @@ class SessionEngineT final : public SessionEngine {
   SimStatus Advance(double t, long budget, TickResult& r) override {
     TickEvents ev{&r};
     run_.ResetTickPeak();
-    return run_.AdvanceTo(t, budget, ev, nullptr);
+    const long steps0 = run_.core().steps;
+    const SimStatus st = run_.AdvanceTo(t, budget, ev, nullptr);
+    r.steps = run_.core().steps - steps0;
+    return st;
   }
   void Fill(TickResult& r) override {
     const auto& c = run_.core();

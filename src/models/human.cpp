@@ -190,15 +190,28 @@ struct HumanSystem {
     m.joint = {0, 0};
     const Kin k = KinAt(t, q);
     m.pushing = k.x > 0 || (k.x == 0 && k.f_raw >= 0);
+    const Kin kc = KinAt(t, q);  // the torques with the contact's mode
+    for (int j = 0; j < 2; ++j)  // a joint slips from the start when its torque is at the limit
+      if (BreaksAway(j, kc)) m.joint[j] = (j == 0 ? kc.Q1 : kc.Q2) > 0 ? 1 : -1;
+  }
+  // Joint j stuck with its torque already at its limit (e.g. contact regained at speed).
+  bool BreaksAway(int j, const Kin& k) const {
+    const double Q = j == 0 ? k.Q1 : k.Q2, K = j == 0 ? p.K1 : p.K2;
+    return m.joint[j] == 0 && std::abs(Q) >= K && Q != 0;
   }
   void SetModes(const ArmModes& modes) { m = modes; }
   template <class Sink>
   int InitModes(double t, State& q, Sink& events) {
-    const int n = SettleMotion(m.track, t, events, [&] { return KinAt(t, q).f; });
-    // A stuck joint whose torque already reaches its limit breaks away now.
+    int n = SettleMotion(m.track, t, events, [&] { return KinAt(t, q).f; });
+    // A stuck joint whose torque already reaches its limit breaks away now: a switch
+    // like the witness's (after the start, which StartModes settled).
     const Kin k = KinAt(t, q);
-    if (m.joint[0] == 0 && std::abs(k.Q1) >= p.K1 && k.Q1 != 0) m.joint[0] = k.Q1 > 0 ? 1 : -1;
-    if (m.joint[1] == 0 && std::abs(k.Q2) >= p.K2 && k.Q2 != 0) m.joint[1] = k.Q2 > 0 ? 1 : -1;
+    for (int j = 0; j < 2; ++j)
+      if (BreaksAway(j, k)) {
+        m.joint[j] = (j == 0 ? k.Q1 : k.Q2) > 0 ? 1 : -1;
+        events.push_back({t, Event::Kind::kStickToSlip, j});
+        ++n;
+      }
     return n;
   }
 

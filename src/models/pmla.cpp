@@ -180,20 +180,26 @@ struct PmlaSystem {
   }
 
   // At rest at t: the elbow stuck; a unilateral contact pushes unless the robot is away
-  // (x < 0) or pulling.
+  // (x < 0) or pulling; the elbow slips from the start when r br v_init >= Ns already.
   void StartModes(double t, const State& x) {
     SetElbow(0);
     const Kin k = KinAt(t, x[0], x[1]);
     m.pushing = k.x > 0 || (k.x == 0 && k.f_raw >= 0);
+    if (BreaksAway(t, x)) SetElbow(p.r * ForceAt(t, x[0], x[1]) > 0 ? 1 : -1);
+  }
+  // Stuck with the torque already at the static limit (e.g. contact regained at speed).
+  bool BreaksAway(double t, const State& x) const {
+    const double rf = p.r * ForceAt(t, x[0], x[1]);
+    return m.joint[0] == 0 && std::abs(rf) >= Ns && rf != 0;
   }
   template <class Sink>
   int InitModes(double t, State& x, Sink& events) {
-    const int n = SettleMotion(m.track, t, events, [&] { return ForceAt(t, x[0], x[1]); });
-    // Stuck but the torque already exceeds the static limit: break away now
-    // (at t = 0: r br v_init >= Ns).
-    if (m.joint[0] == 0) {
-      const double rf = p.r * ForceAt(t, x[0], x[1]);
-      if (std::abs(rf) >= Ns && rf != 0) SetElbow(rf > 0 ? 1 : -1);
+    int n = SettleMotion(m.track, t, events, [&] { return ForceAt(t, x[0], x[1]); });
+    // A stuck elbow whose torque already reaches the static limit breaks away now: a
+    // switch like the witness's (after the start, which StartModes settled).
+    if (BreaksAway(t, x)) {
+      ElbowReset(t, x, events);
+      ++n;
     }
     return n;
   }

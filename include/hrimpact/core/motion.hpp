@@ -163,8 +163,9 @@ class MotionTrack {
   explicit MotionTrack(const RobotMotion& m);
   /// A driven track (real-time session): one piece set from outside, no breaks.
   static MotionTrack Driven(const MotionSegment& seg);
-  /// The next driven piece (starting where the current one ends, at seg.t0), valid up
-  /// to t_end: a break (the tick's end) after which the track has no break.
+  /// The next driven piece, from seg.t0 (where the current one ends) on; the track keeps
+  /// no break point (t_end is not one): the session ends its steps at the tick's end and
+  /// restarts the integrator only when `seg` is not the current cubic continued.
   void SetDriven(const MotionSegment& seg, double t_end);
 
   const MotionSegment& segment() const { return seg_; }

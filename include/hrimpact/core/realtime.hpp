@@ -76,7 +76,8 @@ struct TickResult {
   std::array<Event, kMaxEvents> events{};             ///< the events located inside the tick
   std::size_t n_events = 0;
   bool events_truncated = false;  ///< more than kMaxEvents in one tick (the rest dropped)
-  long steps = 0;                 ///< integration steps taken in the tick
+  long steps =
+      0;  ///< integration steps taken in the tick (0 when refused; they add up to metrics().steps)
   TickStatus status = TickStatus::kOk;
   SimStatus sim_status = SimStatus::kOk;  ///< the integrator's status when kFailed
 };

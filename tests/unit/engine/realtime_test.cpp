@@ -4,8 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "hrimpact/core/error.hpp"
 
@@ -173,6 +175,87 @@ TEST(Realtime, InvalidConfigurationThrows) {
   EXPECT_THROW(RealtimeSession({.haptic_scale = 1.5}), InputError);
   EXPECT_THROW(RealtimeSession({.force_max = 0}), InputError);
   EXPECT_THROW(RealtimeSession({.max_steps_per_tick = 0}), InputError);
+}
+
+std::vector<Event::Kind> Kinds(const TickResult& r) {
+  std::vector<Event::Kind> out;
+  for (std::size_t i = 0; i < r.n_events; ++i) out.push_back(r.events[i].kind);
+  return out;
+}
+
+// Contact regained at speed on a tick boundary: r br v = 3.2 N m > Ns = 3 N m, so the
+// elbow breaks away at the contact itself; that switch is the tick's event like the
+// contact (it was made silently, the mode changing with no event).
+TEST(Realtime, BreakawayAtContactOnATickBoundaryIsInThatTicksEvents) {
+  RealtimeSession s({.params = ModelParams(ModelKind::kPmla), .contact = Contact::kUnilateral});
+  const double v = 1.0;
+  for (int k = 0; k <= 4; ++k) {
+    const double t = k * 1e-3;
+    const TickResult r = s.Step(t, -0.002 + v * t, v);  // s = 0 exactly at t = 2 ms
+    ASSERT_TRUE(r.status == TickStatus::kOk || r.status == TickStatus::kFirst);
+    if (k < 2) {
+      EXPECT_EQ(r.n_events, 0u) << k;
+      EXPECT_EQ(r.mode1, 0) << k;
+    } else if (k == 2) {
+      ASSERT_EQ(Kinds(r), (std::vector{Event::Kind::kContactRegained, Event::Kind::kStickToSlip}));
+      EXPECT_EQ(r.events[1].t, 0.002);
+      EXPECT_EQ(r.events[1].joint, 0);
+      EXPECT_EQ(r.mode1, 1);
+    } else {
+      EXPECT_EQ(r.mode1, 1) << k;
+    }
+  }
+  EXPECT_EQ(s.metrics().switches, 2);
+}
+
+// The human arm likewise, per joint: at 9 m/s both joints break away at the contact,
+// and every joint that leaves stick has its event.
+TEST(Realtime, HumanBreakawayAtContactIsAnEventPerJoint) {
+  RealtimeSession s({.params = ModelParams(ModelKind::kHuman), .contact = Contact::kUnilateral});
+  const double v = 9.0;
+  int slips = 0;
+  std::array<int, 2> mode_seen{0, 0};
+  for (int k = 0; k <= 4; ++k) {
+    const double t = k * 1e-3;
+    const TickResult r = s.Step(t, -0.005 + v * t, v);
+    ASSERT_TRUE(r.status == TickStatus::kOk || r.status == TickStatus::kFirst);
+    for (std::size_t i = 0; i < r.n_events; ++i)
+      if (r.events[i].kind == Event::Kind::kStickToSlip) {
+        ++slips;
+        mode_seen[static_cast<std::size_t>(r.events[i].joint)] = 1;
+      }
+    if (r.mode1 != 0) EXPECT_EQ(mode_seen[0], 1) << "joint 0 slips with no event, tick " << k;
+    if (r.mode2 != 0) EXPECT_EQ(mode_seen[1], 1) << "joint 1 slips with no event, tick " << k;
+  }
+  EXPECT_EQ(slips, 2);
+}
+
+// TickResult::steps: the tick's integration steps, adding up to the run's.
+TEST(Realtime, TickStepsAddUpToTheRunsSteps) {
+  const RobotMotion motion =
+      RobotMotion::Reactive({.speed = 0.3, .detect_force = 25, .latency = 0.008, .brake = 4});
+  Scenario sc{.robot = motion, .t_end = 0.3};
+  Workspace ws;
+  SimOptions opt;
+  opt.store_samples = false;
+  const SimResult& batch = Simulate(ModelParams(ModelKind::kPmla), sc, opt, ws);
+  ASSERT_EQ(batch.status, SimStatus::kOk);
+  RealtimeSession built_in({.params = ModelParams(ModelKind::kPmla), .motion = motion});
+  RealtimeSession driven({.params = ModelParams(ModelKind::kPmla)});
+  long sum_built_in = built_in.AdvanceTo(0).steps, sum_driven = 0, busy_ticks = 0;
+  for (int k = 0; k <= 300; ++k) {
+    const double t = k * 1e-3;
+    if (k > 0) sum_built_in += built_in.AdvanceTo(t).steps;
+    const TickResult r = driven.Step(t, 0.3 * t - 2.0 * t * t, 0.3 - 4.0 * t);
+    EXPECT_GE(r.steps, 0);
+    sum_driven += r.steps;
+    busy_ticks += r.steps > 0;
+  }
+  EXPECT_EQ(sum_built_in, batch.metrics.steps);
+  EXPECT_EQ(sum_driven, driven.metrics().steps);
+  EXPECT_GT(busy_ticks, 10);
+  // A refused tick takes none.
+  EXPECT_EQ(driven.Step(0.1, 0, 0).steps, 0);
 }
 
 }  // namespace
