@@ -38,33 +38,13 @@ void MotionKeys(const RobotMotion& r, nlohmann::json& j) {
   }
 }
 
-// §9.4's validated grid for the motions that are not `decel` (whose depth and
-// deceleration CheckRun checks): reached depth, contact speed, braking.
-void MotionDomain(ModelKind kind, const Scenario& sc, const Metrics& m,
-                  std::vector<std::string>& w) {
-  const double h_lo = kind == ModelKind::kPmla ? 0.005 : 0.010, h_hi = 0.030;
-  const double v_lo = kind == ModelKind::kPmla ? 0.10 : 0.14, v_hi = 0.55;
-  auto outside = [](double v, double lo, double hi) {
-    return v < lo * (1 - 1e-9) || v > hi * (1 + 1e-9);
-  };
-  if (outside(m.stop_depth, h_lo, h_hi))
-    w.push_back(fmt::format("reached depth {:.4g} mm is outside the validated {:g}-{:g} mm",
-                            m.stop_depth * 1e3, h_lo * 1e3, h_hi * 1e3));
-  if (outside(m.v_init, v_lo, v_hi))
-    w.push_back(fmt::format("contact speed {:.4g} m/s is outside the validated {:g}-{:g} m/s",
-                            m.v_init, v_lo, v_hi));
-  if (sc.robot.kind == MotionKind::kReactive && outside(sc.robot.reactive.brake, 1.0, 5.0))
-    w.push_back(fmt::format("braking {:.4g} m/s^2 is outside the validated 1-5 m/s^2",
-                            sc.robot.reactive.brake));
-}
-
 }  // namespace
 
 std::vector<std::string> ResultWarnings(ModelKind kind, const Scenario& sc, const SimResult& res) {
-  std::vector<std::string> w;
-  if (sc.robot.kind == MotionKind::kDecel) w = CheckRun(kind, sc, res.metrics).domain;
+  // The validated domain's findings are CheckRun's, for every motion (its words are the
+  // assessment's too); the motion's own findings follow.
+  std::vector<std::string> w = CheckRun(kind, sc, res.metrics).domain;
   const Metrics& m = res.metrics;
-  if (sc.robot.kind != MotionKind::kDecel) MotionDomain(kind, sc, m, w);
   if (sc.robot.kind == MotionKind::kReactive) {
     if (!m.t_detect)
       w.push_back(fmt::format("not detected: F stayed below {:g} N up to t_end = {:g} s",

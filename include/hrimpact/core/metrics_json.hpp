@@ -11,8 +11,9 @@
 namespace hrimpact {
 
 /// Warnings on a result (strings, one per finding): the validated-domain warnings of
-/// CheckRun() (assessment.hpp) for decel, and the motion's (docs/model.md §9.4: reached depth,
-/// contact speed or braking outside the validated grid; "not detected"; a truncated window).
+/// CheckRun() (assessment.hpp; for a reactive or profile motion the depth it reached, its
+/// contact speed and braking, docs/model.md §9.4), then the motion's own ("not detected",
+/// a truncated window).
 std::vector<std::string> ResultWarnings(ModelKind kind, const Scenario& sc, const SimResult& res);
 
 /// The metrics object as JSON text (`indent` < 0: one line). Keys: model, contact, motion,

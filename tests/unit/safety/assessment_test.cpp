@@ -8,8 +8,10 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "hrimpact/core/error.hpp"
+#include "hrimpact/core/metrics_json.hpp"
 
 namespace hrimpact {
 namespace {
@@ -170,6 +172,39 @@ TEST(AssessRun, DomainHasLowerAndUpperEdges) {
   w = domain(ModelKind::kPmla, 0.02, 3);
   ASSERT_EQ(w.size(), 1u);
   EXPECT_NE(w[0].find("45 deg"), std::string::npos);
+}
+
+// The metrics JSON's warnings take the validated domain from CheckRun for every motion
+// (one source, the assessment's words), the motion's own findings after them.
+TEST(AssessRun, ResultWarningsTakeTheDomainFromCheckRunForEveryMotion) {
+  std::vector<Scenario> cases;
+  Scenario fast;  // reactive at 0.7 m/s, braking at 0.5 m/s^2: speed, depth, braking outside
+  fast.robot =
+      RobotMotion::Reactive({.speed = 0.7, .detect_force = 40, .latency = 0.02, .brake = 0.5});
+  fast.t_end = SettledEndTime(fast.robot);
+  cases.push_back(fast);
+  Scenario slow = fast;  // never detected: the motion's own warning follows the domain's
+  slow.robot.reactive = {.speed = 0.05, .detect_force = 1e4, .brake = 3.0};
+  slow.t_end = 0.3;
+  cases.push_back(slow);
+  Scenario prof;  // a profile reaching 40 mm at 0.6 m/s
+  prof.robot = RobotMotion::Profile(MakeProfileKnots({0, 0.1, 0.2}, {0, 0.04, 0.04}, {0.6, 0, 0}));
+  prof.t_end = 0.5;
+  cases.push_back(prof);
+  for (const Scenario& sc : cases) {
+    Workspace ws;
+    SimOptions opt;
+    opt.store_samples = false;
+    const SimResult& r = Simulate(ModelParams(ModelKind::kPmla), sc, opt, ws);
+    ASSERT_EQ(r.status, SimStatus::kOk) << r.message;
+    const std::vector<std::string> domain = CheckRun(ModelKind::kPmla, sc, r.metrics).domain;
+    const std::vector<std::string> w = ResultWarnings(ModelKind::kPmla, sc, r);
+    ASSERT_FALSE(domain.empty()) << MotionKindName(sc.robot.kind);
+    ASSERT_GE(w.size(), domain.size());
+    EXPECT_EQ(std::vector<std::string>(w.begin(), w.begin() + domain.size()), domain);
+    for (std::size_t i = domain.size(); i < w.size(); ++i)
+      EXPECT_EQ(w[i].find("validated"), std::string::npos) << w[i];
+  }
 }
 
 TEST(AssessEnergy, GoverningIsoLimitAndInformative) {
