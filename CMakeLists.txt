@@ -133,6 +133,7 @@ add_executable(hrimpact_cli
   apps/commands.cpp
   apps/main.cpp
   apps/motion_flags.cpp
+  apps/rt_timing.cpp
   apps/signals.cpp
   apps/sweep_dist.cpp)
 set_target_properties(hrimpact_cli PROPERTIES OUTPUT_NAME hrimpact)

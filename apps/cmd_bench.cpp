@@ -6,7 +6,6 @@
 #include <time.h>
 
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -16,8 +15,8 @@
 #include "commands.hpp"
 #include "engine/rhs_probe.hpp"
 #include "hrimpact/core/error.hpp"
-#include "hrimpact/core/realtime.hpp"
 #include "hrimpact/core/simulate.hpp"
+#include "rt_timing.hpp"
 
 namespace hrimpact::cli {
 namespace {
@@ -102,59 +101,6 @@ ModelFigures MeasureModel(ModelKind kind, int reps) {
   return f;
 }
 
-// Tick compute times of a RealtimeSession driven at 1 kHz through a reactive impact (the
-// PMLA, unilateral contact: approach at 0.25 m/s, detection at 25 N, 10 ms latency,
-// braking at 3 m/s^2, hold), repeated over `runs` impacts of 0.5 s.
-nlohmann::json RealtimeFigures(int runs) {
-  const RobotMotion motion =
-      RobotMotion::Reactive({.speed = 0.25, .detect_force = 25, .latency = 0.01, .brake = 3.0});
-  const Scenario sc{.robot = motion, .contact = Contact::kUnilateral};
-  Workspace ws;
-  SimOptions opt;
-  opt.store_samples = false;
-  const SimResult& res = Simulate(ModelParams(ModelKind::kPmla), sc, opt, ws);
-  if (res.status != SimStatus::kOk || !res.metrics.t_detect)
-    throw CliExit(3, "bench: the reactive scenario failed: " + res.message);
-  // The robot's realized path: detected at t_det, then the track's pieces.
-  MotionTrack path(motion);
-  path.Detect(*res.metrics.t_detect);
-  std::vector<std::array<double, 3>> ticks;
-  for (int k = 0; k <= 500; ++k) {
-    const double t = k * 1e-3;
-    while (t >= path.next_break()) path.Advance(path.next_break());
-    double s, sd, sdd;
-    path.Eval(t, s, sd, sdd);
-    ticks.push_back({t, s, sd});
-  }
-  RealtimeSession session(
-      {.params = ModelParams(ModelKind::kPmla), .contact = Contact::kUnilateral});
-  std::vector<double> us;
-  us.reserve(static_cast<std::size_t>(runs) * ticks.size());
-  volatile double sink = 0;
-  for (int r = 0; r < runs; ++r) {
-    session.Reset();
-    for (const auto& [t, s, v] : ticks) {
-      const auto t0 = std::chrono::steady_clock::now();
-      const TickResult out = session.Step(t, s, v);
-      const auto t1 = std::chrono::steady_clock::now();
-      sink = sink + out.force;
-      us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
-    }
-  }
-  std::sort(us.begin(), us.end());
-  auto q = [&](double p) {
-    return us[std::min(us.size() - 1, static_cast<std::size_t>(p * (us.size() - 1) + 0.5))];
-  };
-  return {
-      {"ticks", us.size()},
-      {"tick_p50_us", q(0.5)},
-      {"tick_p99_us", q(0.99)},
-      {"tick_p999_us", q(0.999)},
-      {"tick_max_us", us.back()},
-      {"rate_hz", 1000},
-      {"scenario", "pmla unilateral, reactive v 0.25 m/s, F_det 25 N, latency 10 ms, a_b 3 m/s^2"}};
-}
-
 }  // namespace
 
 void RegisterBench(CLI::App& app) {
@@ -172,16 +118,8 @@ void RegisterBench(CLI::App& app) {
     if (*reps < 1 || *reps > 100000)
       throw InputError(fmt::format("--reps: must be in 1..100000 (got {})", *reps));
     if (*realtime) {
-      const nlohmann::json rt = RealtimeFigures(std::max(*reps, 1) * 10);
-      if (*json) {
-        std::puts(rt.dump(2).c_str());
-      } else {
-        std::printf("real-time session, %s, 1 kHz\n", rt["scenario"].get<std::string>().c_str());
-        std::printf("  ticks %ld: p50 %.2f us, p99 %.2f us, p99.9 %.2f us, max %.2f us\n",
-                    rt["ticks"].get<long>(), rt["tick_p50_us"].get<double>(),
-                    rt["tick_p99_us"].get<double>(), rt["tick_p999_us"].get<double>(),
-                    rt["tick_max_us"].get<double>());
-      }
+      const nlohmann::json rt = RealtimeBench(*reps * 10);
+      std::fputs(*json ? (rt.dump(2) + "\n").c_str() : RealtimeBenchText(rt).c_str(), stdout);
       return;
     }
     nlohmann::json out;

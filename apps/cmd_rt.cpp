@@ -23,6 +23,7 @@
 #include "hrimpact/core/error.hpp"
 #include "hrimpact/core/realtime.hpp"
 #include "hrimpact/core/units.hpp"
+#include "rt_timing.hpp"
 
 namespace hrimpact::cli {
 namespace {
@@ -131,15 +132,11 @@ struct Bridge {
   }
 
   void Summary() {
-    std::sort(us.begin(), us.end());
-    auto q = [&](double p) {
-      if (us.empty()) return 0.0;
-      return us[std::min(us.size() - 1, static_cast<std::size_t>(p * (us.size() - 1) + 0.5))];
-    };
+    const TickQuantiles q = Quantiles(us);
     std::fprintf(stderr,
                  "hrimpact rt: %ld ticks, %ld refused, %ld malformed; tick compute time p50 %.2f "
                  "us, p99 %.2f us, p99.9 %.2f us, max %.2f us\n",
-                 ticks, refused, malformed, q(0.5), q(0.99), q(0.999), us.empty() ? 0 : us.back());
+                 ticks, refused, malformed, q.p50, q.p99, q.p999, q.max);
   }
 };
 
