@@ -319,34 +319,6 @@ struct LimitArgs : ModelArgs {
   std::string max_depth, max_speed;
 };
 
-// The scenario and the search's options of limit's flags: decel searches the stop depth
-// (--max-depth or --max-speed as its upper end), reactive the contact speed (--max-speed).
-void LimitSetup(const LimitArgs& a, MotionKind motion, Scenario& sc, LimitOptions& lim) {
-  sc.contact = ParseContactFlag(a.contact);
-  lim.settled_window = a.t_end_flag->count() == 0;
-  if (!lim.settled_window) sc.t_end = ParseEndTime(a.t_end, "--t-end");
-  if (motion == MotionKind::kReactive) {
-    if (!a.decel.empty()) throw InputError("--decel: not used by --motion reactive (use --brake)");
-    if (!a.max_depth.empty())
-      throw InputError(
-          "--max-depth: not used by --motion reactive (the search is over the contact speed: "
-          "--max-speed)");
-    if (!a.max_speed.empty())
-      lim.max_speed = RequirePositive(ParseQuantity(a.max_speed, Quantity::kSpeed, "--max-speed"),
-                                      "--max-speed");
-    if (lim.max_speed > kMaxSpeed)
-      throw InputError(
-          fmt::format("--max-speed: must be at most {} m/s (got {})", kMaxSpeed, lim.max_speed));
-    MotionArgs m = a.motion;  // the searched speed starts at the upper end
-    m.speed = fmt::format("{}", lim.max_speed);
-    sc.robot = RobotMotion::Reactive(ParseReactiveFlags(m));
-    return;
-  }
-  if (a.decel.empty()) throw InputError("--decel is required (by --motion decel)");
-  sc.robot.decel = ParseDecel(a.decel, "--decel");
-  lim.max_depth = ParseLimitMaxDepth(a.max_depth, a.max_speed, sc.robot.decel, lim.max_depth);
-}
-
 // "a hair beyond" / "no verdict beyond" line of a search's bound; `x` formats a value.
 template <class X>
 std::string BeyondText(const LimitResult& lr, X x) {
@@ -403,15 +375,10 @@ std::string LimitSpeedText(const LimitResult& lr) {
 
 void RunLimit(const LimitArgs& a) {
   const ModelKind kind = ParseModelFlag(a.model);
-  const MotionKind motion = ParseMotionKindFlag(a.motion.motion);
-  RefuseOtherMotionFlags(a.motion, motion);
-  if (motion == MotionKind::kProfile)
-    throw InputError(
-        "--motion profile: limit has nothing to search (a profile is one fixed trajectory, "
-        "with no speed or depth to scale); judge it with `hrimpact assess --motion profile`");
   Scenario sc;
   LimitOptions lim;
-  LimitSetup(a, motion, sc, lim);
+  const MotionKind motion = LimitSetup(a.motion, a.decel, a.max_depth, a.max_speed, a.contact,
+                                       a.t_end_flag->count() > 0 ? &a.t_end : nullptr, sc, lim);
   const AssessOptions opt = a.Options();
   const IsoData iso = LoadIso(a.iso_data);
   (void)ResolveRegion(iso, opt);

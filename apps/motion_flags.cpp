@@ -177,6 +177,42 @@ RobotMotion ParseMotionFlags(const MotionArgs& a, const std::string& depth,
   throw InputError("--motion: unknown motion");
 }
 
+MotionKind LimitSetup(const MotionArgs& motion, const std::string& decel,
+                      const std::string& max_depth, const std::string& max_speed,
+                      const std::string& contact, const std::string* t_end, Scenario& sc,
+                      LimitOptions& lim) {
+  const MotionKind kind = ParseMotionKindFlag(motion.motion);
+  RefuseOtherMotionFlags(motion, kind);
+  if (kind == MotionKind::kProfile)
+    throw InputError(
+        "--motion profile: limit has nothing to search (a profile is one fixed trajectory, "
+        "with no speed or depth to scale); judge it with `hrimpact assess --motion profile`");
+  sc.contact = ParseContactFlag(contact);
+  lim.settled_window = t_end == nullptr;
+  if (t_end) sc.t_end = ParseEndTime(*t_end, "--t-end");
+  if (kind == MotionKind::kReactive) {
+    if (!decel.empty()) throw InputError("--decel: not used by --motion reactive (use --brake)");
+    if (!max_depth.empty())
+      throw InputError(
+          "--max-depth: not used by --motion reactive (the search is over the contact speed: "
+          "--max-speed)");
+    if (!max_speed.empty())
+      lim.max_speed =
+          RequirePositive(ParseQuantity(max_speed, Quantity::kSpeed, "--max-speed"), "--max-speed");
+    if (lim.max_speed > kMaxSpeed)
+      throw InputError(
+          fmt::format("--max-speed: must be at most {} m/s (got {})", kMaxSpeed, lim.max_speed));
+    MotionArgs m = motion;  // the searched speed starts at the upper end
+    m.speed = fmt::format("{}", lim.max_speed);
+    sc.robot = RobotMotion::Reactive(ParseReactiveFlags(m));
+    return kind;
+  }
+  if (decel.empty()) throw InputError("--decel is required (by --motion decel)");
+  sc.robot.decel = ParseDecel(decel, "--decel");
+  lim.max_depth = ParseLimitMaxDepth(max_depth, max_speed, sc.robot.decel, lim.max_depth);
+  return kind;
+}
+
 void AddMotionAxes(const MotionArgs& m, const std::string& depth, const std::string& decel,
                    ModelKind kind, bool random, SweepPlan& plan) {
   const auto motion = ParseMotionKind(m.motion);

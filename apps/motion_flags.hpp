@@ -8,6 +8,7 @@
 
 #include "hrimpact/core/motion.hpp"
 #include "hrimpact/core/params.hpp"
+#include "hrimpact/safety/assessment.hpp"
 #include "hrimpact/sweep/sweep.hpp"
 
 namespace hrimpact::cli {
@@ -50,6 +51,15 @@ ProfileColumns ParseProfileColumnFlags(const MotionArgs& a);
 RobotMotion ParseMotionFlags(const MotionArgs& a, const std::string& depth,
                              const std::string& decel,
                              std::optional<ProfileKnots> knots = std::nullopt);
+
+/// limit's scenario and search options of its flags' texts (`t_end` null: each
+/// candidate its settled window): decel searches the stop depth (max_depth, or max_speed
+/// as its upper end), reactive the contact speed (up to max_speed); a profile has nothing
+/// to search and is refused. Returns the motion searched; throws InputError naming the flag.
+MotionKind LimitSetup(const MotionArgs& motion, const std::string& decel,
+                      const std::string& max_depth, const std::string& max_speed,
+                      const std::string& contact, const std::string* t_end, Scenario& sc,
+                      LimitOptions& lim);
 
 /// The sweep axes of the motion flags: decel sweeps `depth` and `decel` (both required,
 /// the corners checked by CheckMotion); reactive sets plan.motion and takes --speed,

@@ -5,6 +5,7 @@ from typing import Any, Dict, List, Literal, Mapping, Optional, Sequence, Tuple,
 
 import numpy as np
 import numpy.typing as npt
+from typing_extensions import TypedDict, Unpack
 
 from . import iso as iso
 
@@ -22,6 +23,31 @@ ProfileArg = Union[None, PathArg, npt.ArrayLike, Sequence[npt.ArrayLike],
                    Mapping[str, npt.ArrayLike]]
 After = Literal["hold", "retract"]
 Range = Union[str, float, Tuple[float, float], Tuple[float, float, float], Sequence[float]]
+
+class LimitMotionKwargs(TypedDict, total=False):
+    """The robot's motion and contact law, as simulate() takes them (docs/motions.md).
+
+    motion "decel" (default): decel [m/s^2]; "reactive": speed [m/s], detect_force [N],
+    brake [m/s^2], latency [s] (default 0), after "hold" (default) | "retract" with
+    retract_speed [m/s]; "profile": profile (a CSV path or arrays of knots t [s], s [m]
+    [, v [m/s]]). contact "bilateral" (default) | "unilateral". Quantities may be strings
+    with a unit ("20mm", "10ms"). Arguments of another motion are refused.
+    """
+    decel: Quantity  # [m/s^2]
+    motion: Motion
+    detect_force: Quantity  # [N]
+    latency: Quantity  # [s]
+    brake: Quantity  # [m/s^2]
+    after: After
+    retract_speed: Quantity  # [m/s]
+    profile: ProfileArg
+    contact: ContactLaw
+
+class MotionKwargs(LimitMotionKwargs, total=False):
+    """The motion keywords with decel's depth [m] (or contact speed [m/s], h = v^2/(2a))
+    and reactive's approach speed [m/s]."""
+    depth: Quantity  # [m]
+    speed: Quantity  # [m/s]
 
 class InputError(ValueError):
     """Bad input; the message is the library's one line naming the place."""
@@ -51,22 +77,12 @@ class Result:
 def simulate(
     model: Model,
     *,
-    depth: Optional[Quantity] = None,
-    decel: Optional[Quantity] = None,
-    motion: Motion = "decel",
-    speed: Optional[Quantity] = None,
-    detect_force: Optional[Quantity] = None,
-    latency: Optional[Quantity] = None,
-    brake: Optional[Quantity] = None,
-    after: After = "hold",
-    retract_speed: Optional[Quantity] = None,
-    profile: ProfileArg = None,
-    contact: ContactLaw = "bilateral",
     t_end: Optional[float] = 0.5,
     dt: float = 1e-3,
     params: ParamsArg = None,
     rtol: float = 1e-8,
     samples: bool = True,
+    **motion: Unpack[MotionKwargs],
 ) -> Result:
     """Simulates one impact (`hrimpact simulate`).
 
@@ -83,20 +99,10 @@ def simulate_at(
     model: Model,
     *,
     times: npt.ArrayLike,
-    depth: Optional[Quantity] = None,
-    decel: Optional[Quantity] = None,
-    motion: Motion = "decel",
-    speed: Optional[Quantity] = None,
-    detect_force: Optional[Quantity] = None,
-    latency: Optional[Quantity] = None,
-    brake: Optional[Quantity] = None,
-    after: After = "hold",
-    retract_speed: Optional[Quantity] = None,
-    profile: ProfileArg = None,
-    contact: ContactLaw = "bilateral",
     t_end: Optional[float] = 0.5,
     params: ParamsArg = None,
     rtol: float = 1e-8,
+    **motion: Unpack[MotionKwargs],
 ) -> Result:
     """Like simulate(), sampled at `times` [s] (sorted, <= t_end; < 0: rest before contact)."""
 
@@ -141,9 +147,6 @@ def sweep(
 def assess(
     model: Model,
     *,
-    depth: Optional[Quantity] = None,
-    speed: Optional[Quantity] = None,
-    decel: Quantity,
     region: str,
     area: Optional[Quantity] = None,
     site: str = "",
@@ -151,19 +154,19 @@ def assess(
     t_end: Optional[Quantity] = None,
     iso_data: Optional[PathArg] = None,
     allow_other_region: bool = False,
+    **motion: Unpack[MotionKwargs],
 ) -> Dict[str, Any]:
-    """ISO/TS 15066 verdict of one impact (`hrimpact assess --json`).
+    """ISO/TS 15066 verdict of one impact (`hrimpact assess --json`), any motion.
 
-    depth [m] or speed [m/s], decel [m/s^2], area [cm^2], t_end [s] (None: settled
-    window). Keys: verdict ('PASS' | 'FAIL' | 'INVALID'), reasons, criteria (value,
-    limit, margin [%], pass, informative, source), governing, warnings, metrics, ...
+    The motion keywords of simulate(); area [cm^2], t_end [s] (None: settled window).
+    Keys: verdict ('PASS' | 'FAIL' | 'INVALID'), reasons, criteria (value, limit, margin
+    [%], pass, informative, source), governing, warnings, metrics, ...
     Raises InputError or SimulationError.
     """
 
 def limit(
     model: Model,
     *,
-    decel: Quantity,
     region: str,
     area: Optional[Quantity] = None,
     site: str = "",
@@ -173,12 +176,15 @@ def limit(
     t_end: Optional[Quantity] = None,
     iso_data: Optional[PathArg] = None,
     allow_other_region: bool = False,
+    **motion: Unpack[LimitMotionKwargs],
 ) -> Dict[str, Any]:
-    """Largest stop depth [m] whose full verdict is PASS (`hrimpact limit --json`).
+    """Largest stop depth [m] (decel) or contact speed [m/s] (reactive) whose full verdict
+    is PASS (`hrimpact limit --json`).
 
-    max_depth [m] (default 0.05) or max_speed [m/s]; t_end None: each depth its settled
-    window. Keys: depth [m], speed [m/s] (None unless bound is 'fail' or 'invalid'),
-    bound, assessment, beyond, simulations, force_limit, ...
+    decel: max_depth [m] (default 0.05) or max_speed [m/s] bound the search; reactive:
+    max_speed [m/s] (default 1). t_end None: each candidate its settled window. Keys:
+    depth [m], speed [m/s] (None unless bound is 'fail' or 'invalid'), bound, assessment,
+    beyond, simulations, force_limit, ... A profile has nothing to search (InputError).
     """
 
 Status = Literal["ok", "first", "late", "non_finite", "bad_start", "wrong_mode",

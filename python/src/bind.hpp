@@ -8,6 +8,7 @@
 
 #include "common.hpp"
 #include "hrimpact/core/error.hpp"
+#include "motion_flags.hpp"
 
 namespace hrimpact::py {
 
@@ -66,6 +67,13 @@ auto WithKwargNames(F&& f) {
 /// The knots of a profile given as arrays: an (n, 2) / (n, 3) array, a sequence
 /// (t, s[, v]) or a mapping / DataFrame with columns t, s[, v] (the library's checks).
 ProfileKnots ProfileArrays(const pb::handle& profile);
+/// Sets the motion keyword argument `name` (motion, depth, decel, speed, detect_force,
+/// latency, brake, after, retract_speed, profile, contact) of `k`; false: not one of them.
+/// Throws pb::cast_error for a wrong type.
+bool SetMotionKwarg(std::string_view name, const pb::handle& value, SimulateKwargs& k);
+/// The motion flags' texts of the keyword arguments (a profile path as --profile; arrays
+/// of knots into `knots`, named "(arrays)" in the texts).
+cli::MotionArgs MotionTexts(const SimulateKwargs& k, std::optional<ProfileKnots>& knots);
 /// The robot's motion of the keyword arguments (motion, depth, decel, speed, the reactive
 /// ones, profile), checked as the command-line tool checks its flags.
 RobotMotion MotionArg(const SimulateKwargs& k);

@@ -109,6 +109,46 @@ cli::MotionArgs MotionArgTexts(const std::string& motion, const pb::handle& spee
   return a;
 }
 
+bool SetMotionKwarg(std::string_view name, const pb::handle& value, SimulateKwargs& k) {
+  using K = SimulateKwargs;
+  static constexpr std::pair<std::string_view, pb::object K::*> kObjects[] = {
+      {"depth", &K::depth},
+      {"decel", &K::decel},
+      {"speed", &K::speed},
+      {"detect_force", &K::detect_force},
+      {"latency", &K::latency},
+      {"brake", &K::brake},
+      {"retract_speed", &K::retract_speed},
+      {"profile", &K::profile}};
+  for (const auto& [n, member] : kObjects)
+    if (name == n) {
+      k.*member = pb::reinterpret_borrow<pb::object>(value);
+      return true;
+    }
+  static constexpr std::pair<std::string_view, std::string K::*> kTexts[] = {
+      {"motion", &K::motion}, {"after", &K::after}, {"contact", &K::contact}};
+  for (const auto& [n, member] : kTexts)
+    if (name == n) {
+      k.*member = value.cast<std::string>();
+      return true;
+    }
+  return false;
+}
+
+cli::MotionArgs MotionTexts(const SimulateKwargs& k, std::optional<ProfileKnots>& knots) {
+  cli::MotionArgs a = MotionArgTexts(k.motion, k.speed, k.detect_force, k.latency, k.brake, k.after,
+                                     k.retract_speed, &FlagText);
+  if (!k.profile.is_none()) {
+    if (IsPath(k.profile)) {
+      a.profile = PathArg(k.profile);
+    } else {
+      a.profile = "(arrays)";  // names them in a refusal ("profile: not used by ...")
+      if (k.motion == "profile") knots = ProfileArrays(k.profile);
+    }
+  }
+  return a;
+}
+
 RobotMotion MotionArg(const SimulateKwargs& k) {
   // The common call, the paper's motion given as numbers: when the library's check of a
   // depth and deceleration passes (it is at least as strict as the flags' parsing, and a
@@ -123,17 +163,8 @@ RobotMotion MotionArg(const SimulateKwargs& k) {
     const double h = k.depth.cast<double>(), a = k.decel.cast<double>();
     if (ValidateDepthDecel(h, a).empty()) return RobotMotion::Decel(h, a);
   }
-  cli::MotionArgs a = MotionArgTexts(k.motion, k.speed, k.detect_force, k.latency, k.brake, k.after,
-                                     k.retract_speed, &FlagText);
   std::optional<ProfileKnots> knots;
-  if (!k.profile.is_none()) {
-    if (IsPath(k.profile)) {
-      a.profile = PathArg(k.profile);
-    } else {
-      a.profile = "(arrays)";  // names them in a refusal ("profile: not used by ...")
-      if (k.motion == "profile") knots = ProfileArrays(k.profile);
-    }
-  }
+  const cli::MotionArgs a = MotionTexts(k, knots);
   return WithKwargNames([&] {
     return cli::ParseMotionFlags(a, FlagText(k.depth), FlagText(k.decel), std::move(knots));
   });

@@ -46,27 +46,10 @@ std::unique_ptr<PySession> MakeSession(const std::string& model, const pb::kwarg
         cfg.options.rtol = obj.cast<double>();
       else if (name == "max_steps_per_tick")
         cfg.max_steps_per_tick = obj.cast<long>();
-      else if (name == "motion") {
-        has_motion = !obj.is_none();
-        if (has_motion) motion.motion = obj.cast<std::string>();
-      } else if (name == "after")
-        motion.after = obj.cast<std::string>();
-      else if (name == "depth")
-        motion.depth = obj;
-      else if (name == "decel")
-        motion.decel = obj;
-      else if (name == "speed")
-        motion.speed = obj;
-      else if (name == "detect_force")
-        motion.detect_force = obj;
-      else if (name == "latency")
-        motion.latency = obj;
-      else if (name == "brake")
-        motion.brake = obj;
-      else if (name == "retract_speed")
-        motion.retract_speed = obj;
-      else if (name == "profile")
-        motion.profile = obj;
+      else if (name == "motion" && obj.is_none())
+        has_motion = false;
+      else if (SetMotionKwarg(name, value, motion))
+        has_motion = has_motion || name == "motion";
       else
         throw pb::type_error(
             fmt::format("RealtimeSession() got an unexpected keyword argument '{}'", name));

@@ -49,29 +49,8 @@ SimulateKwargs ParseKwargs(std::string_view fn, std::string model, const pb::kwa
     const char* c = PyUnicode_AsUTF8AndSize(key.ptr(), &len);
     const std::string_view name(c, static_cast<std::size_t>(len));
     try {
-      if (name == "depth")
-        k.depth = pb::reinterpret_borrow<pb::object>(value);
-      else if (name == "decel")
-        k.decel = pb::reinterpret_borrow<pb::object>(value);
-      else if (name == "motion")
-        k.motion = value.cast<std::string>();
-      else if (name == "speed")
-        k.speed = pb::reinterpret_borrow<pb::object>(value);
-      else if (name == "detect_force")
-        k.detect_force = pb::reinterpret_borrow<pb::object>(value);
-      else if (name == "latency")
-        k.latency = pb::reinterpret_borrow<pb::object>(value);
-      else if (name == "brake")
-        k.brake = pb::reinterpret_borrow<pb::object>(value);
-      else if (name == "after")
-        k.after = value.cast<std::string>();
-      else if (name == "retract_speed")
-        k.retract_speed = pb::reinterpret_borrow<pb::object>(value);
-      else if (name == "profile")
-        k.profile = pb::reinterpret_borrow<pb::object>(value);
-      else if (name == "contact")
-        k.contact = value.cast<std::string>();
-      else if (name == "t_end")
+      if (SetMotionKwarg(name, value, k)) continue;
+      if (name == "t_end")
         k.t_end = value.is_none() ? std::nullopt : std::optional<double>(value.cast<double>());
       else if (name == "params")
         k.params = pb::reinterpret_borrow<pb::object>(value);

@@ -114,3 +114,106 @@ def test_numerical_failure_raises_simulation_error():
     with pytest.raises(hrimpact.SimulationError) as e:
         hrimpact.assess("pmla", depth=0.02, decel=3, region="lower-arm", params={"Kr": 1e12})
     assert e.value.status in err
+
+
+REACTIVE_FLAGS = ["--motion", "reactive", "--speed", "0.25", "--detect-force", "30",
+                  "--latency", "10ms", "--brake", "3"]
+REACTIVE = dict(motion="reactive", speed=0.25, detect_force=30, latency="10ms", brake=3)
+
+
+def write_profile(path):
+    # An approach at 0.2 m/s braking at 2 m/s^2 to rest at 10 mm, with speeds given.
+    import numpy as np
+    t = np.linspace(0.0, 0.15, 31)
+    s = np.where(t < 0.1, 0.2 * t - t * t, 0.01)
+    v = np.where(t < 0.1, 0.2 - 2 * t, 0.0)
+    path.write_text("t,s,v\n" + "".join(f"{a!r},{b!r},{c!r}\n" for a, b, c in zip(t, s, v)))
+    return t, s, v
+
+
+@pytest.mark.parametrize("flags,kwargs", [
+    (["--model", "pmla", "--region", "lower-arm", *REACTIVE_FLAGS],
+     dict(model="pmla", region="lower-arm", **REACTIVE)),
+    (["--model", "human", "--region", "lower-arm", "--area", "1", "--contact", "unilateral",
+      *REACTIVE_FLAGS, "--after", "retract", "--retract-speed", "0.1"],
+     dict(model="human", region="lower-arm", area=1, contact="unilateral", after="retract",
+          retract_speed=0.1, **REACTIVE)),
+])
+def test_assess_reactive_equals_cli_json(flags, kwargs):
+    got = hrimpact.assess(**kwargs)
+    assert got == cli_json("assess", *flags, "--json")
+    assert got["speed"] == 0.25 and got["verdict"] in ("PASS", "FAIL", "INVALID")
+
+
+def test_assess_profile_from_csv_and_arrays_equals_cli_json(tmp_path):
+    csv = tmp_path / "profile.csv"
+    t, s, v = write_profile(csv)
+    expected = cli_json("assess", "--model", "pmla", "--region", "lower-arm", "--motion",
+                        "profile", "--profile", csv, "--json")
+    assert expected["speed"] == 0.2  # the profile's contact speed
+    assert hrimpact.assess("pmla", region="lower-arm", motion="profile", profile=csv) == expected
+    assert hrimpact.assess("pmla", region="lower-arm", motion="profile",
+                           profile=(t, s, v)) == expected
+
+
+@pytest.mark.parametrize("flags,kwargs", [
+    (["--model", "pmla", "--region", "lower-arm", *REACTIVE_FLAGS],
+     dict(model="pmla", region="lower-arm", **REACTIVE)),
+    (["--model", "pmla", "--region", "lower-arm", "--area", "0.5", "--max-speed", "0.6",
+      *REACTIVE_FLAGS],
+     dict(model="pmla", region="lower-arm", area=0.5, max_speed=0.6, **REACTIVE)),
+])
+def test_limit_reactive_searches_the_speed_like_the_cli(flags, kwargs):
+    # The CLI's --speed is the search's start; limit() takes no speed (it is the answer).
+    kwargs = {k: v for k, v in kwargs.items() if k != "speed"}
+    flags = [f for i, f in enumerate(flags) if f != "--speed" and flags[i - 1] != "--speed"]
+    got = hrimpact.limit(**kwargs)
+    assert got == cli_json("limit", *flags, "--json")
+    assert got["searched"] == "speed"
+    assert got["bound"] in ("fail", "invalid", "range", "none")
+    if got["bound"] in ("fail", "invalid"):
+        assert 0 < got["speed"] <= kwargs.get("max_speed", 1.0)
+
+
+@pytest.mark.parametrize("fn,flags,kwargs", [
+    ("limit", ["--model", "pmla", "--region", "lower-arm", "--motion", "profile", "--profile",
+               "x.csv"],
+     dict(model="pmla", region="lower-arm", motion="profile", profile="x.csv")),
+    ("limit", ["--model", "pmla", "--region", "lower-arm", "--motion", "reactive",
+               "--detect-force", "30", "--brake", "3", "--decel", "3"],
+     dict(model="pmla", region="lower-arm", motion="reactive", detect_force=30, brake=3,
+          decel=3)),
+    ("limit", ["--model", "pmla", "--region", "lower-arm", "--motion", "reactive",
+               "--detect-force", "30", "--brake", "3", "--max-depth", "20mm"],
+     dict(model="pmla", region="lower-arm", motion="reactive", detect_force=30, brake=3,
+          max_depth="20mm")),
+    ("assess", ["--model", "pmla", "--region", "lower-arm", *REACTIVE_FLAGS, "--decel", "3"],
+     dict(model="pmla", region="lower-arm", decel=3, **REACTIVE)),
+    ("assess", ["--model", "pmla", "--region", "lower-arm", "--motion", "reactive", "--speed",
+                "0.25", "--brake", "3"],
+     dict(model="pmla", region="lower-arm", motion="reactive", speed=0.25, brake=3)),
+    ("assess", ["--model", "pmla", "--region", "lower-arm", "--motion", "profile"],
+     dict(model="pmla", region="lower-arm", motion="profile")),
+])
+def test_motion_errors_are_the_clis(fn, flags, kwargs):
+    with pytest.raises(hrimpact.InputError) as e:
+        getattr(hrimpact, fn)(**kwargs)
+    cli = cli_error(fn, *flags)
+    assert str(e.value) == cli.replace("--max-depth", "max_depth").replace(
+        "--max-speed", "max_speed").replace("--detect-force", "detect_force").replace("--", "")
+
+
+def test_profile_file_error_names_file_line_col(tmp_path):
+    bad = tmp_path / "bad.csv"
+    bad.write_text("t,s\n0,0\n0.1,x\n")
+    with pytest.raises(hrimpact.InputError) as e:
+        hrimpact.assess("pmla", region="lower-arm", motion="profile", profile=bad)
+    assert str(e.value) == cli_error("assess", "--model", "pmla", "--region", "lower-arm",
+                                     "--motion", "profile", "--profile", bad)
+    assert str(e.value).startswith(f"{bad}:3:")
+
+
+def test_limit_takes_no_depth_or_speed():
+    for extra in (dict(depth=0.02), dict(speed=0.3)):
+        with pytest.raises(TypeError, match="unexpected keyword argument"):
+            hrimpact.limit("pmla", region="lower-arm", decel=3, **extra)

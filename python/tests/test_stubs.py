@@ -28,17 +28,40 @@ def test_every_public_name_has_a_stub():
     assert missing == []
 
 
+def typed_dict_fields(classes, name):
+    """The fields of a TypedDict of the stubs, its bases' included."""
+    node = classes[name]
+    fields = []
+    for base in node.bases:
+        if isinstance(base, ast.Name) and base.id in classes:
+            fields += typed_dict_fields(classes, base.id)
+    return fields + [n.target.id for n in node.body if isinstance(n, ast.AnnAssign)]
+
+
+def stub_keywords(func, classes):
+    """A stub's keyword arguments: the keyword-only ones and, for **kw: Unpack[X], the
+    fields of the TypedDict X (one documented list of the motion keywords)."""
+    names = [a.arg for a in func.args.kwonlyargs]
+    kw = func.args.kwarg
+    if kw is not None:
+        ann = kw.annotation
+        assert isinstance(ann, ast.Subscript) and ann.value.id == "Unpack", func.name
+        names += typed_dict_fields(classes, ann.slice.id)
+    return names
+
+
 def test_stub_arguments_are_the_functions():
-    # The keyword-only arguments of the stub equal the ones the docstring signature lists
+    # The keyword arguments of the stub equal the ones the docstring signature lists
     # (the compiled functions that take **kwargs document their signature there).
-    funcs, _ = stub_functions_and_classes()
+    funcs, classes = stub_functions_and_classes()
     for name in ("simulate", "simulate_at", "sweep", "assess", "limit"):
-        stub = [a.arg for a in funcs[name].args.kwonlyargs]
+        stub = stub_keywords(funcs[name], classes)
         doc = getattr(hrimpact, name).__doc__
         sig = re.match(rf"{name}\((.*?)\)", doc.replace("\n", " ")).group(1)
         real = [p.split("=")[0].split(":")[0].strip() for p in sig.split(",")]
         real = [p for p in real if p not in ("model", "*", "")]
-        assert stub == real, name
+        assert len(stub) == len(set(stub)), name
+        assert sorted(stub) == sorted(real), name
 
 
 def test_class_members_exist():
