@@ -132,6 +132,14 @@ constexpr const char* kCommonSignature =
     "retract_speed=None, profile=None, contact='bilateral', region, area=None, site='', "
     "params=None, t_end=None, iso_data=None, allow_other_region=False";
 
+// A docstring: the signature (after `model, *, `), what it returns, the motion's
+// arguments, the function's own and the region's.
+std::string Doc(std::string_view fn, std::string_view first, std::string_view last,
+                std::string_view summary, std::string_view own) {
+  return fmt::format("{}(model, *, {}{}{}) -> dict\n\n{}\n{}\n{}{}", fn, first, kCommonSignature,
+                     last, summary, kMotionArgs, own, kSafetyArgs);
+}
+
 }  // namespace
 
 void RegisterAssess(pb::module_& m) {
@@ -154,15 +162,12 @@ void RegisterAssess(pb::module_& m) {
                       &AssessmentJson);
       },
       pb::arg("model"),
-      (fmt::format("assess(model, *, depth=None, speed=None, decel=None, {}) -> dict\n\n",
-                   kCommonSignature) +
-       "Simulates one impact and judges it against the ISO/TS 15066 limits (`hrimpact "
-       "assess --json`): a dict with the verdict ('PASS', 'FAIL', 'INVALID'), its reasons, "
-       "every criterion (value, limit, margin [%], source), the metrics and the warnings.\n" +
-       kMotionArgs +
-       "\n  t_end         end time [s]; None: the robot's stop + 0.5 s settling (F(t_end) is "
-       "the\n                clamping force)" +
-       kSafetyArgs)
+      Doc("assess", "depth=None, speed=None, decel=None, ", "",
+          "Simulates one impact and judges it against the ISO/TS 15066 limits (`hrimpact "
+          "assess --json`): a dict with the verdict ('PASS', 'FAIL', 'INVALID'), its reasons, "
+          "every criterion (value, limit, margin [%], source), the metrics and the warnings.",
+          "  t_end         end time [s]; None: the robot's stop + 0.5 s settling (F(t_end) is "
+          "the\n                clamping force)")
           .c_str());
 
   m.def(
@@ -190,21 +195,18 @@ void RegisterAssess(pb::module_& m) {
             &LimitJson);
       },
       pb::arg("model"),
-      (fmt::format("limit(model, *, decel=None, {}, max_depth=None, max_speed=None) -> dict\n\n",
-                   kCommonSignature) +
-       "The largest stop depth [m] (decel) or contact speed [m/s] (reactive) whose full "
-       "ISO/TS 15066 verdict (transient and quasi-static) is PASS (`hrimpact limit --json`): "
-       "a dict with depth [m] and speed [m/s] (None when nothing passes or the bound is the "
-       "search's range), bound ('fail', 'invalid', 'range', 'none'), the assessment at the "
-       "limit and beyond it, and the search's figures. A profile has nothing to search "
-       "(InputError).\n" +
-       kMotionArgs +
-       "\n  max_depth     decel: upper end of the search [m] (default 0.05; or \"50mm\")\n"
-       "  max_speed     decel: upper end as a contact speed v [m/s] instead (h = v^2/(2a));\n"
-       "                reactive: upper end of the speed search [m/s] (default 1)\n"
-       "  t_end         None: each candidate its settled window; a number: that window [s] "
-       "for\n                every candidate" +
-       kSafetyArgs)
+      Doc("limit", "decel=None, ", ", max_depth=None, max_speed=None",
+          "The largest stop depth [m] (decel) or contact speed [m/s] (reactive) whose full "
+          "ISO/TS 15066 verdict (transient and quasi-static) is PASS (`hrimpact limit "
+          "--json`): a dict with depth [m] and speed [m/s] (None when nothing passes or the "
+          "bound is the search's range), bound ('fail', 'invalid', 'range', 'none'), the "
+          "assessment at the limit and beyond it, and the search's figures. A profile has "
+          "nothing to search (InputError).",
+          "  max_depth     decel: upper end of the search [m] (default 0.05; or \"50mm\")\n"
+          "  max_speed     decel: upper end as a contact speed v [m/s] instead (h = v^2/(2a));\n"
+          "                reactive: upper end of the speed search [m/s] (default 1)\n"
+          "  t_end         None: each candidate its settled window; a number: that window [s] "
+          "for\n                every candidate")
           .c_str());
 }
 

@@ -111,25 +111,22 @@ cli::MotionArgs MotionArgTexts(const std::string& motion, const pb::handle& spee
 
 bool SetMotionKwarg(std::string_view name, const pb::handle& value, SimulateKwargs& k) {
   using K = SimulateKwargs;
-  static constexpr std::pair<std::string_view, pb::object K::*> kObjects[] = {
-      {"depth", &K::depth},
-      {"decel", &K::decel},
-      {"speed", &K::speed},
-      {"detect_force", &K::detect_force},
-      {"latency", &K::latency},
-      {"brake", &K::brake},
-      {"retract_speed", &K::retract_speed},
-      {"profile", &K::profile}};
-  for (const auto& [n, member] : kObjects)
-    if (name == n) {
-      k.*member = pb::reinterpret_borrow<pb::object>(value);
+  // The quantities and the profile (kept as given), then the texts, each by name.
+  static constexpr std::string_view kObjectNames[] = {
+      "depth", "decel", "speed", "detect_force", "latency", "brake", "retract_speed", "profile"};
+  static constexpr pb::object K::*kObjects[] = {&K::depth,         &K::decel,   &K::speed,
+                                                &K::detect_force,  &K::latency, &K::brake,
+                                                &K::retract_speed, &K::profile};
+  static constexpr std::string_view kTextNames[] = {"motion", "after", "contact"};
+  static constexpr std::string K::*kTexts[] = {&K::motion, &K::after, &K::contact};
+  for (std::size_t i = 0; i < std::size(kObjectNames); ++i)
+    if (name == kObjectNames[i]) {
+      k.*kObjects[i] = pb::reinterpret_borrow<pb::object>(value);
       return true;
     }
-  static constexpr std::pair<std::string_view, std::string K::*> kTexts[] = {
-      {"motion", &K::motion}, {"after", &K::after}, {"contact", &K::contact}};
-  for (const auto& [n, member] : kTexts)
-    if (name == n) {
-      k.*member = value.cast<std::string>();
+  for (std::size_t i = 0; i < std::size(kTextNames); ++i)
+    if (name == kTextNames[i]) {
+      k.*kTexts[i] = value.cast<std::string>();
       return true;
     }
   return false;
