@@ -224,24 +224,15 @@ class RealtimeSession:
         model: Model,
         *,
         params: ParamsArg = None,
-        contact: ContactLaw = "bilateral",
         haptic_scale: float = 1.0,
         force_max: Optional[Quantity] = None,
         rtol: float = 1e-8,
         max_steps_per_tick: int = 2000,
-        motion: Optional[Motion] = None,
-        depth: Optional[Quantity] = None,
-        decel: Optional[Quantity] = None,
-        speed: Optional[Quantity] = None,
-        detect_force: Optional[Quantity] = None,
-        latency: Optional[Quantity] = None,
-        brake: Optional[Quantity] = None,
-        after: After = "hold",
-        retract_speed: Optional[Quantity] = None,
-        profile: ProfileArg = None,
+        **motion: Unpack[MotionKwargs],
     ) -> None:
-        """haptic_scale in (0, 1], force_max [N] (None: no limit); motion and its
-        arguments (as simulate()'s): the built-in motion of advance_to()."""
+        """haptic_scale in (0, 1], force_max [N] (None: no limit); contact as simulate()'s
+        (default "bilateral"); motion (default None: step() only) and its arguments, as
+        simulate()'s: the built-in motion of advance_to()."""
     def step(self, t: float, s: float, v: float) -> Tick:
         """Driven tick: robot at t [s], s [m], v [m/s]."""
     def advance_to(self, t: float) -> Tick:
@@ -324,38 +315,23 @@ class Identifiability:
         """The report as text lines, as `hrimpact fit` prints it."""
 
 class FitSummary:
-    @property
-    def params(self) -> Dict[str, float]: ...
-    @property
-    def model(self) -> str: ...
-    @property
-    def estimates(self) -> List[Dict[str, Any]]: ...
-    @property
-    def method(self) -> str: ...
-    @property
-    def criterion(self) -> str: ...
-    @property
-    def criterion_start(self) -> float: ...
-    @property
-    def criterion_value(self) -> float: ...
-    @property
-    def iterations(self) -> int: ...
-    @property
-    def evaluations(self) -> int: ...
-    @property
-    def simulations(self) -> int: ...
-    @property
-    def seconds(self) -> float: ...
-    @property
-    def converged(self) -> bool: ...
-    @property
-    def message(self) -> str: ...
-    @property
-    def train(self) -> List[str]: ...
-    @property
-    def time_shifts(self) -> List[float]: """[s]"""
-    @property
-    def identifiability(self) -> "Identifiability": ...
+    """The outcome of fit() (read-only attributes)."""
+    params: Dict[str, float]
+    model: str
+    estimates: List[Dict[str, Any]]
+    method: str
+    criterion: str
+    criterion_start: float
+    criterion_value: float
+    iterations: int
+    evaluations: int
+    simulations: int
+    seconds: float
+    converged: bool
+    message: str
+    train: List[str]
+    time_shifts: List[float]  # [s]
+    identifiability: Identifiability
     def save(self, path: PathArg) -> None:
         """Writes the fitted parameter file (TOML), atomically."""
 
