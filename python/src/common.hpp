@@ -17,6 +17,21 @@ namespace hrimpact::py {
 
 namespace pb = pybind11;
 
+/// One read-only attribute of a bound struct: its name, the member and the docstring
+/// (with the unit).
+template <class T, class M>
+struct Field {
+  const char* name;
+  M T::*member;
+  const char* doc;
+};
+/// Adds the fields of a table as read-only attributes of `cls`.
+template <class Class, class T, class M, std::size_t N>
+Class& DefFields(Class& cls, const Field<T, M> (&fields)[N]) {
+  for (const auto& f : fields) cls.def_readonly(f.name, f.member, f.doc);
+  return cls;
+}
+
 /// Registers hrimpact.InputError (a ValueError) and hrimpact.SimulationError (a
 /// RuntimeError with a `status` attribute) and the translation of the library's
 /// InputError into the first.

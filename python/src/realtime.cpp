@@ -84,30 +84,32 @@ pb::list TickEvents(const TickResult& r) {
 
 constexpr std::size_t kStateBytes = sizeof(std::uint64_t) + SessionState::kBytes;
 
-}  // namespace
-
-void RegisterRealtime(pb::module_& m) {
+// hrimpact.Tick: the TickResult of a step, read-only.
+void RegisterTick(pb::module_& m) {
   using T = TickResult;
-  pb::class_<T>(m, "Tick",
-                "The result of one tick of a RealtimeSession (docs/model.md §10), at the tick's "
-                "time unless said otherwise. PMLA: phi1/omega1/mode1 are the elbow's.")
-      .def_readonly("t", &T::t, "t_k [s] (the reached time when status is 'over_budget')")
-      .def_readonly("s", &T::s, "robot position [m]")
-      .def_readonly("force", &T::force, "contact force F(t_k) [N]")
-      .def_readonly("render_force", &T::render_force,
-                    "min(force_max, max(0, haptic_scale F(t_k))) [N]: what a device renders")
-      .def_readonly("peak_force", &T::peak_force,
-                    "max F inside the tick, located on the dense output [N]")
-      .def_readonly("x", &T::x, "tissue compression [m]")
-      .def_readonly("disp", &T::disp, "displacement of the impact point [m]")
-      .def_readonly("vel", &T::vel, "its velocity [m/s]")
-      .def_readonly("phi1", &T::phi1, "PMLA: elbow; human: shoulder angle [rad]")
-      .def_readonly("omega1", &T::omega1, "[rad/s]")
-      .def_readonly("phi2", &T::phi2, "human: elbow angle [rad] (PMLA: 0)")
-      .def_readonly("omega2", &T::omega2, "[rad/s]")
+  static constexpr Field<T, double> kDoubles[] = {
+      {"t", &T::t, "t_k [s] (the reached time when status is 'over_budget')"},
+      {"s", &T::s, "robot position [m]"},
+      {"force", &T::force, "contact force F(t_k) [N]"},
+      {"render_force", &T::render_force,
+       "min(force_max, max(0, haptic_scale F(t_k))) [N]: what a device renders"},
+      {"peak_force", &T::peak_force, "max F inside the tick, located on the dense output [N]"},
+      {"x", &T::x, "tissue compression [m]"},
+      {"disp", &T::disp, "displacement of the impact point [m]"},
+      {"vel", &T::vel, "its velocity [m/s]"},
+      {"phi1", &T::phi1, "PMLA: elbow; human: shoulder angle [rad]"},
+      {"omega1", &T::omega1, "[rad/s]"},
+      {"phi2", &T::phi2, "human: elbow angle [rad] (PMLA: 0)"},
+      {"omega2", &T::omega2, "[rad/s]"}};
+  pb::class_<T> tick(
+      m, "Tick",
+      "The result of one tick of a RealtimeSession (docs/model.md §10), at the tick's "
+      "time unless said otherwise. PMLA: phi1/omega1/mode1 are the elbow's.");
+  DefFields(tick, kDoubles)
       .def_readonly("mode1", &T::mode1, "0 stick, +1/-1 slip direction")
       .def_readonly("mode2", &T::mode2, "human elbow's mode")
-      .def_readonly("steps", &T::steps, "integration steps taken in the tick")
+      .def_readonly("steps", &T::steps,
+                    "integration steps taken in the tick (they add up to the run's)")
       .def_readonly("events_truncated", &T::events_truncated,
                     "more events than a tick holds (16): the rest were dropped")
       .def_property_readonly("events", &TickEvents,
@@ -125,7 +127,12 @@ void RegisterRealtime(pb::module_& m) {
         return fmt::format("<hrimpact.Tick {} t={:.6g} s force={:.6g} N render_force={:.6g} N>",
                            TickStatusName(r.status), r.t, r.force, r.render_force);
       });
+}
 
+}  // namespace
+
+void RegisterRealtime(pb::module_& m) {
+  RegisterTick(m);
   pb::class_<PySession>(
       m, "RealtimeSession",
       R"(RealtimeSession(model, *, params=None, contact='bilateral', haptic_scale=1.0,
