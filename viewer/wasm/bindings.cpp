@@ -17,10 +17,13 @@
 // Exceptions: emscripten's C++ exceptions cost a JavaScript round trip per call made
 // where a destructor might have to run, which made each request ~100x slower than
 // native. Only Guarded() catches (EXCEPTION_CATCHING_ALLOWED in viewer/viewer.mk); a
-// refused input unwinds straight to it without running the destructors in between, so
-// it leaks what those frames held (a few hundred bytes per refused request).
+// refused input unwinds to it without running the destructors in between, except in the
+// few functions viewer.mk lists: a refused session start leaks nothing (the browser test
+// counts heapInUse() over 1000); a refused simulation or assessment still leaks what the
+// frames in between held (~70 bytes for a refused depth, ~600 for an unknown region).
 #include <emscripten/bind.h>
 #include <emscripten/val.h>
+#include <malloc.h>
 
 #include <nlohmann/json.hpp>
 #include <string>
@@ -116,6 +119,9 @@ std::string ExperimentImpl(const std::string& request) {
   return ExperimentJson(ParseObject(request)).dump();
 }
 
+// Bytes of the module's heap in use (malloc's count): a leak shows as growth.
+double HeapInUse() { return static_cast<double>(mallinfo().uordblks); }
+
 }  // namespace
 }  // namespace hrimpact::wasm
 
@@ -138,4 +144,5 @@ EMSCRIPTEN_BINDINGS(hrimpact) {
   emscripten::function("sessionTicksBuffered", &SessionTicksBuffered);
   emscripten::function("sessionReset", &SessionReset);
   emscripten::function("profileCsv", &ProfileCsv);
+  emscripten::function("heapInUse", &HeapInUse);
 }
