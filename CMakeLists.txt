@@ -61,6 +61,7 @@ add_library(hrimpact
   src/estimation/fit.cpp
   src/estimation/fminsearch.cpp
   src/estimation/identifiability.cpp
+  src/estimation/fit_summary.cpp
   src/estimation/identifiability_text.cpp
   src/estimation/nlopt_methods.cpp
   src/estimation/validate.cpp
@@ -83,6 +84,7 @@ add_library(hrimpact
   src/safety/limit_search.cpp
   src/safety/run_checks.cpp
   src/sweep/sweep.cpp
+  src/sweep/sweep_result.cpp
   src/util/file_io.cpp
   src/util/units.cpp
   src/util/zip_store.cpp)
@@ -131,6 +133,7 @@ add_executable(hrimpact_cli
   apps/cmd_synth.cpp
   apps/cmd_validate.cpp
   apps/commands.cpp
+  apps/fit_json.cpp
   apps/main.cpp
   apps/motion_flags.cpp
   apps/signals.cpp

@@ -65,7 +65,9 @@ Campaign LoadCampaignFlag(const std::string& dir, double filter_hz) {
   RequireNonNegative(filter_hz, "--filter-hz");
   CampaignOptions co;
   co.filter_hz = filter_hz;
-  Campaign c = LoadCampaign(dir, co);
+  static constexpr FieldFlag kFilter[] = {{"filter_hz", "--filter-hz"}};
+  Campaign c;
+  WithFlags([&] { c = LoadCampaign(dir, co); }, kFilter);
   for (const auto& w : c.warnings) std::fprintf(stderr, "hrimpact: warning: %s\n", w.c_str());
   return c;
 }
@@ -224,27 +226,31 @@ void WarnRun(ModelKind kind, const Scenario& sc, const Metrics& metrics) {
     std::fprintf(stderr, "hrimpact: warning: %s\n", FieldsToFlags(s).c_str());
 }
 
-std::string FieldsToFlags(const std::string& message) {
-  static constexpr std::pair<std::string_view, std::string_view> kFields[] = {
+std::string FieldsToFlags(const std::string& message, std::span<const FieldFlag> command) {
+  static constexpr FieldFlag kShared[] = {
       {"region", "--region"},   {"site", "--site"},
       {"area", "--area"},       {"robot_mass", "--robot-mass"},
       {"payload", "--payload"}, {"max_depth", "--max-depth"},
       {"t_end", "--t-end"},     {"allow_other_region", "--allow-other-region"}};
   std::string out = message;
-  for (const auto& [field, flag] : kFields) {
-    if (out.starts_with(std::string(field) + ": ")) {
-      out = std::string(flag) + out.substr(field.size());
-      break;
-    }
-  }
+  const std::span<const FieldFlag> tables[] = {command, kShared};
+  [&] {
+    for (const auto& table : tables)
+      for (const auto& [field, flag] : table)
+        if (out.starts_with(std::string(field) + ": ")) {
+          out = std::string(flag) + out.substr(field.size());
+          return;
+        }
+  }();
   // Field names inside the text ("needs allow_other_region", "t_end >= 2 s").
-  for (const auto& [field, flag] : kFields) {
-    if (field.find('_') == std::string_view::npos) continue;
-    for (auto p = out.find(field); p != std::string::npos; p = out.find(field, p + flag.size())) {
-      if (p >= 2 && out.compare(p - 2, 2, "--") == 0) continue;
-      out.replace(p, field.size(), flag);
+  for (const auto& table : tables)
+    for (const auto& [field, flag] : table) {
+      if (field.find('_') == std::string_view::npos) continue;
+      for (auto p = out.find(field); p != std::string::npos; p = out.find(field, p + flag.size())) {
+        if (p >= 2 && out.compare(p - 2, 2, "--") == 0) continue;
+        out.replace(p, field.size(), flag);
+      }
     }
-  }
   return out;
 }
 

@@ -4,7 +4,10 @@
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <span>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "hrimpact/core/error.hpp"
@@ -100,16 +103,19 @@ void WarnRun(ModelKind kind, const Scenario& sc, const Metrics& metrics);
 /// The domain line alone, from a list of domain reasons.
 void WarnOutsideDomain(const std::vector<std::string>& domain);
 
+/// An options field of the library and the flag that sets it ("fit_names", "--fit").
+using FieldFlag = std::pair<std::string_view, std::string_view>;
 /// A library message names fields ("region: ...", "allow_other_region"); this names the
-/// command-line flags instead ("--region: ...", "--allow-other-region").
-std::string FieldsToFlags(const std::string& message);
+/// command-line flags instead ("--region: ...", "--allow-other-region"): the command's own
+/// fields (`command`) first, then those every command shares.
+std::string FieldsToFlags(const std::string& message, std::span<const FieldFlag> command = {});
 /// Runs `f`, rethrowing its InputError with FieldsToFlags applied.
 template <class F>
-void WithFlags(F&& f) {
+void WithFlags(F&& f, std::span<const FieldFlag> command = {}) {
   try {
     f();
   } catch (const InputError& e) {
-    throw InputError(FieldsToFlags(e.what()));
+    throw InputError(FieldsToFlags(e.what(), command));
   }
 }
 

@@ -8,6 +8,7 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "fit_json.hpp"
 #include "hrimpact/core/error.hpp"
 #include "hrimpact/estimation/fit.hpp"
 
@@ -38,52 +39,6 @@ std::vector<std::string> SplitNames(const std::string& s) {
   return out;
 }
 
-nlohmann::json IdentJson(const Identifiability& id) {
-  nlohmann::json j;
-  j["names"] = id.names;
-  j["sensitivity"] = id.sensitivity;
-  j["singular_values"] = id.singular_values;
-  j["correlation"] = id.correlation;
-  nlohmann::json u = nlohmann::json::array();
-  for (const auto& c : id.unidentifiable)
-    u.push_back(
-        {{"params", c.params}, {"direction", c.direction}, {"singular_value", c.singular_value}});
-  j["unidentifiable"] = u;
-  nlohmann::json p = nlohmann::json::array();
-  for (const auto& c : id.correlated) p.push_back({{"a", c.a}, {"b", c.b}, {"r", c.r}});
-  j["correlated"] = p;
-  j["flagged"] = id.flagged;
-  j["weak"] = id.weak;
-  j["identifiable"] = id.identifiable;
-  j["at_bound"] = id.at_bound;
-  auto num = [](double v) {
-    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-  };
-  nlohmann::json se = nlohmann::json::array(), lo = nlohmann::json::array(),
-                 hi = nlohmann::json::array();
-  for (std::size_t k = 0; k < id.std_error.size(); ++k) {
-    se.push_back(num(id.std_error[k]));
-    lo.push_back(num(id.ci_low[k]));
-    hi.push_back(num(id.ci_high[k]));
-  }
-  j["std_error"] = se;
-  j["std_error_kind"] = id.log_space ? "relative (of log p)" : "absolute";
-  j["ci95_low"] = lo;
-  j["ci95_high"] = hi;
-  j["residual_sigma"] = num(id.residual_sigma);
-  nlohmann::json comb = nlohmann::json::array();
-  for (const auto& c : id.combinations)
-    comb.push_back({{"name", c.name},
-                    {"unit", c.unit},
-                    {"value", c.value},
-                    {"ci95_low", c.ci_low},
-                    {"ci95_high", c.ci_high}});
-  j["combinations"] = comb;
-  j["note"] = id.note;
-  j["summary"] = IdentifiabilitySummary(id);
-  return j;
-}
-
 // The search's options from the flags, each refused by its flag's name.
 FitOptions FitOptionsFromArgs(const FitArgs& a) {
   FitOptions o;
@@ -102,70 +57,9 @@ FitOptions FitOptionsFromArgs(const FitArgs& a) {
   return o;
 }
 
-nlohmann::json FitJson(const FitArgs& a, const Campaign& c, const FitOptions& o,
-                       const FitResult& r) {
-  nlohmann::json j;
-  j["model"] = std::string(ModelName(c.model));
-  j["campaign"] = a.campaign;
-  j["method"] = r.method;
-  j["criterion"] = std::string(CriterionName(r.criterion.kind));
-  const Weights& w = r.criterion.weights;
-  j["weights"] = {w.w_vel, w.w_force, w.w_disp, w.rho_vel, w.rho_force, w.rho_disp};
-  j["log_space"] = o.log_space;
-  j["train"] = r.train;
-  j["criterion_start"] = r.criterion_start;
-  j["criterion_value"] = r.criterion_value;
-  j["iterations"] = r.iterations;
-  j["evaluations"] = r.evaluations;
-  j["simulations"] = r.simulations;
-  j["failed_simulations"] = r.failed_simulations;
-  j["warnings"] = c.warnings;
-  j["seconds"] = r.seconds;
-  j["converged"] = r.converged;
-  j["message"] = r.message;
-  nlohmann::json ps = nlohmann::json::array();
-  for (const auto& e : r.estimates)
-    ps.push_back({{"name", e.name},
-                  {"unit", e.unit},
-                  {"start", e.start},
-                  {"value", e.value},
-                  {"lower", e.lower},
-                  {"upper", e.upper},
-                  {"at_bound", e.at_bound}});
-  j["parameters"] = ps;
-  j["time_shifts"] = r.time_shifts;
-  j["identifiability"] = IdentJson(r.identifiability);
-  if (!a.output.empty()) j["output"] = a.output;
-  return j;
-}
-
-std::string FitText(const FitArgs& a, const Campaign& c, const FitResult& r) {
-  std::string t = fmt::format(
-      "fit {} on {}: method {}, criterion {}, {} space\n"
-      "  training: {} ({} experiment{})\n"
-      "  {} iterations, {} criterion evaluations, {} simulations ({} failed), {:.2f} s\n"
-      "  criterion {:.6g} -> {:.6g}\n"
-      "  {}: {}\n",
-      ModelName(c.model), a.campaign, r.method, CriterionName(r.criterion.kind), a.space,
-      fmt::join(r.train, ","), r.train.size(), r.train.size() == 1 ? "" : "s", r.iterations,
-      r.evaluations, r.simulations, r.failed_simulations, r.seconds, r.criterion_start,
-      r.criterion_value,
-      r.converged ? "converged (tolerances met)"
-                  : "NOT CONVERGED (stopped by the budget, not the tolerances; raise --max-evals)",
-      r.message);
-  t += fmt::format("  {:<8} {:>13} {:>13}  {:<10} {}\n", "param", "start", "fitted", "unit",
-                   "bounds");
-  for (const auto& e : r.estimates)
-    t += fmt::format("  {:<8} {:>13.6g} {:>13.6g}  {:<10} [{:g}, {:g}]{}\n", e.name, e.start,
-                     e.value, e.unit, e.lower, e.upper, e.at_bound ? "  AT BOUND" : "");
-  t += "  contact after the detected onset [ms]:";
-  for (std::size_t k = 0; k < r.train.size(); ++k)
-    t += fmt::format(" {} {:+.3f}", r.train[k], r.time_shifts[k] * 1e3);
-  t += "\n";
-  for (const auto& line : IdentifiabilitySummary(r.identifiability)) t += line + "\n";
-  if (!a.output.empty()) t += fmt::format("wrote {}\n", a.output);
-  return t;
-}
+// The fit's own fields as flags.
+constexpr FieldFlag kFitFlags[] = {
+    {"fit_names", "--fit"}, {"start", "--start"}, {"train", "--train"}};
 
 }  // namespace
 
@@ -224,20 +118,25 @@ void RegisterFit(CLI::App& app) {
         std::fprintf(stderr, "fit: %.1f s, %ld evaluations, best criterion %.6g\n",
                      std::chrono::duration<double>(now - t0).count(), evals, best);
       };
-    const FitResult r = Fit(c, idx, start, o);
+    FitSummary r;
+    WithFlags([&] { r = Fit(c, idx, start, o); }, kFitFlags);
     if (printed)
       std::fprintf(stderr, "fit: done in %.2f s, %ld evaluations\n", r.seconds, r.evaluations);
-    if (!r.failure.empty()) throw CliExit(3, r.failure);
+    if (!r.IsSolutionUsable()) throw CliExit(3, r.message + " (--start)");
     if (r.failed_simulations > 0)
       std::fprintf(stderr,
                    "hrimpact: warning: %ld of %ld simulations failed (their candidates were "
                    "rejected)\n",
                    r.failed_simulations, r.simulations);
-    if (!a->output.empty()) WriteFileAtomic(a->output, FormatFitResult(r, bounds, a->campaign));
-    if (a->json)
-      std::puts(FitJson(*a, c, o, r).dump(2).c_str());
-    else
-      std::fputs(FitText(*a, c, r).c_str(), stdout);
+    if (!a->output.empty()) WriteFileAtomic(a->output, FormatFitSummary(r, bounds, a->campaign));
+    const std::string wrote = a->output.empty() ? "" : fmt::format("wrote {}\n", a->output);
+    if (a->json) {
+      nlohmann::json j = FitSummaryJson(r);
+      if (!a->output.empty()) j["output"] = a->output;
+      std::puts(j.dump(2).c_str());
+    } else {
+      std::fputs((r.FullReport("--max-evals") + wrote).c_str(), stdout);
+    }
   });
 }
 

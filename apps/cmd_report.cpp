@@ -2,18 +2,24 @@
 #include <fmt/format.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <sstream>
 
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "fit_json.hpp"
 #include "hrimpact/core/error.hpp"
+#include "hrimpact/data/csv.hpp"
 #include "hrimpact/report/report.hpp"
+#include "hrimpact/sweep/sweep.hpp"
 #include "hrimpact/util/file_io.hpp"
 #include "motion_flags.hpp"
 #include "util/message_text.hpp"
 
 namespace hrimpact::cli {
+
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -110,49 +116,85 @@ void AddReportFlags(CLI::App* cmd, ReportArgs& a) {
                   "contact law of the judged motion: bilateral (default) | unilateral");
 }
 
-// The report command itself, as it was given (the last line of "Reproduce").
+// The report command itself, as it was given (the last line of "Reproduce"): each flag
+// with its values, a single value only when it is not the default.
 std::string ReproduceCommand(const ReportArgs& a) {
-  std::string self = "hrimpact report";
-  auto add = [&](const char* flag, const std::vector<std::string>& v) {
-    for (const std::string& x : v) self += fmt::format(" {} {}", flag, ShellWord(x));
+  using Values = std::vector<std::string>;
+  auto one = [](const std::string& v, const char* dflt = "") {
+    return v == dflt ? Values{} : Values{v};
   };
-  auto add_given = [&](const char* flag, const std::string& v, const std::string& dflt = "") {
-    if (v != dflt) add(flag, {v});
-  };
-  add("--campaign", a.campaigns);
-  add("--params", a.params);
-  add("--fit", a.fits);
-  add("--true-params", a.truths);
-  add("--subject", a.subjects);
-  add("--train", a.trains);
-  add("--section-title", a.titles);
-  add("--figures", a.figures);
-  add("--sweep", a.sweeps);
-  add_given("--title", a.title, "hrimpact report");
-  add_given("--intro", a.intro);
-  add("--link", a.links);
-  add_given("--commands", a.commands_file);
-  add_given("--iso-data", a.iso_file);
-  add_given("--region", a.region, "lower-arm");
-  add_given("--area", a.area);
-  add_given("--site", a.site);
-  if (a.motion_flag->count() > 0) add("--motion", {a.motion.motion});
   const MotionArgs& m = a.motion;
-  add_given("--depth", a.depth);
-  add_given("--decel", a.decel);
-  add_given("--speed", m.speed);
-  add_given("--detect-force", m.detect_force);
-  add_given("--latency", m.latency);
-  add_given("--brake", m.brake);
-  add_given("--after", m.after, "hold");
-  add_given("--retract-speed", m.retract_speed);
-  add_given("--profile", m.profile);
-  add_given("--profile-columns", m.profile_columns);
-  add_given("--profile-scale", m.profile_scale);
-  add_given("--contact", a.contact, "bilateral");
+  const std::pair<const char*, Values> flags[] = {
+      {"--campaign", a.campaigns},
+      {"--params", a.params},
+      {"--fit", a.fits},
+      {"--true-params", a.truths},
+      {"--subject", a.subjects},
+      {"--train", a.trains},
+      {"--section-title", a.titles},
+      {"--figures", a.figures},
+      {"--sweep", a.sweeps},
+      {"--title", one(a.title, "hrimpact report")},
+      {"--intro", one(a.intro)},
+      {"--link", a.links},
+      {"--commands", one(a.commands_file)},
+      {"--iso-data", one(a.iso_file)},
+      {"--region", one(a.region, "lower-arm")},
+      {"--area", one(a.area)},
+      {"--site", one(a.site)},
+      {"--motion", a.motion_flag->count() > 0 ? Values{m.motion} : Values{}},
+      {"--depth", one(a.depth)},
+      {"--decel", one(a.decel)},
+      {"--speed", one(m.speed)},
+      {"--detect-force", one(m.detect_force)},
+      {"--latency", one(m.latency)},
+      {"--brake", one(m.brake)},
+      {"--after", one(m.after, "hold")},
+      {"--retract-speed", one(m.retract_speed)},
+      {"--profile", one(m.profile)},
+      {"--profile-columns", one(m.profile_columns)},
+      {"--profile-scale", one(m.profile_scale)},
+      {"--contact", one(a.contact, "bilateral")}};
+  std::string self = "hrimpact report";
+  for (const auto& [flag, values] : flags)
+    for (const std::string& v : values) self += fmt::format(" {} {}", flag, ShellWord(v));
   if (a.no_png) self += " --no-png";
-  add("--out", {a.out});
-  return self;
+  return self + " --out " + ShellWord(a.out);
+}
+
+// The report's fields as flags.
+constexpr FieldFlag kReportFlags[] = {
+    {"sections", "--campaign"}, {"out_dir", "--out"}, {"train", "--train"}};
+
+// A `sweep --output` CSV (columns depth [m], decel, peak_force; the first row's model)
+// as the heat map's typed sweep, titled "<model> model, sweep FILE".
+report::SweepInput LoadSweepCsv(const std::string& path) {
+  const std::string text = ReadFileBounded(path, kMaxCsvFileBytes, "a sweep CSV");
+  const CsvTable t = ParseCsv(text, path);
+  report::SweepInput in;
+  in.sweep = SweepResultFromPoints(t.Column("depth"), t.Column("decel"), t.Column("peak_force"));
+  if (in.sweep.depths.size() < 2 || in.sweep.decels.size() < 2)
+    throw InputError(
+        fmt::format("{}: a heat map needs at least 2 depths and 2 decelerations (got {} x {})",
+                    path, in.sweep.depths.size(), in.sweep.decels.size()));
+  if (const int mc = t.Find("model"); mc >= 0) {
+    // The first data row's cell (the table keeps numbers only).
+    std::istringstream lines(text);
+    std::string line;
+    std::getline(lines, line);
+    while (std::getline(lines, line) && (line.empty() || line[0] == '#')) {
+    }
+    std::istringstream cells(line);
+    for (int i = 0; std::getline(cells, in.sweep.model, ','); ++i)
+      if (i == mc) break;
+  }
+  const std::string& m = in.sweep.model;
+  in.title = fmt::format("{}sweep {}",
+                         m == "pmla"    ? "PMLA model, "
+                         : m == "human" ? "human arm model, "
+                                        : "",
+                         fs::path(path).filename().string());
+  return in;
 }
 
 // The sections of the flags (per-section options once per --campaign).
@@ -166,7 +208,8 @@ std::vector<report::Section> Sections(const ReportArgs& a) {
     report::Section s;
     s.campaign_dir = a.campaigns[i];
     s.params_file = a.params[i];
-    s.fit_json = PerSection(a.fits, i, n, "--fit");
+    if (const std::string fit = PerSection(a.fits, i, n, "--fit"); !fit.empty())
+      s.fit = LoadFitSummaryJson(fit);
     s.true_params_file = PerSection(a.truths, i, n, "--true-params");
     s.subject = PerSection(a.subjects, i, n, "--subject");
     s.title = PerSection(a.titles, i, n, "--section-title");
@@ -184,7 +227,7 @@ std::vector<report::Section> Sections(const ReportArgs& a) {
 void RunReport(const ReportArgs& a) {
   report::ReportInput in;
   in.sections = Sections(a);
-  for (const std::string& s : a.sweeps) in.sweeps.push_back({s, ""});
+  for (const std::string& s : a.sweeps) in.sweeps.push_back(LoadSweepCsv(s));
   in.out_dir = a.out;
   in.title = a.title;
   in.intro = a.intro;
@@ -217,7 +260,7 @@ void RunReport(const ReportArgs& a) {
 
   report::ReportOutput out;
   try {
-    out = report::BuildReport(in);
+    WithFlags([&] { out = report::BuildReport(in); }, kReportFlags);
   } catch (const plot::PlotError& e) {
     throw CliExit(5, e.what());
   } catch (const InputError&) {

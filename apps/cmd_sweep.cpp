@@ -29,6 +29,9 @@
 namespace hrimpact::cli {
 namespace {
 
+// The plan's fields as flags.
+constexpr FieldFlag kSweepPlanFlags[] = {{"random", "--random"}};
+
 struct SweepArgs {
   std::string model, depth, decel, params, contact = "bilateral", output = "-";
   MotionArgs motion;  // --motion and the reactive inputs (each a value or a range)
@@ -89,7 +92,7 @@ SweepPlan BuildPlan(const SweepArgs& a) {
     plan.axes.push_back(ParseSweepAxis(name, range, kind, random, flag));
   }
   if (std::string why = plan.Validate(); !why.empty())
-    throw InputError(fmt::format("sweep: {}", why));
+    throw InputError(fmt::format("sweep: {}", FieldsToFlags(why, kSweepPlanFlags)));
   return plan;
 }
 

@@ -35,6 +35,14 @@ std::vector<std::string> SplitList(const std::string& s) {
   }
   return out;
 }
+
+// The synthesizer's fields as flags.
+constexpr FieldFlag kSynthFlags[] = {
+    {"rate", "--rate"},           {"pre_trigger", "--pre-trigger"},
+    {"duration", "--duration"},   {"noise_force", "--noise-force"},
+    {"noise_vel", "--noise-vel"}, {"noise_disp", "--noise-disp"},
+    {"ringing", "--ringing"},     {"depths, decels", "--depths/--decels"},
+    {"out_dir", "--out"}};
 }  // namespace
 
 void RegisterSynth(CLI::App& app) {
@@ -101,7 +109,7 @@ void RegisterSynth(CLI::App& app) {
           fmt::format("--out {}: holds a campaign already ({}); give --force to "
                       "replace it",
                       a->out, toml.string()));
-    WriteSynthCampaign(a->out, o);
+    WithFlags([&] { WriteSynthCampaign(a->out, o); }, kSynthFlags);
     std::printf("wrote synthetic %s campaign to %s (seed %llu)\n", a->model.c_str(), a->out.c_str(),
                 static_cast<unsigned long long>(o.seed));
   });

@@ -19,9 +19,9 @@ int main() {
   options.threads = 1;              // a single Nelder-Mead run: the same path every time
   options.identifiability = false;  // keep the example to the fit itself
   const hrimpact::ModelParams start(hrimpact::ModelKind::kPmla);
-  const hrimpact::FitResult fit = hrimpact::Fit(campaign, train, start, options);
-  if (!fit.failure.empty()) {
-    std::printf("fit failed: %s\n", fit.failure.c_str());
+  const hrimpact::FitSummary fit = hrimpact::Fit(campaign, train, start, options);
+  if (!fit.IsSolutionUsable()) {  // no candidate could be evaluated
+    std::printf("fit failed: %s\n", fit.message.c_str());
     return 3;
   }
 
@@ -36,6 +36,9 @@ int main() {
   }
   // The criterion (docs/model.md §6) is what the optimizer lowered.
   std::printf("criterion %.4g -> %.4g, %s\n", fit.criterion_start, fit.criterion_value,
-              fit.converged ? "converged" : "stopped by its budget");
+              fit.termination == hrimpact::TerminationType::kConvergence ? "converged"
+                                                                         : "stopped by its budget");
+  // The summary in one line (Ceres' BriefReport); FullReport() is what `hrimpact fit` prints.
+  std::printf("%s\n", fit.BriefReport().c_str());
   return 0;
 }

@@ -38,6 +38,7 @@ add_executable(hrimpact_tests
   unit/engine/simulate_test.cpp
   unit/engine/sincos_test.cpp
   unit/estimation/criterion_test.cpp
+  unit/estimation/fit_summary_test.cpp
   unit/estimation/fit_test.cpp
   unit/estimation/fminsearch_test.cpp
   unit/estimation/identifiability_test.cpp
@@ -53,6 +54,7 @@ add_executable(hrimpact_tests
   unit/safety/assessment_test.cpp
   unit/safety/iso_test.cpp
   unit/safety/limit_speed_test.cpp
+  unit/sweep/sweep_result_test.cpp
   unit/sweep/sweep_test.cpp
   unit/util/units_test.cpp)
 target_include_directories(hrimpact_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/apps

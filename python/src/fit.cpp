@@ -68,9 +68,8 @@ void BindIdentifiability(pb::module_& m) {
 
 // Fit results keep the bounds they were fitted within (for the parameter file).
 struct PyFit {
-  FitResult result;
+  FitSummary result;
   ParamBounds bounds;
-  std::string campaign_dir;
 };
 
 PyFit RunFit(const Campaign& c, const pb::object& train, const pb::object& fit,
@@ -96,7 +95,6 @@ PyFit RunFit(const Campaign& c, const pb::object& train, const pb::object& fit,
   o.identifiability = identifiability;
   o.fit_names = NamesArg(fit);
   PyFit out;
-  out.campaign_dir = c.dir;
   ModelParams p(c.model);
   if (!start.is_none() && !pb::isinstance<pb::dict>(start)) {
     ParamFile pf = LoadParamFile(PathArg(start), c.model);
@@ -151,7 +149,13 @@ void BindFit(pb::module_& m) {
       .def_property_readonly("simulations", [](const PyFit& f) { return f.result.simulations; })
       .def_property_readonly(
           "seconds", [](const PyFit& f) { return f.result.seconds; }, "[s]")
-      .def_property_readonly("converged", [](const PyFit& f) { return f.result.converged; })
+      .def_property_readonly(
+          "converged",
+          [](const PyFit& f) { return f.result.termination == TerminationType::kConvergence; })
+      .def_property_readonly(
+          "termination",
+          [](const PyFit& f) { return std::string(TerminationTypeName(f.result.termination)); },
+          "convergence | no_convergence | failure")
       .def_property_readonly("message", [](const PyFit& f) { return f.result.message; })
       .def_property_readonly("train", [](const PyFit& f) { return f.result.train; })
       .def_property_readonly(
@@ -161,9 +165,16 @@ void BindFit(pb::module_& m) {
           "identifiability", [](const PyFit& f) { return f.result.identifiability; },
           "an Identifiability object")
       .def(
+          "brief_report", [](const PyFit& f) { return f.result.BriefReport(); },
+          "One line: method, criterion start -> final, costs, termination.")
+      .def(
+          "full_report",
+          [](const PyFit& f, const std::string& budget) { return f.result.FullReport(budget); },
+          pb::arg("budget") = "max_evals", "The text `hrimpact fit` prints.")
+      .def(
           "save",
           [](const PyFit& f, const pb::object& path) {
-            WriteFileAtomic(PathArg(path), FormatFitResult(f.result, f.bounds, f.campaign_dir));
+            WriteFileAtomic(PathArg(path), FormatFitSummary(f.result, f.bounds, f.result.campaign));
           },
           pb::arg("path"),
           "Writes the fitted parameter file (TOML, as `fit --output`), atomically.")

@@ -60,6 +60,11 @@ def test_fit_equals_cli(quick_fit):
     assert py.criterion_value == cli["criterion_value"]
     assert py.evaluations == cli["evaluations"] and py.train == cli["train"]
     assert py.converged == cli["converged"]
+    assert py.termination == cli["termination"] == "no_convergence"
+    assert "\n" not in py.brief_report() and "termination: no_convergence" in py.brief_report()
+    full = py.full_report()
+    assert full.startswith("fit pmla on ") and "raise max_evals" in full
+    assert "\n".join(cli["identifiability"]["summary"]) in full
     ident = py.identifiability
     assert ident.names == cli["identifiability"]["names"]
     assert ident.identifiable == cli["identifiability"]["identifiable"]

@@ -477,7 +477,7 @@ void LoadExperimentData(const std::string& dir, const ChannelMapping& map,
     const double fs = 1.0 / e.dt;
     if (!(opt.filter_hz < 0.5 * fs))
       throw InputError(
-          fmt::format("--filter-hz: {} Hz must be below half the sample rate of {} "
+          fmt::format("filter_hz: {} Hz must be below half the sample rate of {} "
                       "({:.6g} Hz)",
                       opt.filter_hz, csv_path, 0.5 * fs));
     for (auto& v : e.q)

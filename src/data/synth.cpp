@@ -65,25 +65,25 @@ std::vector<SynthExperiment> Synthesize(const SynthOptions& o) {
   }
   if (decels.empty()) decels = {1, 2, 3, 4, 5};
   if (!(o.rate > 0 && std::isfinite(o.rate)))
-    throw InputError(fmt::format("--rate: must be > 0 (got {})", o.rate));
+    throw InputError(fmt::format("rate: must be > 0 (got {})", o.rate));
   if (!(o.pre_trigger > 0 && std::isfinite(o.pre_trigger)))
-    throw InputError(fmt::format("--pre-trigger: must be > 0 s (got {})", o.pre_trigger));
+    throw InputError(fmt::format("pre_trigger: must be > 0 s (got {})", o.pre_trigger));
   if (o.pre_trigger * o.rate < 3)
     throw InputError(
-        fmt::format("--pre-trigger: {} s gives fewer than 3 samples before contact at {} Hz",
+        fmt::format("pre_trigger: {} s gives fewer than 3 samples before contact at {} Hz",
                     o.pre_trigger, o.rate));
   if (!(o.duration > 0 && std::isfinite(o.duration)))
-    throw InputError(fmt::format("--duration: must be > 0 s (got {})", o.duration));
+    throw InputError(fmt::format("duration: must be > 0 s (got {})", o.duration));
   if ((o.pre_trigger + o.duration) * o.rate > 1e7)
-    throw InputError("--rate: too many samples per experiment (at most 1e7)");
+    throw InputError("rate: too many samples per experiment (at most 1e7)");
   const double nv = o.noise_vel < 0 ? DefaultVelNoise(kind) : o.noise_vel;
-  for (auto [v, flag] : {std::pair{o.noise_force, "--noise-force"}, std::pair{nv, "--noise-vel"},
-                         std::pair{o.noise_disp, "--noise-disp"}})
+  for (auto [v, flag] : {std::pair{o.noise_force, "noise_force"}, std::pair{nv, "noise_vel"},
+                         std::pair{o.noise_disp, "noise_disp"}})
     if (!(v >= 0 && std::isfinite(v)))
       throw InputError(fmt::format("{}: must be >= 0 (got {})", flag, v));
   if (o.ringing.hz < 0 || !(o.ringing.damping >= 0 && o.ringing.damping < 1) ||
       !std::isfinite(o.ringing.amplitude))
-    throw InputError("--ringing: expected HZ >= 0, 0 <= DAMPING < 1, AMPLITUDE finite");
+    throw InputError("ringing: expected HZ >= 0, 0 <= DAMPING < 1, AMPLITUDE finite");
   if (std::string why = o.params.Validate(); !why.empty()) throw InputError(why);
 
   Gauss g(o.seed);
@@ -95,7 +95,7 @@ std::vector<SynthExperiment> Synthesize(const SynthOptions& o) {
   for (double h : depths) {
     for (double a : decels) {
       if (!(h > 0 && a > 0 && std::isfinite(h) && std::isfinite(a)))
-        throw InputError(fmt::format("--depths/--decels: values must be > 0 (got {}, {})", h, a));
+        throw InputError(fmt::format("depths, decels: values must be > 0 (got {}, {})", h, a));
       SynthExperiment e;
       e.name = ExperimentName(h, a);
       e.depth = h;
@@ -176,7 +176,7 @@ std::string SynthCampaignToml(const SynthOptions& o, const std::vector<SynthExpe
 
 void WriteSynthCampaign(const std::string& dir, const SynthOptions& o) {
   // The campaign appears whole or not at all: written into a fresh folder, swapped in.
-  OutputFolder folder(dir, "--out");
+  OutputFolder folder(dir, "out_dir");
   const auto exps = Synthesize(o);
   const std::filesystem::path tmp(folder.path());
   for (const auto& e : exps) WriteFileAtomic((tmp / (e.name + ".csv")).string(), e.csv);

@@ -149,7 +149,7 @@ OptimResult LocalWithRestarts(const Objective& f, std::vector<double> z0, double
       best.x = r.x;
       best.fval = r.fval;
     }
-    best.converged = r.converged;
+    best.termination = r.termination;
     best.message = r.message;
     if (run >= 1 && !(gain > 1e-7 * std::abs(best.fval))) break;
   }
@@ -164,7 +164,7 @@ unsigned ThreadCount(unsigned requested) {
 
 // The fitted coordinates: which parameters, their bounds and start values (refused by the
 // field they came from), and the estimates' table.
-void SetUpProblem(const ModelParams& start, const FitOptions& opt, Problem& pb, FitResult& out) {
+void SetUpProblem(const ModelParams& start, const FitOptions& opt, Problem& pb, FitSummary& out) {
   pb.base = start;
   pb.log = opt.log_space;
   std::vector<std::string> names = opt.fit_names;
@@ -178,7 +178,7 @@ void SetUpProblem(const ModelParams& start, const FitOptions& opt, Problem& pb, 
       std::string known;
       for (const auto& inf : start.Info())
         known += (known.empty() ? "" : ", ") + std::string(inf.name);
-      throw InputError(fmt::format("--fit: unknown {} parameter '{}' (expected one of {})",
+      throw InputError(fmt::format("fit_names: unknown {} parameter '{}' (expected one of {})",
                                    ModelName(start.kind()), n, known));
     }
     const auto ui = static_cast<std::size_t>(i);
@@ -189,8 +189,7 @@ void SetUpProblem(const ModelParams& start, const FitOptions& opt, Problem& pb, 
     double v = start.Get(ui);
     if (v == 0 && info.allow_zero) v = lo;
     if (!(v >= lo && v <= hi))
-      throw InputError(
-          fmt::format("--start: {} = {} is outside its bounds [{}, {}]", n, v, lo, hi));
+      throw InputError(fmt::format("start: {} = {} is outside its bounds [{}, {}]", n, v, lo, hi));
     pb.idx.push_back(ui);
     pb.zlo.push_back(opt.log_space ? std::log(lo) : lo);
     pb.zhi.push_back(opt.log_space ? std::log(hi) : hi);
@@ -251,7 +250,7 @@ OptimResult Robust(const Problem& pb, const std::vector<double>& z0, const FitOp
     iters += pol.iterations;
     best.x = pol.x;
     best.fval = pol.fval;
-    best.converged = pol.converged;
+    best.termination = pol.termination;
     best.message = pol.message;
   }
   tr.Reset(best.x, best.fval);
@@ -324,18 +323,18 @@ FitMethod ParseFitMethod(const std::string& t, std::string_view flag) {
       fmt::format("{}: unknown method '{}' (expected robust, fminsearch, sbplx, mlsl)", flag, t));
 }
 
-FitResult Fit(const Campaign& campaign, const std::vector<std::size_t>& train,
-              const ModelParams& start, const FitOptions& opt) {
+FitSummary Fit(const Campaign& campaign, const std::vector<std::size_t>& train,
+               const ModelParams& start, const FitOptions& opt) {
   const auto t0 = Clock::now();
-  if (train.empty()) throw InputError("--train: no training experiments");
+  if (train.empty()) throw InputError("train: no training experiments");
   if (start.kind() != campaign.model)
-    throw InputError(fmt::format("--start: parameters are for '{}' but the campaign is '{}'",
+    throw InputError(fmt::format("start: parameters are for '{}' but the campaign is '{}'",
                                  ModelName(start.kind()), ModelName(campaign.model)));
   Problem pb;
-  FitResult out;
+  FitSummary out;
   SetUpProblem(start, opt, pb, out);
   const std::size_t n = pb.idx.size();
-  if (n == 0) throw InputError("--fit: no parameters to fit");
+  if (n == 0) throw InputError("fit_names: no parameters to fit");
   Criterion crit(campaign, train, opt.criterion, opt.contact);
   pb.crit = &crit;
   std::vector<double> z0(n);
@@ -365,21 +364,24 @@ FitResult Fit(const Campaign& campaign, const std::vector<std::size_t>& train,
   out.criterion_value = fb;
   out.iterations = best.iterations;
   out.evaluations = tr.evals.load();
-  out.converged = best.converged;
+  out.termination = best.termination;
   out.message = best.message;
   out.method = std::string(FitMethodName(opt.method));
   out.criterion = opt.criterion;
+  out.log_space = opt.log_space;
+  out.campaign = campaign.dir;
+  out.warnings = campaign.warnings;
   for (const auto& s : scratch) {
     out.simulations += s.simulations;
     out.failed_simulations += s.failed_simulations;
   }
   if (fb >= Criterion::kFailedValue) {
-    out.failure = fmt::format(
+    out.message = fmt::format(
         "the fit could not evaluate the model: every one of the {} candidate parameter sets had "
-        "a failed simulation ({} of {} simulations failed); check the start values (--start)",
+        "a failed simulation ({} of {} simulations failed); check the start values",
         out.evaluations, out.failed_simulations, out.simulations);
     out.params = start;
-    out.converged = false;
+    out.termination = TerminationType::kFailure;
     out.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
     for (std::size_t k : train) out.train.push_back(campaign.experiments[k].name);
     return out;
@@ -409,8 +411,8 @@ FitResult Fit(const Campaign& campaign, const std::vector<std::size_t>& train,
   return out;
 }
 
-std::string FormatFitResult(const FitResult& r, const ParamBounds& bounds,
-                            const std::string& campaign_dir) {
+std::string FormatFitSummary(const FitSummary& r, const ParamBounds& bounds,
+                             const std::string& campaign_dir) {
   std::string header = fmt::format(
       "Fitted by `hrimpact fit` (method {}, criterion {}) on {}: {}\n"
       "criterion {:.6g} (start {:.6g}), {} iterations, {} evaluations, {} simulations, {:.2f} s",
@@ -432,7 +434,8 @@ std::string FormatFitResult(const FitResult& r, const ParamBounds& bounds,
                   e.name) == r.identifiability.identifiable.end())
       fl += (fl.empty() ? "" : ", ") + fmt::format("\"{}\"", e.name);
   text += fmt::format("not_identifiable = [{}]\n", fl);
-  text += fmt::format("converged = {}\n", r.converged ? "true" : "false");
+  text += fmt::format("converged = {}\n",
+                      r.termination == TerminationType::kConvergence ? "true" : "false");
   return text;
 }
 

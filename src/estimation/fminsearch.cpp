@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <string_view>
 
 #include "hrimpact/estimation/optimize.hpp"
 
@@ -24,7 +25,14 @@ const char* StopMessage(bool converged, bool out_of_evaluations) {
   return "maximum number of iterations reached (MaxIter)";
 }
 
+// Each termination's name, in the enum's order.
+constexpr std::string_view kTerminationNames[] = {"convergence", "no_convergence", "failure"};
+
 }  // namespace
+
+std::string_view TerminationTypeName(TerminationType t) {
+  return kTerminationNames[static_cast<std::size_t>(t)];
+}
 
 OptimResult Fminsearch(const Objective& fun, std::span<const double> x0,
                        const FminsearchOptions& opt) {
@@ -141,7 +149,7 @@ OptimResult Fminsearch(const Objective& fun, std::span<const double> x0,
   r.fval = fv[0];
   r.iterations = itercount;
   r.evaluations = func_evals;
-  r.converged = converged;
+  r.termination = converged ? TerminationType::kConvergence : TerminationType::kNoConvergence;
   r.message = StopMessage(converged, func_evals >= maxfun);
   return r;
 }

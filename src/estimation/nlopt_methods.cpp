@@ -47,7 +47,9 @@ OptimResult Run(nlopt::opt& o, const Objective& f, std::span<const double> x0,
   OptimResult r;
   try {
     const nlopt::result res = o.optimize(x, fval);
-    r.converged = res == nlopt::XTOL_REACHED || res == nlopt::FTOL_REACHED || res == nlopt::SUCCESS;
+    const bool met =
+        res == nlopt::XTOL_REACHED || res == nlopt::FTOL_REACHED || res == nlopt::SUCCESS;
+    r.termination = met ? TerminationType::kConvergence : TerminationType::kNoConvergence;
     r.message = res == nlopt::MAXEVAL_REACHED   ? "maximum number of evaluations reached"
                 : res == nlopt::MAXTIME_REACHED ? "time limit reached"
                 : res == nlopt::XTOL_REACHED    ? "xtol_rel met"
@@ -55,6 +57,8 @@ OptimResult Run(nlopt::opt& o, const Objective& f, std::span<const double> x0,
                 : res == nlopt::SUCCESS         ? "NLopt success"
                                         : fmt::format("NLopt result {}", static_cast<int>(res));
   } catch (const std::exception& e) {
+    // NLopt's own stops (round-off limited, forced stop, failure) keep its best point.
+    r.termination = TerminationType::kNoConvergence;
     r.message = fmt::format("nlopt stopped: {}", e.what());
     fval = o.last_optimum_value();
   }

@@ -572,7 +572,7 @@ Rendered Render(const Figure& figure, const std::string& dir, const RenderOption
     throw PlotError(fmt::format("gnuplot failed on {} (exit {}): {}", r.script, rc,
                                 detail::ShownInMessage(first, 200, true)));
   }
-  auto publish = [&](const char* ext, std::string& path) {
+  auto publish = [&](const char* ext, std::string& path, std::string* text) {
     const fs::path from = d / (stem + ext), to = d / (figure.name + ext);
     if (!fs::exists(from, ec) || fs::file_size(from, ec) == 0)
       throw PlotError(
@@ -581,12 +581,13 @@ Rendered Render(const Figure& figure, const std::string& dir, const RenderOption
     struct stat st {};
     if (::lstat(to.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
       throw InputError(fmt::format("{}: not a regular file: not replaced", to.string()));
+    if (text) *text = ReadFileBounded(from.string(), kMaxCsvFileBytes, "an SVG figure");
     fs::rename(from, to, ec);
     if (ec) throw PlotError(fmt::format("{}: cannot replace file: {}", to.string(), ec.message()));
     path = to.string();
   };
-  if (options.svg) publish(".svg", r.svg);
-  if (options.png) publish(".png", r.png);
+  if (options.svg) publish(".svg", r.svg, &r.svg_text);
+  if (options.png) publish(".png", r.png, nullptr);
   return r;
 }
 

@@ -7,7 +7,6 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
-#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 
@@ -57,25 +56,6 @@ Traces Evaluate(const ModelParams& params, const Experiment& e, Workspace& ws) {
   return tr;
 }
 
-std::vector<std::string> JsonStrings(const json& j) {
-  std::vector<std::string> v;
-  if (j.is_array())
-    for (const json& x : j)
-      if (x.is_string()) v.push_back(x.get<std::string>());
-  if (j.is_string()) {
-    std::string s = j.get<std::string>(), cur;
-    for (char c : s + ",") {
-      if (c == ',') {
-        if (!cur.empty()) v.push_back(cur);
-        cur.clear();
-      } else if (c != ' ') {
-        cur += c;
-      }
-    }
-  }
-  return v;
-}
-
 Loaded LoadSection(const Section& s, std::size_t index) {
   Loaded L;
   L.in = s;
@@ -83,25 +63,12 @@ Loaded LoadSection(const Section& s, std::size_t index) {
   L.params = LoadParamFile(s.params_file, L.campaign.model).params;
   if (!s.true_params_file.empty())
     L.truth = LoadParamFile(s.true_params_file, L.campaign.model).params;
-  if (!s.fit_json.empty()) {
-    try {
-      L.fit = json::parse(ReadFileBounded(s.fit_json, kMaxJsonFileBytes, "a fit --json file"));
-    } catch (const json::parse_error& e) {
-      // The position only: the parser's message quotes the file's bytes.
-      throw InputError(fmt::format("{}: not JSON (syntax error at byte {})", s.fit_json, e.byte));
-    }
-  }
   std::vector<std::string> train = s.train;
-  if (train.empty() && L.fit.is_object())
-    for (const char* key : {"train", "training", "train_experiments"})
-      if (L.fit.contains(key)) {
-        train = JsonStrings(L.fit[key]);
-        break;
-      }
+  if (train.empty() && s.fit) train = s.fit->train;
   if (train.empty()) train = ReadTrainList(s.params_file);
   for (const std::string& t : train) {
     if (!L.campaign.Find(t))
-      throw InputError(fmt::format("--train: no experiment '{}' in {}", t, s.campaign_dir));
+      throw InputError(fmt::format("train: no experiment '{}' in {}", t, s.campaign_dir));
     L.train.insert(t);
   }
   for (std::size_t i = 0; i < L.campaign.experiments.size(); ++i)
@@ -202,11 +169,8 @@ void WriteSummary(std::ostream& h, const std::vector<Loaded>& secs) {
       << "</a></td><td class=l>" << ModelName(L.campaign.model) << "</td><td class=l><code>"
       << HtmlEscape(L.in.campaign_dir) << "</code>" << (L.campaign.synthetic ? " (synthetic)" : "")
       << "</td><td>" << L.out.rows.size() << "</td><td>" << ntrain << "</td><td class=l>"
-      << (L.fit.is_object() && L.fit.contains("method") ? JsonScalar(L.fit["method"]) : "–")
-      << "</td><td>"
-      << (L.fit.is_object() && L.fit.contains("iterations") && L.fit.contains("simulations")
-              ? JsonScalar(L.fit["iterations"]) + " / " + JsonScalar(L.fit["simulations"])
-              : "–")
+      << (L.in.fit ? HtmlEscape(L.in.fit->method) : "–") << "</td><td>"
+      << (L.in.fit ? fmt::format("{} / {}", L.in.fit->iterations, L.in.fit->simulations) : "–")
       << "</td><td>" << Fixed2(L.out.held_out_mean_abs_force_err) << " / "
       << Fixed2(L.out.held_out_max_abs_force_err) << "</td><td>"
       << Fixed2(L.out.held_out_mean_abs_disp_err) << " / "
@@ -261,17 +225,17 @@ void WriteHeatmapsIntro(std::ostream& h, const ReportInput& input, const IsoData
 }  // namespace
 
 ReportOutput BuildReport(const ReportInput& input) {
-  if (input.sections.empty()) throw InputError("--campaign: at least one campaign is required");
-  if (input.out_dir.empty()) throw InputError("--out: an output folder is required");
+  if (input.sections.empty()) throw InputError("sections: at least one campaign is required");
+  if (input.out_dir.empty()) throw InputError("out_dir: an output folder is required");
   plot::FindGnuplot(input.render);  // fail early, before any simulation
   // Everything is written into a fresh folder that replaces OUT only when complete.
-  OutputFolder folder(input.out_dir, "--out");
+  OutputFolder folder(input.out_dir, "out_dir");
   const fs::path out_dir(folder.path());
   const fs::path fig_dir = out_dir / "figures";
   std::error_code ec;
   fs::create_directories(fig_dir, ec);
   if (ec)
-    throw InputError(fmt::format("--out: cannot create {}: {}", fig_dir.string(), ec.message()));
+    throw InputError(fmt::format("out_dir: cannot create {}: {}", fig_dir.string(), ec.message()));
 
   std::vector<Loaded> secs;
   for (std::size_t i = 0; i < input.sections.size(); ++i) {
@@ -290,10 +254,12 @@ ReportOutput BuildReport(const ReportInput& input) {
   const ForceLimit& lim = maps.force;
 
   ReportOutput out;
+  std::vector<std::string> svgs;                             // per figure, to inline
   std::map<std::string, std::vector<std::size_t>> sec_figs;  // section id -> figures
   auto render = [&](FigureJob& job) {
-    const plot::Rendered r = plot::Render(job.fig, fig_dir.string(), input.render);
+    plot::Rendered r = plot::Render(job.fig, fig_dir.string(), input.render);
     out.figures.push_back({job.fig.name, job.caption, r.svg, r.png, r.series});
+    svgs.push_back(std::move(r.svg_text));
     return out.figures.size() - 1;
   };
   for (Loaded& L : secs) {
@@ -303,7 +269,7 @@ ReportOutput BuildReport(const ReportInput& input) {
   std::vector<std::size_t> heat;
   if (!input.sweeps.empty()) {
     for (std::size_t i = 0; i < input.sweeps.size(); ++i) {
-      FigureJob job = HeatFigure(GridFromSweep(input.sweeps[i]), i, maps);
+      FigureJob job = HeatFigure(GridFromSweep(input.sweeps[i], i), i, maps);
       heat.push_back(render(job));
     }
   } else {
@@ -325,21 +291,16 @@ ReportOutput BuildReport(const ReportInput& input) {
   WritePageHead(h, input, secs);
   WriteSummary(h, secs);
 
-  auto svg_of = [&](std::size_t i) {
-    return out.figures[i].svg.empty()
-               ? std::string()
-               : ReadFileBounded(out.figures[i].svg, kMaxCsvFileBytes, "an SVG figure");
-  };
   for (const Loaded& L : secs) {
     WriteSectionText(h, L);
     if (sec_figs.count(L.id)) {
       h << "<h3>Figures</h3>\n";
-      for (std::size_t i : sec_figs[L.id]) h << FigureHtml(out.figures[i], svg_of(i), out_dir);
+      for (std::size_t i : sec_figs[L.id]) h << FigureHtml(out.figures[i], svgs[i], out_dir);
     }
   }
   if (input.motion) h << MotionHtml(input, secs, iso);
   WriteHeatmapsIntro(h, input, iso, region, lim);
-  for (std::size_t i : heat) h << FigureHtml(out.figures[i], svg_of(i), out_dir);
+  for (std::size_t i : heat) h << FigureHtml(out.figures[i], svgs[i], out_dir);
   h << "<h2 id=reproduce>Reproduce</h2>\n<p>The commands that made this report (from the "
        "repository root):</p>\n<pre>";
   for (const std::string& c : input.commands) h << HtmlEscape(c) << "\n";

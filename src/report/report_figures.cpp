@@ -4,11 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
-#include <sstream>
 
 #include "hrimpact/core/error.hpp"
-#include "hrimpact/data/csv.hpp"
-#include "hrimpact/util/file_io.hpp"
 #include "report/report_internal.hpp"
 
 namespace hrimpact::report::detail {
@@ -196,61 +193,23 @@ std::vector<FigureJob> SectionFigures(const Loaded& L) {
 
 // ---- heat maps ---------------------------------------------------------------------
 
-Grid GridFromSweep(const SweepInput& s) {
-  const std::string text = ReadFileBounded(s.csv, kMaxCsvFileBytes, "a sweep CSV");
-  const CsvTable t = ParseCsv(text, s.csv);
-  const auto& depth = t.Column("depth");
-  const auto& decel = t.Column("decel");
-  const auto& peak = t.Column("peak_force");
-  std::vector<double> xs(depth.begin(), depth.end()), ys(decel.begin(), decel.end());
-  auto uniq = [](std::vector<double>& v) {
-    std::sort(v.begin(), v.end());
-    v.erase(std::unique(v.begin(), v.end(),
-                        [](double a, double b) {
-                          return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(a));
-                        }),
-            v.end());
-  };
-  uniq(xs);
-  uniq(ys);
-  if (xs.size() < 2 || ys.size() < 2)
-    throw InputError(
-        fmt::format("{}: a heat map needs at least 2 depths and 2 decelerations "
-                    "(got {} x {})",
-                    s.csv, xs.size(), ys.size()));
+Grid GridFromSweep(const SweepInput& s, std::size_t index) {
+  const SweepResult& r = s.sweep;
+  if (r.depths.size() < 2 || r.decels.size() < 2 ||
+      r.peak_force.size() != r.depths.size() * r.decels.size())
+    throw InputError(fmt::format(
+        "sweeps[{}]: a heat map needs at least 2 depths and 2 decelerations (got {} x {})", index,
+        r.depths.size(), r.decels.size()));
   Grid g;
-  g.label = s.title;
-  if (g.label.empty()) {
-    // "<model> model (sweep FILE)", the model read from the first row's `model` cell.
-    std::string model;
-    if (const int mc = t.Find("model"); mc >= 0) {
-      std::istringstream in(text);
-      std::string line;
-      std::getline(in, line);
-      while (std::getline(in, line) && (line.empty() || line[0] == '#')) {
-      }
-      std::istringstream cells(line);
-      for (int i = 0; std::getline(cells, model, ','); ++i)
-        if (i == mc) break;
-    }
-    g.label = fmt::format("{}{}sweep {}",
-                          model == "pmla"    ? "PMLA model, "
-                          : model == "human" ? "human arm model, "
-                                             : "",
-                          "", fs::path(s.csv).filename().string());
-  }
-  g.decels = ys;
-  for (double x : xs) g.depths_mm.push_back(x * 1e3);
-  g.peak.assign(xs.size() * ys.size(), kNaN);
-  auto find = [](const std::vector<double>& v, double x) {
-    return static_cast<std::size_t>(
-        std::lower_bound(v.begin(), v.end(), x - 1e-9 * std::max(1.0, std::abs(x))) - v.begin());
-  };
-  for (std::size_t i = 0; i < t.rows(); ++i) {
-    const std::size_t ix = find(xs, depth[i]), iy = find(ys, decel[i]);
-    double& z = g.peak[iy * xs.size() + ix];
-    z = std::isfinite(z) ? std::max(z, peak[i]) : peak[i];
-  }
+  g.label = !s.title.empty() ? s.title
+                             : fmt::format("{}sweep {}",
+                                           r.model == "pmla"    ? "PMLA model, "
+                                           : r.model == "human" ? "human arm model, "
+                                                                : "",
+                                           index + 1);
+  g.decels = r.decels;
+  for (double x : r.depths) g.depths_mm.push_back(x * 1e3);
+  g.peak = r.peak_force;
   return g;
 }
 

@@ -101,140 +101,76 @@ std::string ParamTable(const Loaded& L) {
   return h.str();
 }
 
-std::string JsonScalar(const json& v) {
-  if (v.is_number_float()) return Fmt(v.get<double>(), 6);
-  if (v.is_number()) return v.dump();
-  if (v.is_boolean()) return v.get<bool>() ? "yes" : "no";
-  if (v.is_string()) return HtmlEscape(v.get<std::string>());
-  if (v.is_array() &&
-      std::all_of(v.begin(), v.end(), [](const json& x) { return !x.is_structured(); })) {
-    std::string s;
-    for (const json& x : v) s += (s.empty() ? "" : ", ") + JsonScalar(x);
-    return s;
-  }
-  return "";
+namespace {
+
+std::string Joined(const std::vector<std::string>& v) {
+  std::string s;
+  for (const std::string& x : v) s += (s.empty() ? "" : ", ") + HtmlEscape(x);
+  return s;
 }
 
-// Fit statistics and identifiability from `hrimpact fit --json` (FitResult's fields;
-// unknown scalar keys are shown as they are).
+std::string Joined(const std::vector<double>& v) {
+  std::string s;
+  for (double x : v) s += (s.empty() ? "" : ", ") + Fmt(x, 6);
+  return s;
+}
+
+// The fit's statistics as (label, value) rows: its own fields first, then the counts and
+// lists a reader checks last.
+std::vector<std::pair<std::string, std::string>> FitRows(const FitSummary& f) {
+  const Weights& w = f.criterion.weights;
+  std::vector<std::pair<std::string, std::string>> rows = {
+      {"method", HtmlEscape(f.method)},
+      {"criterion (docs/model.md §6)", std::string(CriterionName(f.criterion.kind))},
+      {"training experiments", Joined(f.train)},
+      {"iterations (Nelder–Mead)", std::to_string(f.iterations)},
+      {"criterion evaluations", std::to_string(f.evaluations)},
+      {"simulations run", std::to_string(f.simulations)},
+      {"criterion at the start", Fmt(f.criterion_start, 6)},
+      {"criterion at the optimum", Fmt(f.criterion_value, 6)},
+      {"converged (tolerances met)", f.termination == TerminationType::kConvergence ? "yes" : "no"},
+      {"stopped because", HtmlEscape(f.message)},
+      {"wall time [s]", Fmt(f.seconds, 6)},
+      {"searched in log space", f.log_space ? "yes" : "no"},
+      {"weights wv, wf, wd, ρ1, ρ2, ρ3",
+       Joined({w.w_vel, w.w_force, w.w_disp, w.rho_vel, w.rho_force, w.rho_disp})},
+      {"failed_simulations", std::to_string(f.failed_simulations)}};
+  if (!f.time_shifts.empty()) rows.emplace_back("time_shifts", Joined(f.time_shifts));
+  if (!f.warnings.empty()) rows.emplace_back("warnings", Joined(f.warnings));
+  return rows;
+}
+
+}  // namespace
+
+// Fit statistics, estimates and identifiability of the section's FitSummary.
 std::string FitBlock(const Loaded& L) {
   std::ostringstream h;
-  if (!L.fit.is_object()) {
+  if (!L.in.fit) {
     h << "<p class=small>No fit statistics given (pass the <code>hrimpact fit --json</code> "
          "output with <code>--fit FILE</code>).</p>\n";
     return h.str();
   }
-  const json& f = L.fit;
+  const FitSummary& f = *L.in.fit;
   h << "<h4>Fit statistics</h4><table>";
-  static const std::vector<std::pair<const char*, const char*>> kKnown = {
-      {"method", "method"},
-      {"criterion", "criterion (docs/model.md §6)"},
-      {"train", "training experiments"},
-      {"iterations", "iterations (Nelder–Mead)"},
-      {"evaluations", "criterion evaluations"},
-      {"simulations", "simulations run"},
-      {"criterion_start", "criterion at the start"},
-      {"criterion_value", "criterion at the optimum"},
-      {"converged", "converged (tolerances met)"},
-      {"message", "stopped because"},
-      {"seconds", "wall time [s]"},
-      {"log_space", "searched in log space"},
-      {"weights", "weights wv, wf, wd, ρ1, ρ2, ρ3"}};
-  std::set<std::string> shown = {"campaign", "output", "model", "parameters", "identifiability"};
-  for (const auto& [key, label] : kKnown) {
-    shown.insert(key);
-    if (!f.contains(key)) continue;
-    h << "<tr><th class=l>" << label << "</th><td class=l>" << JsonScalar(f[key]) << "</td></tr>";
-  }
-  for (auto it = f.begin(); it != f.end(); ++it) {
-    if (shown.count(it.key())) continue;
-    const std::string v = JsonScalar(it.value());
-    if (!v.empty())
-      h << "<tr><th class=l>" << HtmlEscape(it.key()) << "</th><td class=l>" << v << "</td></tr>";
-  }
+  for (const auto& [label, value] : FitRows(f))
+    h << "<tr><th class=l>" << label << "</th><td class=l>" << value << "</td></tr>";
   h << "</table>\n";
-  if (f.contains("parameters") && f["parameters"].is_array()) {
-    h << "<h4>Estimates</h4><table><tr><th class=l>parameter</th><th class=l>unit</th>"
-         "<th>start</th><th>fitted</th><th>lower bound</th><th>upper bound</th>"
-         "<th class=l>at a bound</th></tr>";
-    for (const json& p : f["parameters"]) {
-      auto num = [&](const char* k) {
-        return p.contains(k) && p[k].is_number() ? Fmt(p[k].get<double>(), 6) : "–";
-      };
-      h << "<tr><td class=l>" << JsonScalar(p.value("name", json(""))) << "</td><td class=l>"
-        << JsonScalar(p.value("unit", json(""))) << "</td><td>" << num("start") << "</td><td>"
-        << num("value") << "</td><td>" << num("lower") << "</td><td>" << num("upper")
-        << "</td><td class=l"
-        << (p.value("at_bound", false) ? " style=\"color:#b00020\">yes" : ">no") << "</td></tr>";
-    }
-    h << "</table>\n";
-  }
-  if (!f.contains("identifiability") || !f["identifiability"].is_object()) return h.str();
-  const json& id = f["identifiability"];
+  h << "<h4>Estimates</h4><table><tr><th class=l>parameter</th><th class=l>unit</th>"
+       "<th>start</th><th>fitted</th><th>lower bound</th><th>upper bound</th>"
+       "<th class=l>at a bound</th></tr>";
+  for (const ParamEstimate& e : f.estimates)
+    h << "<tr><td class=l>" << HtmlEscape(e.name) << "</td><td class=l>" << HtmlEscape(e.unit)
+      << "</td><td>" << Fmt(e.start, 6) << "</td><td>" << Fmt(e.value, 6) << "</td><td>"
+      << Fmt(e.lower, 6) << "</td><td>" << Fmt(e.upper, 6) << "</td><td class=l"
+      << (e.at_bound ? " style=\"color:#b00020\">yes" : ">no") << "</td></tr>";
+  h << "</table>\n";
+  if (f.identifiability.names.empty()) return h.str();
   h << "<h4>Local identifiability (Jacobian of the residuals at the optimum)</h4>\n";
-  // The library's one identifiability summary (IdentifiabilitySummary), as `fit` prints it.
-  if (id.contains("summary") && id["summary"].is_array()) {
-    h << "<pre>";
-    for (const json& line : id["summary"])
-      if (line.is_string()) h << HtmlEscape(line.get<std::string>()) << "\n";
-    h << "</pre>\n";
-    return h.str();
-  }
-  if (id.contains("note") && id["note"].is_string() && !id["note"].get<std::string>().empty())
-    h << "<p>" << HtmlEscape(id["note"].get<std::string>()) << "</p>\n";
-  if (id.contains("flagged") && id["flagged"].is_array() && !id["flagged"].empty())
-    h << "<p class=bad>Not separately identifiable from these data: " << JsonScalar(id["flagged"])
-      << "</p>\n";
-  if (id.contains("unidentifiable") && id["unidentifiable"].is_array() &&
-      !id["unidentifiable"].empty()) {
-    h << "<p>Near-null directions of the Jacobian (combinations the data cannot separate):</p><ul>";
-    for (const json& c : id["unidentifiable"])
-      h << "<li>" << JsonScalar(c.value("params", json::array())) << " (relative singular value "
-        << (c.contains("singular_value") && c["singular_value"].is_number()
-                ? fmt::format("{:.1e}", c["singular_value"].get<double>())
-                : "–")
-        << ")</li>";
-    h << "</ul>\n";
-  }
-  if (id.contains("correlated") && id["correlated"].is_array() && !id["correlated"].empty()) {
-    h << "<p>Strongly correlated estimates (|r| &gt; 0.95): ";
-    bool first = true;
-    for (const json& c : id["correlated"]) {
-      h << (first ? "" : ", ") << JsonScalar(c.value("a", json(""))) << "–"
-        << JsonScalar(c.value("b", json(""))) << " (r = "
-        << (c.contains("r") && c["r"].is_number() ? fmt::format("{:+.3f}", c["r"].get<double>())
-                                                  : "?")
-        << ")";
-      first = false;
-    }
-    h << "</p>\n";
-  }
-  const json* names = id.contains("names") ? &id["names"] : nullptr;
-  const json* corr = id.contains("correlation") ? &id["correlation"] : nullptr;
-  if (names && corr && names->is_array() && corr->is_array()) {
-    h << "<p class=small>Correlation matrix of the estimates (|r| &gt; 0.95 in red)";
-    if (id.contains("sensitivity")) h << "; last row: sensitivity |∂r/∂log p|";
-    h << ":</p><table><tr><th></th>";
-    for (const json& n : *names) h << "<th>" << JsonScalar(n) << "</th>";
-    h << "</tr>";
-    for (std::size_t i = 0; i < corr->size(); ++i) {
-      h << "<tr><th>" << (i < names->size() ? JsonScalar((*names)[i]) : "") << "</th>";
-      for (std::size_t j = 0; j < (*corr)[i].size(); ++j) {
-        const json& c = (*corr)[i][j];
-        const double v = c.is_number() ? c.get<double>() : kNaN;
-        h << "<td" << (i != j && std::isfinite(v) && std::abs(v) > 0.95 ? " class=bad" : "") << ">"
-          << (std::isfinite(v) ? fmt::format("{:+.2f}", v) : "–") << "</td>";
-      }
-      h << "</tr>";
-    }
-    if (id.contains("sensitivity") && id["sensitivity"].is_array()) {
-      h << "<tr><th>sens.</th>";
-      for (const json& v : id["sensitivity"])
-        h << "<td>" << (v.is_number() ? fmt::format("{:.3g}", v.get<double>()) : "–") << "</td>";
-      h << "</tr>";
-    }
-    h << "</table>\n";
-  }
+  // The library's one identifiability summary, as `fit` prints it.
+  h << "<pre>";
+  for (const std::string& line : IdentifiabilitySummary(f.identifiability))
+    h << HtmlEscape(line) << "\n";
+  h << "</pre>\n";
   return h.str();
 }
 
@@ -260,33 +196,11 @@ std::string IdentifiabilityNotes(const Loaded& L) {
   h << "</div>\n";
   // Data-driven notes: parameters at a bound, far from the generating values, flagged.
   std::vector<std::string> notes;
-  if (L.fit.is_object() && L.fit.contains("parameters") && L.fit["parameters"].is_array()) {
+  if (L.in.fit) {
     std::string at;
-    for (const json& p : L.fit["parameters"])
-      if (p.value("at_bound", false))
-        at += (at.empty() ? "" : ", ") + p.value("name", std::string("?"));
+    for (const ParamEstimate& e : L.in.fit->estimates)
+      if (e.at_bound) at += (at.empty() ? "" : ", ") + e.name;
     if (!at.empty()) notes.push_back("At a fit bound: <b>" + HtmlEscape(at) + "</b>.");
-  }
-  // (A fit's own summary carries the weak sensitivities; this is for older fit files.)
-  if (L.fit.is_object() && L.fit.contains("identifiability") &&
-      !L.fit["identifiability"].contains("summary") &&
-      L.fit["identifiability"].contains("sensitivity") &&
-      L.fit["identifiability"].contains("names")) {
-    const json& id = L.fit["identifiability"];
-    double smax = 0;
-    for (const json& v : id["sensitivity"])
-      smax = std::max(smax, v.is_number() ? v.get<double>() : 0.0);
-    std::string weak;
-    for (std::size_t i = 0; i < id["sensitivity"].size() && i < id["names"].size(); ++i) {
-      const double v = id["sensitivity"][i].is_number() ? id["sensitivity"][i].get<double>() : 0.0;
-      if (smax > 0 && v < 0.03 * smax)
-        weak +=
-            (weak.empty() ? "" : ", ") +
-            fmt::format("{} ({:.1g} of the largest)", id["names"][i].get<std::string>(), v / smax);
-    }
-    if (!weak.empty())
-      notes.push_back("Weak sensitivity of the residuals (&lt; 3 % of the largest): <b>" +
-                      HtmlEscape(weak) + "</b>.");
   }
   if (L.truth) {
     std::string far;

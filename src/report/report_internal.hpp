@@ -8,7 +8,6 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
 #include <string>
@@ -22,7 +21,6 @@
 namespace hrimpact::report::detail {
 
 namespace fs = std::filesystem;
-using nlohmann::json;
 inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 /// The models' validated domain (docs/model.md §9.4): stop depth [mm] x deceleration
@@ -58,7 +56,6 @@ struct Loaded {
   std::vector<std::size_t> exps;  // experiment indices in this section
   ModelParams params;
   std::optional<ModelParams> truth;
-  json fit;  // null when absent
   std::set<std::string> train;
   std::vector<Traces> traces;  // per exps entry
   std::string title;
@@ -88,7 +85,7 @@ struct MapLimits {
 
 // report_figures.cpp
 std::vector<FigureJob> SectionFigures(const Loaded& L);
-Grid GridFromSweep(const SweepInput& s);
+Grid GridFromSweep(const SweepInput& s, std::size_t index);
 Grid GridFromModel(const ModelParams& params, const std::string& label);
 FigureJob HeatFigure(const Grid& g, std::size_t index, const MapLimits& lim);
 
@@ -96,13 +93,13 @@ FigureJob HeatFigure(const Grid& g, std::size_t index, const MapLimits& lim);
 extern const char* kCss;
 std::string InlineSvg(std::string svg, const std::string& prefix);
 std::string ParamTable(const Loaded& L);
-std::string JsonScalar(const json& v);
 std::string FitBlock(const Loaded& L);
 std::string IdentifiabilityNotes(const Loaded& L);
 std::string ValidationTable(const SectionOut& s);
 /// The "Robot motion" section: input.motion judged with each section's parameters.
 std::string MotionHtml(const ReportInput& input, const std::vector<Loaded>& secs,
                        const IsoData& iso);
+/// A figure's <figure> block: `svg_text` (Render()'s SVG) inlined, the files linked.
 std::string FigureHtml(const FigureOut& f, const std::string& svg_text, const fs::path& out_dir);
 
 }  // namespace hrimpact::report::detail

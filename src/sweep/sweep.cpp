@@ -104,7 +104,7 @@ std::string SweepPlan::Validate() const {
     for (const auto& a : axes) n *= static_cast<double>(a.Count());
     if (n > 1e10) return fmt::format("the grid has {:.3g} scenarios (at most 1e10)", n);
   } else if (random > 10'000'000'000ull) {
-    return fmt::format("--random {} is too many (at most 1e10)", random);
+    return fmt::format("random: {} samples are too many (at most 1e10)", random);
   }
   if (!(std::isfinite(t_end) && t_end > 0)) return fmt::format("t_end must be > 0 (got {})", t_end);
   return {};

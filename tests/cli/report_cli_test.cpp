@@ -1,11 +1,14 @@
-// hrimpact report: builds a report, refuses bad flags naming them, exit 5 without gnuplot.
+// hrimpact report: builds a report, refuses bad flags naming them, exit 5 without gnuplot,
+// reads fit --json and sweep files into the typed studies.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "cli_support.hpp"
+#include "hrimpact/report/report.hpp"
 #include "report_fixture.hpp"
 
 namespace hrimpact {
@@ -79,6 +82,57 @@ TEST(ReportCli, JudgesTheRobotMotionWithEachSection) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("--latency: not used by --motion decel"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out + "2"));
+}
+
+// `report --fit FILE` reads the `fit --json` file into a typed summary: the report shows
+// the same identifiability summary lines as the fit printed; a field of the wrong type
+// is refused by the file and the field, before anything is written.
+TEST(ReportCli, FitJsonRoundTripsThroughTheTypedSummary) {
+  const testing::Fixture fx = testing::MakeFixture("report_fit");
+  testing::CleanUp cleanup{fx.root};
+  const fs::path fit = fx.root / "fit.json";
+  auto r = RunCli(fmt::format(
+      "fit --campaign {} --train h20_a3 --fit Kr,br --method fminsearch --max-evals 40 --quiet "
+      "--json",
+      fx.pmla.string()));
+  ASSERT_EQ(r.code, 0) << r.err;
+  testing::WriteText(fit, r.out);
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["termination"], "no_convergence");
+  EXPECT_EQ(j["converged"], false);
+  const std::string out = (fx.root / "out").string();
+  r = RunCli(fmt::format("report --campaign {} --params {} --fit {} --out {} --no-png --figures no",
+                         fx.pmla.string(), fx.pmla_params.string(), fit.string(), out));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string html = testing::Slurp(fs::path(out) / "report.html");
+  ASSERT_FALSE(j["identifiability"]["summary"].empty());
+  for (const auto& line : j["identifiability"]["summary"])
+    EXPECT_NE(html.find(report::HtmlEscape(line.get<std::string>()) + "\n"), std::string::npos)
+        << line;
+  EXPECT_NE(html.find("<th class=l>method</th><td class=l>fminsearch</td>"), std::string::npos);
+  EXPECT_NE(html.find(fmt::format("<td>{} / {}</td>", j["iterations"].get<long>(),
+                                  j["simulations"].get<long>())),
+            std::string::npos);
+
+  testing::WriteText(fit, R"({"method": "robust", "iterations": "many"})");
+  r = RunCli(fmt::format("report --campaign {} --params {} --fit {} --out {} --no-png",
+                         fx.pmla.string(), fx.pmla_params.string(), fit.string(), out + "2"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(fit.string() + ": iterations: expected an integer"), std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(out + "2"));
+
+  // A sweep that is not a depth x decel grid of 2 x 2 is refused naming its file.
+  const fs::path sweep = fx.root / "one.csv";
+  ASSERT_EQ(RunCli(fmt::format("sweep --model pmla --depth 5mm --decel 1:2:1 --output {}",
+                               sweep.string()))
+                .code,
+            0);
+  r = RunCli(fmt::format("report --campaign {} --params {} --sweep {} --out {} --no-png",
+                         fx.pmla.string(), fx.pmla_params.string(), sweep.string(), out + "3"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(sweep.string() + ": a heat map needs at least 2 depths"), std::string::npos)
+      << r.err;
 }
 
 }  // namespace

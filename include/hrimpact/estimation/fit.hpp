@@ -3,12 +3,14 @@
 
 #include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "hrimpact/core/params.hpp"
 #include "hrimpact/data/campaign.hpp"
 #include "hrimpact/data/params_io.hpp"
 #include "hrimpact/estimation/criterion.hpp"
+#include "hrimpact/estimation/optimize.hpp"
 
 namespace hrimpact {
 
@@ -99,12 +101,21 @@ struct Identifiability {
 /// combinations, standard errors and 95 % intervals, the correlation matrix.
 std::vector<std::string> IdentifiabilitySummary(const Identifiability& id);
 
-/// Outcome of a fit.
-struct FitResult {
-  ModelParams params;  ///< start values with the fitted ones replaced
+/// Outcome of a fit, as Ceres' Solver::Summary: what was fitted, how the search ended
+/// (termination, message), what it cost, and the identifiability at the optimum.
+///
+///   const hrimpact::FitSummary s = hrimpact::Fit(campaign, train, start, options);
+///   if (!s.IsSolutionUsable()) return fail(s.message);  // no candidate could be evaluated
+///   std::puts(s.BriefReport().c_str());                  // one line
+///   std::fputs(s.FullReport().c_str(), stdout);          // what `hrimpact fit` prints
+struct FitSummary {
+  ModelParams params;  ///< start values with the fitted ones replaced (kFailure: the start)
   std::vector<ParamEstimate> estimates;
   std::string method;
   CriterionSpec criterion;
+  bool log_space = true;              ///< coordinates of the search (FitOptions::log_space)
+  std::string campaign;               ///< the campaign's folder (Campaign::dir)
+  std::vector<std::string> warnings;  ///< the campaign's loading warnings (Campaign::warnings)
   double criterion_start = 0, criterion_value = 0;
   /// Nelder–Mead iterations (summed over runs); sbplx / mlsl: the evaluations that
   /// improved the best point (NLopt does not count its own iterations).
@@ -113,22 +124,32 @@ struct FitResult {
   long simulations = 0;  ///< simulations run (evaluations × training experiments, + Jacobian)
   long failed_simulations = 0;  ///< of those, failed even after a retry (candidate rejected)
   double seconds = 0;
-  bool converged = false;  ///< the optimizer stopped by its tolerances, not by its budget
-  std::string message;     ///< how the optimizer stopped (the termination reason)
-  /// Non-empty: the fit could not evaluate the model at any candidate (every one had a
-  /// failed simulation); the values are the start's and must not be used.
-  std::string failure;
+  /// kConvergence: the optimizer's tolerances were met; kNoConvergence: it stopped by its
+  /// budget; kFailure: the model could not be evaluated at any candidate (every one had a
+  /// failed simulation), the values are the start's and must not be used.
+  TerminationType termination = TerminationType::kNoConvergence;
+  std::string message;             ///< how the optimizer stopped; kFailure: why the fit failed
   std::vector<std::string> train;  ///< experiment names
   /// Sub-sample contact time after the detected onset, per training experiment [s]
   /// (robust method: estimated on the model; other methods: 0).
   std::vector<double> time_shifts;
   Identifiability identifiability;
+
+  /// The estimates may be used (termination is not kFailure).
+  bool IsSolutionUsable() const { return termination != TerminationType::kFailure; }
+  /// One line: method, criterion start -> final, iterations, evaluations, simulations,
+  /// termination (no wall time: the same fit gives the same line).
+  std::string BriefReport() const;
+  /// The full text `hrimpact fit` prints (newline-terminated lines): the search, its cost,
+  /// the termination, the estimates' table, the contact times and the identifiability.
+  /// `budget` names the knob that raises the evaluation budget in the caller's terms.
+  std::string FullReport(std::string_view budget = "FitOptions::max_evals") const;
 };
 
 /// Fits `start`'s parameters (those of options.fit_names) to the training experiments.
 /// Throws InputError for unknown names, bad bounds, or a start outside its bounds.
-FitResult Fit(const Campaign& campaign, const std::vector<std::size_t>& train,
-              const ModelParams& start, const FitOptions& options);
+FitSummary Fit(const Campaign& campaign, const std::vector<std::size_t>& train,
+               const ModelParams& start, const FitOptions& options);
 
 /// The identifiability report of `criterion` at `params` for the parameters at `indices`;
 /// `at_bound` (empty, or one flag per index) marks estimates that ended at a bound.
@@ -138,7 +159,7 @@ Identifiability AnalyzeIdentifiability(const Criterion& criterion, const ModelPa
                                        const std::vector<bool>& at_bound = {});
 
 /// A parameter file (TOML) with the fitted values and the fit's statistics in [meta].
-std::string FormatFitResult(const FitResult& result, const ParamBounds& bounds,
-                            const std::string& campaign_dir);
+std::string FormatFitSummary(const FitSummary& summary, const ParamBounds& bounds,
+                             const std::string& campaign_dir);
 
 }  // namespace hrimpact

@@ -4,9 +4,20 @@
 #include <functional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace hrimpact {
+
+/// How a minimizer stopped (Ceres' TerminationType, restricted to what these report).
+enum class TerminationType {
+  kConvergence,    ///< its tolerances were met (fminsearch: TolX and TolFun; NLopt: xtol/ftol)
+  kNoConvergence,  ///< stopped by a budget (evaluations, iterations, time) or by NLopt's own
+                   ///< stop (round-off); the best point is usable but not converged
+  kFailure,        ///< no candidate could be evaluated: the result must not be used
+};
+/// "convergence", "no_convergence", "failure" (the `termination` key of `fit --json`).
+std::string_view TerminationTypeName(TerminationType t);
 
 /// Objective: f(x) for x of the problem's dimension. Must be callable concurrently only if
 /// the optimizer says so (these are sequential).
@@ -30,9 +41,9 @@ struct OptimResult {
   /// MATLAB's output.iterations; NLopt (which does not count its own iterations): the
   /// evaluations that improved the best point.
   long iterations = 0;
-  long evaluations = 0;    ///< function evaluations (MATLAB's output.funcCount)
-  bool converged = false;  ///< stopped by the tolerances (not by a budget)
-  std::string message;     ///< how it stopped
+  long evaluations = 0;  ///< function evaluations (MATLAB's output.funcCount)
+  TerminationType termination = TerminationType::kNoConvergence;
+  std::string message;  ///< how it stopped, in words
 };
 
 /// MATLAB's fminsearch (Lagarias, Reeds, Wright & Wright 1998, as in fminsearch.m):

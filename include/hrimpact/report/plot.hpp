@@ -118,11 +118,12 @@ struct RenderOptions {
 /// What Render() wrote.
 struct Rendered {
   std::string name;
-  std::string svg;     ///< path of NAME.svg (empty when not requested)
-  std::string png;     ///< path of NAME.png (empty when not requested)
-  std::string data;    ///< path of NAME.dat
-  std::string script;  ///< path of NAME.gp
-  int series = 0;      ///< number of plotted series (what the SVG's plot groups count)
+  std::string svg;       ///< path of NAME.svg (empty when not requested)
+  std::string svg_text;  ///< its text, to inline in a page (empty when not requested)
+  std::string png;       ///< path of NAME.png (empty when not requested)
+  std::string data;      ///< path of NAME.dat
+  std::string script;    ///< path of NAME.gp
+  int series = 0;        ///< number of plotted series (what the SVG's plot groups count)
   /// Contour levels of a HeatMap that were drawn / skipped because the data never
   /// reaches them (the caption should say so).
   std::vector<double> contours_drawn, contours_out_of_range;

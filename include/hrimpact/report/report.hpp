@@ -5,10 +5,16 @@
 // gnuplot script) into OUT/figures/ and a self-contained OUT/report.html (inline CSS, the
 // SVGs inlined; no script, no network) with: a summary table, per section the model and
 // parameter table (units, fit statistics), the validation table, the figures, the
-// identifiability notes, and the commands that reproduce it.
+// identifiability notes, and the commands that reproduce it. The studies come in typed:
+// a section's fit as the FitSummary that Fit() returned, a heat map's sweep as a
+// SweepResult; the library reads no fit or sweep file back (the CLI does, `report --fit`
+// and `--sweep`).
 //
 //   hrimpact::report::ReportInput in;
-//   in.sections.push_back({.campaign_dir = "data/campaigns/pmla", .params_file = "fit.toml"});
+//   const hrimpact::FitSummary fit = hrimpact::Fit(campaign, train, start, options);
+//   in.sections.push_back({.campaign_dir = "data/campaigns/pmla", .params_file = "fit.toml",
+//                          .fit = fit});
+//   in.sweeps.push_back({.sweep = hrimpact::SweepResultFromRows(plan, rows)});
 //   in.out_dir = "out/report";
 //   hrimpact::report::ReportOutput out = hrimpact::report::BuildReport(in);
 #pragma once
@@ -21,7 +27,9 @@
 #include "hrimpact/core/motion.hpp"
 #include "hrimpact/core/params.hpp"
 #include "hrimpact/core/simulate.hpp"
+#include "hrimpact/estimation/fit.hpp"
 #include "hrimpact/report/plot.hpp"
+#include "hrimpact/sweep/sweep.hpp"
 
 namespace hrimpact::report {
 
@@ -29,13 +37,13 @@ namespace hrimpact::report {
 struct Section {
   std::string campaign_dir;  ///< folder with campaign.toml
   std::string params_file;   ///< parameter file (e.g. `hrimpact fit --output`)
-  /// Optional: `hrimpact fit --json` output: fit statistics (method, iterations,
-  /// simulations, criterion, training experiments) and identifiability (correlations).
-  std::string fit_json;
+  /// Optional: the fit that made the parameters: its statistics (method, iterations,
+  /// simulations, criterion, training experiments), estimates and identifiability.
+  std::optional<FitSummary> fit;
   std::string title;    ///< heading; empty: "<model> — <campaign folder>"
   std::string subject;  ///< only this subject's experiments (empty: all)
-  /// Training experiments (marked "train"; the others are held out). Empty: those named
-  /// by fit_json, else the parameter file's [meta] train list, else none.
+  /// Training experiments (marked "train"; the others are held out). Empty: the fit's,
+  /// else the parameter file's [meta] train list, else none.
   std::vector<std::string> train;
   /// Optional: the parameters that generated a synthetic campaign, shown beside the
   /// fitted ones (fitted-vs-true column).
@@ -46,14 +54,14 @@ struct Section {
 
 /// A sweep result to draw as a heat map of peak force over depth x deceleration.
 struct SweepInput {
-  std::string csv;    ///< `hrimpact sweep --output` CSV (columns depth [m], decel, peak_force)
-  std::string title;  ///< empty: from the model column / file name
+  SweepResult sweep;  ///< at least 2 depths and 2 decelerations
+  std::string title;  ///< empty: "<model> model, sweep <index>"
 };
 
 /// What to build.
 struct ReportInput {
   std::vector<Section> sections;
-  /// Heat maps from sweep files. When empty, each section's model gets a heat map
+  /// Heat maps of sweeps. When empty, each section's model gets a heat map
   /// computed here with its parameters over the validated domain (5-30 mm x 1-5 m/s^2).
   std::vector<SweepInput> sweeps;
   std::string out_dir;  ///< created if missing
@@ -120,8 +128,9 @@ struct ReportOutput {
   std::vector<SectionOut> sections;
 };
 
-/// Builds the report. Throws InputError for bad inputs (files, names), PlotError when
-/// gnuplot is missing or fails, and std::runtime_error when a simulation fails.
+/// Builds the report. Throws InputError for bad inputs (files, names, fields such as
+/// "out_dir", "sections", "train") and PlotError when gnuplot is missing or fails; a
+/// simulation that fails is a row of the validation table, not an exception.
 ReportOutput BuildReport(const ReportInput& input);
 
 /// Escapes text for HTML (&, <, >, ").

@@ -149,6 +149,29 @@ void RunSweepFormatted(
     const std::function<void(std::span<const SweepRow>, std::string&)>& format,
     const std::function<void(std::span<const SweepRow>, std::string_view)>& write);
 
+/// A sweep's peak force over its depth x deceleration grid: the typed result a report
+/// draws as a heat map. Where the sweep has other inputs (parameters, Monte Carlo points
+/// sharing a grid value), a cell holds the largest peak force over them.
+///
+///   const hrimpact::SweepResult map = hrimpact::SweepResultFromRows(plan, rows);
+///   double f = map.PeakForce(0, 0);  // at depths[0], decels[0]
+struct SweepResult {
+  std::string model;               ///< "pmla" / "human" (empty: not known)
+  std::vector<double> depths;      ///< stop depths [m], ascending, distinct
+  std::vector<double> decels;      ///< decelerations [m/s^2], ascending, distinct
+  std::vector<double> peak_force;  ///< [N], [i_decel * depths.size() + i_depth]; NaN: no point
+  double PeakForce(std::size_t i_depth, std::size_t i_decel) const {
+    return peak_force[i_decel * depths.size() + i_depth];
+  }
+};
+
+/// The grid of scattered points (depth [m], deceleration [m/s^2], peak force [N]; equal
+/// lengths): values within 1e-9 (relative) of each other are one grid value.
+SweepResult SweepResultFromPoints(std::span<const double> depth, std::span<const double> decel,
+                                  std::span<const double> peak_force);
+/// The grid of a plan's rows (a failed row counts as no point).
+SweepResult SweepResultFromRows(const SweepPlan& plan, std::span<const SweepRow> rows);
+
 /// Parses a sweep range for axis `name` of `kind`'s model: "A:B:STEP" (grid), "A:B"
 /// (random only) or "A" (a single value); values may carry the unit suffix (depth and
 /// lengths: 5mm, 2cm, 0.02m). Throws InputError naming `flag`.

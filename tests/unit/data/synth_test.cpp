@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "hrimpact/data/campaign.hpp"
+#include "synth_campaign.hpp"
 #include "test_files.hpp"
 
 namespace hrimpact {
@@ -29,14 +30,8 @@ TEST(SynthTest, PaperGridAndNames) {
 }
 
 TEST(SynthTest, NoiseFreeDataMatchTheModel) {
-  SynthOptions o;
-  o.params = ModelParams(ModelKind::kPmla);
-  o.depths = {0.02};
-  o.decels = {3};
-  o.noise_force = o.noise_vel = o.noise_disp = 0;
-  const auto d = testing::TempDir("synth_clean");
-  WriteSynthCampaign(d.string(), o);
-  const Campaign c = LoadCampaign(d.string());
+  const Campaign c = testing::SynthCampaign(
+      "synth_clean", testing::SynthOf(ModelParams(ModelKind::kPmla), 1, true, true));
   ASSERT_EQ(c.experiments.size(), 1u);
   EXPECT_TRUE(c.synthetic);
   const auto& f = c.experiments[0].Get(Channel::kForce);

@@ -12,6 +12,7 @@
 #include "hrimpact/data/params_io.hpp"
 #include "hrimpact/data/synth.hpp"
 #include "hrimpact/estimation/validate.hpp"
+#include "synth_campaign.hpp"
 #include "test_files.hpp"
 
 namespace hrimpact {
@@ -21,13 +22,9 @@ namespace {
 // truth (so that the measure is the fit's, not the noise's).
 void ExpectHeldOutWithin(const ModelParams& truth, const ModelParams& fitted,
                          const std::vector<std::string>& train, double pct) {
-  SynthOptions o;
-  o.params = truth;
-  o.noise_force = o.noise_vel = o.noise_disp = 0;
+  SynthOptions o = testing::SynthOf(truth, 1, false, true);
   o.duration = 0.5;
-  const auto d = testing::TempDir("fit_truth");
-  WriteSynthCampaign(d.string(), o);
-  const Campaign clean = LoadCampaign(d.string());
+  const Campaign clean = testing::SynthCampaign("fit_truth", o);
   const ValidationReport r = Validate(clean, fitted, train);
   for (const auto& row : r.rows) {
     if (row.train) continue;
@@ -38,20 +35,11 @@ void ExpectHeldOutWithin(const ModelParams& truth, const ModelParams& fitted,
 }
 
 TEST(FitTest, HumanFromOneExperimentPredictsHeldOut) {
-  ModelParams truth(ModelKind::kHuman);
-  truth.Set("Kr", 7000.0);
-  truth.Set("br", 1.0);
-  truth.Set("b1", 40.0);
-  truth.Set("b2", 2.5);
-  truth.Set("K1", 0.4);
-  truth.Set("K2", 0.8);
-  SynthOptions o;
-  o.params = truth;
-  o.seed = 3;
-  const auto d = testing::TempDir("fit_human");
-  WriteSynthCampaign(d.string(), o);
-  const Campaign c = LoadCampaign(d.string());
-  const FitResult r =
+  const ModelParams truth = testing::ParamsWith(
+      ModelKind::kHuman,
+      {{"Kr", 7000}, {"br", 1}, {"b1", 40}, {"b2", 2.5}, {"K1", 0.4}, {"K2", 0.8}});
+  const Campaign c = testing::SynthCampaign("fit_human", testing::SynthOf(truth, 3, false, false));
+  const FitSummary r =
       Fit(c, c.Select({"h20_a3"}, "--train"), ModelParams(ModelKind::kHuman), FitOptions{});
   EXPECT_LT(r.criterion_value, r.criterion_start);
   EXPECT_EQ(r.estimates.size(), 6u);
@@ -63,21 +51,12 @@ TEST(FitTest, HumanFromOneExperimentPredictsHeldOut) {
 }
 
 TEST(FitTest, PmlaFromFourExperimentsPredictsHeldOutAndFlagsFriction) {
-  ModelParams truth(ModelKind::kPmla);
-  truth.Set("Kr", 6500.0);
-  truth.Set("br", 15.0);
-  truth.Set("b", 0.25);
-  truth.Set("Kcoul", 80.0);
-  truth.Set("Kvisc", 4.0);
-  truth.Set("Kstat", 0.6);
-  SynthOptions o;
-  o.params = truth;
-  o.seed = 5;
-  const auto d = testing::TempDir("fit_pmla");
-  WriteSynthCampaign(d.string(), o);
-  const Campaign c = LoadCampaign(d.string());
+  const ModelParams truth = testing::ParamsWith(
+      ModelKind::kPmla,
+      {{"Kr", 6500}, {"br", 15}, {"b", 0.25}, {"Kcoul", 80}, {"Kvisc", 4}, {"Kstat", 0.6}});
+  const Campaign c = testing::SynthCampaign("fit_pmla", testing::SynthOf(truth, 5, false, false));
   const std::vector<std::string> train{"h5_a1", "h10_a1", "h20_a3", "h30_a5"};
-  const FitResult r =
+  const FitSummary r =
       Fit(c, c.Select(train, "--train"), ModelParams(ModelKind::kPmla), FitOptions{});
   ExpectHeldOutWithin(truth, r.params, train, 3.0);
   // docs/model.md §3: PL, Kcoul, Kvisc, b cannot be separated.

@@ -17,7 +17,7 @@ double Rosenbrock(std::span<const double> x) {
 TEST(FminsearchTest, RosenbrockMatchesMatlab) {
   const std::vector<double> x0{-1.2, 1.0};
   const OptimResult r = Fminsearch(Rosenbrock, x0);
-  EXPECT_TRUE(r.converged) << r.message;
+  EXPECT_EQ(r.termination, TerminationType::kConvergence) << r.message;
   EXPECT_EQ(r.iterations, 85);
   EXPECT_EQ(r.evaluations, 159);
   EXPECT_NEAR(r.x[0], 1.0, 1e-4);
@@ -33,7 +33,8 @@ TEST(FminsearchTest, BudgetIs200TimesN) {
   FminsearchOptions o;
   o.tol_x = o.tol_fun = 1e-14;
   const OptimResult r = Fminsearch(f, x0, o);
-  EXPECT_FALSE(r.converged);
+  EXPECT_EQ(r.termination, TerminationType::kNoConvergence);
+  EXPECT_EQ(TerminationTypeName(r.termination), "no_convergence");
   EXPECT_LE(r.iterations, 800);
   // An iteration may use up to n + 2 evaluations past the check.
   EXPECT_GE(r.evaluations, 800);
@@ -45,7 +46,7 @@ TEST(FminsearchTest, QuadraticConverges) {
     return std::pow(x[0] - 3, 2) + 10 * std::pow(x[1] + 1, 2);
   };
   const OptimResult r = Fminsearch(f, std::vector<double>{1.0, 1.0});
-  EXPECT_TRUE(r.converged);
+  EXPECT_EQ(r.termination, TerminationType::kConvergence);
   EXPECT_NEAR(r.x[0], 3, 1e-3);
   EXPECT_NEAR(r.x[1], -1, 1e-3);
 }

@@ -12,20 +12,15 @@
 #include "hrimpact/data/synth.hpp"
 #include "hrimpact/estimation/fit.hpp"
 #include "hrimpact/estimation/validate.hpp"
+#include "synth_campaign.hpp"
 #include "test_files.hpp"
 
 namespace hrimpact {
 namespace {
 
 TEST(FitTest, IdentifiabilityFlagFiresOnlyForTheFrictionLever) {
-  SynthOptions o;
-  o.params = ModelParams(ModelKind::kPmla);
-  o.depths = {0.02};
-  o.decels = {3};
-  o.noise_force = o.noise_vel = o.noise_disp = 0;
-  const auto d = testing::TempDir("ident");
-  WriteSynthCampaign(d.string(), o);
-  const Campaign c = LoadCampaign(d.string());
+  const Campaign c = testing::SynthCampaign(
+      "ident", testing::SynthOf(ModelParams(ModelKind::kPmla), 1, true, true));
   const Criterion crit(c, {0}, PresetCriterion(CriterionKind::kNormalized));
   const ModelParams p(ModelKind::kPmla);
   std::vector<std::size_t> all;
@@ -48,16 +43,9 @@ TEST(FitTest, IdentifiabilityFlagFiresOnlyForTheFrictionLever) {
 // One analysis: the combinations the data determine, standard errors, at-bound estimates
 // not called identifiable, weak sensitivities; the summary says each.
 TEST(FitTest, IdentifiabilityNamesCombinationsErrorsAndBounds) {
-  SynthOptions o;
-  o.params = ModelParams(ModelKind::kPmla);
-  o.depths = {0.02};
-  o.decels = {3};
-  o.seed = 3;
-  const auto d = testing::TempDir("ident_se");
-  WriteSynthCampaign(d.string(), o);
-  const Campaign c = LoadCampaign(d.string());
+  const ModelParams p(ModelKind::kPmla);
+  const Campaign c = testing::SynthCampaign("ident_se", testing::SynthOf(p, 3, true, false));
   const Criterion crit(c, {0}, PresetCriterion(CriterionKind::kNormalized));
-  const ModelParams& p = o.params;
   std::vector<std::size_t> all;
   std::vector<bool> at_bound;
   for (auto n : p.FittedNames()) {

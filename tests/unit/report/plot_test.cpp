@@ -26,15 +26,34 @@ using testing::WriteText;
 // Data blocks of a gnuplot data file (Render writes one "# series" header per block).
 int DataBlocks(const std::string& dat) { return Count(dat, "# series "); }
 
+// A figure called `name` and the fresh folder it is rendered into (removed afterwards).
+struct Canvas {
+  explicit Canvas(const std::string& name) : dir(TempDir("report_plot_" + name)), cleanup{dir} {
+    fig.name = name;
+    fig.title = name + ", a = 3 m/s^2";
+  }
+  template <class Body>
+  plot::Rendered Render(Body body, const plot::RenderOptions& options = {}) {
+    fig.body = std::move(body);
+    return plot::Render(fig, dir.string(), options);
+  }
+  fs::path dir;
+  CleanUp cleanup;
+  plot::Figure fig;
+};
+
+// A chart with its axis labels.
+template <class Chart>
+Chart Axes(const char* x, const char* y) {
+  Chart c;
+  c.xlabel = x;
+  c.ylabel = y;
+  return c;
+}
+
 TEST(ReportPlot, LineChartSvgPngAndSeriesCount) {
-  const fs::path dir = TempDir("report_plot_lines");
-  CleanUp cleanup{dir};
-  plot::Figure f;
-  f.name = "lines";
-  f.title = "test, a = 3 m/s^2";
-  plot::LineChart c;
-  c.xlabel = "time [ms]";
-  c.ylabel = "force [N]";
+  Canvas cv("lines");
+  plot::LineChart c = Axes<plot::LineChart>("time [ms]", "force [N]");
   for (int k = 0; k < 5; ++k) {
     plot::Series s;
     s.label = fmt::format("series {}", k);
@@ -45,13 +64,13 @@ TEST(ReportPlot, LineChartSvgPngAndSeriesCount) {
     }
     c.series.push_back(s);
   }
-  f.body = c;
-  const plot::Rendered r = plot::Render(f, dir.string());
+  const plot::Rendered r = cv.Render(c);
   EXPECT_EQ(r.series, 5);
   ASSERT_TRUE(fs::exists(r.svg));
   ASSERT_TRUE(fs::exists(r.png));
   EXPECT_GT(fs::file_size(r.png), 1000u);
   const std::string svg = Slurp(r.svg);
+  EXPECT_EQ(r.svg_text, svg);  // the text to inline is the file's
   EXPECT_EQ(plot::CountSvgSeries(svg), 5);
   EXPECT_EQ(DataBlocks(Slurp(r.data)), 5);
   EXPECT_NE(svg.find("force [N]"), std::string::npos);  // axis label with its unit
@@ -59,19 +78,13 @@ TEST(ReportPlot, LineChartSvgPngAndSeriesCount) {
   // Dashed series: gnuplot's SVG marks them with a dash array.
   EXPECT_NE(svg.find("stroke-dasharray"), std::string::npos);
   // No temporary files left behind.
-  for (const auto& e : fs::directory_iterator(dir))
+  for (const auto& e : fs::directory_iterator(cv.dir))
     EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
 }
 
 TEST(ReportPlot, HeatMapDrawsAContourOnlyInRange) {
-  const fs::path dir = TempDir("report_plot_heat");
-  CleanUp cleanup{dir};
-  plot::Figure f;
-  f.name = "heat";
-  f.title = "z";
-  plot::HeatMap h;
-  h.xlabel = "x [mm]";
-  h.ylabel = "y [m/s^2]";
+  Canvas cv("heat");
+  plot::HeatMap h = Axes<plot::HeatMap>("x [mm]", "y [m/s^2]");
   h.zlabel = "peak force [N]";
   for (int i = 0; i < 6; ++i) h.x.push_back(5.0 * (i + 1));
   for (int j = 0; j < 5; ++j) h.y.push_back(j + 1.0);
@@ -79,8 +92,7 @@ TEST(ReportPlot, HeatMapDrawsAContourOnlyInRange) {
     for (double x : h.x) h.z.push_back(x * y);
   h.contours.push_back({.level = 60, .label = "in range"});
   h.contours.push_back({.level = 320, .label = "out of range"});
-  f.body = h;
-  const plot::Rendered r = plot::Render(f, dir.string());
+  const plot::Rendered r = cv.Render(h);
   ASSERT_EQ(r.contours_drawn.size(), 1u);
   EXPECT_EQ(r.contours_drawn[0], 60);
   ASSERT_EQ(r.contours_out_of_range.size(), 1u);
@@ -89,14 +101,8 @@ TEST(ReportPlot, HeatMapDrawsAContourOnlyInRange) {
 }
 
 TEST(ReportPlot, BarChartSeriesAreGroups) {
-  const fs::path dir = TempDir("report_plot_bars");
-  CleanUp cleanup{dir};
-  plot::Figure f;
-  f.name = "bars";
-  f.title = "errors";
-  plot::BarChart b;
-  b.xlabel = "experiment";
-  b.ylabel = "error [%]";
+  Canvas cv("bars");
+  plot::BarChart b = Axes<plot::BarChart>("experiment", "error [%]");
   b.categories = {"h5_a1", "h10_a1", "h20_a3"};
   plot::BarGroup train, held;
   train.label = "training";
@@ -105,8 +111,7 @@ TEST(ReportPlot, BarChartSeriesAreGroups) {
   held.values = {-1.0, NAN, 2.0};
   b.groups = {train, held};
   b.reference_lines = {3, -3};
-  f.body = b;
-  const plot::Rendered r = plot::Render(f, dir.string());
+  const plot::Rendered r = cv.Render(b);
   EXPECT_EQ(r.series, 2);
   const std::string svg = Slurp(r.svg);
   EXPECT_EQ(plot::CountSvgSeries(svg), 2);
@@ -114,17 +119,13 @@ TEST(ReportPlot, BarChartSeriesAreGroups) {
 }
 
 TEST(ReportPlot, MissingGnuplotIsAClearError) {
-  const fs::path dir = TempDir("report_plot_missing");
-  CleanUp cleanup{dir};
-  plot::Figure f;
-  f.name = "x";
+  Canvas cv("missing");
   plot::LineChart c;
   c.series.push_back({.label = "a", .x = {0, 1}, .y = {0, 1}});
-  f.body = c;
   plot::RenderOptions o;
-  o.gnuplot = (dir / "no-such-gnuplot").string();
+  o.gnuplot = (cv.dir / "no-such-gnuplot").string();
   try {
-    plot::Render(f, dir.string(), o);
+    cv.Render(c, o);
     FAIL() << "expected PlotError";
   } catch (const plot::PlotError& e) {
     EXPECT_NE(std::string(e.what()).find("gnuplot not found"), std::string::npos) << e.what();
@@ -134,17 +135,14 @@ TEST(ReportPlot, MissingGnuplotIsAClearError) {
 }
 
 TEST(ReportPlot, InvalidFiguresAreInputErrors) {
-  const fs::path dir = TempDir("report_plot_invalid");
-  CleanUp cleanup{dir};
-  plot::Figure f;
-  f.name = "bad name";
+  Canvas cv("invalid");
+  cv.fig.name = "bad name";
   plot::LineChart c;
   c.series.push_back({.label = "a", .x = {0, 1}, .y = {0, 1}});
-  f.body = c;
-  EXPECT_THROW(plot::Render(f, dir.string()), InputError);
-  f.name = "ok";
-  std::get<plot::LineChart>(f.body).series[0].y = {0};
-  EXPECT_THROW(plot::Render(f, dir.string()), InputError);
+  EXPECT_THROW(cv.Render(c), InputError);
+  cv.fig.name = "ok";
+  c.series[0].y = {0};
+  EXPECT_THROW(cv.Render(c), InputError);
 }
 
 }  // namespace

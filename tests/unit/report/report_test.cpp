@@ -17,7 +17,9 @@
 #include "hrimpact/core/error.hpp"
 #include "hrimpact/core/simulate.hpp"
 #include "hrimpact/data/params_io.hpp"
+#include "hrimpact/estimation/fit.hpp"
 #include "hrimpact/report/plot.hpp"
+#include "hrimpact/sweep/sweep.hpp"
 #include "report_fixture.hpp"
 
 namespace hrimpact {
@@ -44,14 +46,23 @@ TEST(ReportBuild, EveryFigureExistsWithItsSeriesAndIsEmbedded) {
   const Fixture fx = MakeFixture("report_build");
   CleanUp cleanup{fx.root};
   report::ReportInput in;
-  // A fit's identifiability summary is shown as `fit` printed it.
-  const fs::path fit_json = fx.root / "fit.json";
-  WriteText(fit_json, R"({"method": "robust", "train": ["h20_a3"], "identifiability": {"summary": [
-      "identifiability (Jacobian of the residuals at the optimum, log space):",
-      "  AT BOUND (the optimum lies on the bound: not determined within the bounds): br"]}})");
+  // A fit's identifiability summary is shown as `fit` prints it, from the typed summary.
+  FitSummary fit;
+  fit.method = "robust";
+  fit.train = {"h20_a3"};
+  fit.estimates = {{"br", "N s/m", 20, 1000, 0.001, 1000, true}};
+  Identifiability& id = fit.identifiability;
+  id.names = {"br"};
+  id.value = {1000};
+  id.unit = {"N s/m"};
+  id.at_bound = {true};
+  id.sensitivity = {1};
+  id.singular_values = {1};
+  id.correlation = {{1}};
+  id.std_error = id.ci_low = id.ci_high = {std::nan("")};
   in.sections.push_back({.campaign_dir = fx.pmla.string(),
                          .params_file = fx.pmla_params.string(),
-                         .fit_json = fit_json.string(),
+                         .fit = fit,
                          .train = {"h20_a3"}});
   in.sections.push_back({.campaign_dir = fx.human.string(),
                          .params_file = fx.human_params.string(),
@@ -117,12 +128,54 @@ TEST(ReportBuild, EveryFigureExistsWithItsSeriesAndIsEmbedded) {
   EXPECT_NE(html.find("  AT BOUND (the optimum lies on the bound: not determined within the "
                       "bounds): br\n"),
             std::string::npos);
+  for (const std::string& line : IdentifiabilitySummary(id))
+    EXPECT_NE(html.find(report::HtmlEscape(line)), std::string::npos) << line;
+  EXPECT_NE(html.find("At a fit bound: <b>br</b>"), std::string::npos);
   // Validation: the training experiment is marked, the others held out.
   ASSERT_EQ(out.sections.size(), 2u);
   int train = 0;
   for (const report::ValidationRow& r : out.sections[0].rows) train += r.train;
   EXPECT_EQ(train, 1);
   EXPECT_EQ(out.sections[0].rows.size(), 9u);
+}
+
+// A sweep comes in as a typed SweepResult: drawn as its heat map with its title; one
+// that is not a grid of at least 2 x 2 is refused by its field.
+TEST(ReportBuild, SweepHeatMapFromTypedResult) {
+  const Fixture fx = MakeFixture("report_sweep");
+  CleanUp cleanup{fx.root};
+  report::ReportInput in;
+  in.sections.push_back({.campaign_dir = fx.pmla.string(),
+                         .params_file = fx.pmla_params.string(),
+                         .figures = false,
+                         .validation_chart = false});
+  in.out_dir = (fx.root / "out").string();
+  in.render.png = false;
+  const std::vector<double> depth{0.005, 0.010, 0.005, 0.010}, decel{1, 1, 2, 2},
+      peak{40, 60, 80, 400};
+  in.sweeps.push_back({.sweep = SweepResultFromPoints(depth, decel, peak), .title = "my sweep"});
+  const report::ReportOutput out = report::BuildReport(in);
+  ASSERT_EQ(out.figures.size(), 1u);
+  EXPECT_EQ(out.figures[0].id, "heatmap1");
+  EXPECT_NE(out.figures[0].caption.find("my sweep"), std::string::npos);
+  EXPECT_NE(out.figures[0].caption.find("red line"), std::string::npos);  // 400 N > 320 N
+  const std::string html = Slurp(out.html);
+  EXPECT_EQ(Count(html, "<svg"), 1);
+  EXPECT_NE(html.find("id=\"heatmap1-gnuplot_plot_"), std::string::npos);
+
+  in.sweeps = {
+      {.sweep = SweepResultFromPoints(std::vector<double>{0.005, 0.01}, std::vector<double>{1, 1},
+                                      std::vector<double>{40, 60})}};
+  in.out_dir = (fx.root / "out2").string();
+  try {
+    report::BuildReport(in);
+    ADD_FAILURE() << "a 2 x 1 sweep was drawn";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("sweeps[0]: a heat map needs at least 2 depths"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_FALSE(fs::exists(fx.root / "out2"));
 }
 
 }  // namespace
