@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <type_traits>
 
 #include "commands.hpp"
 #include "hrimpact/core/error.hpp"
@@ -252,6 +253,18 @@ std::string FieldsToFlags(const std::string& message, std::span<const FieldFlag>
       }
     }
   return out;
+}
+
+void AddOptions(CLI::App* cmd, std::initializer_list<OptionSpec> options) {
+  for (const OptionSpec& o : options)
+    std::visit(
+        [&](auto* target) {
+          if constexpr (std::is_same_v<decltype(target), bool*>)
+            cmd->add_flag(o.flag, *target, o.help);
+          else
+            cmd->add_option(o.flag, *target, o.help);
+        },
+        o.target);
 }
 
 void ThrowIfFailed(const SimResult& res) {

@@ -2,12 +2,14 @@
 #pragma once
 
 #include <cstdint>
+#include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <span>
 #include <string>
 #include <string_view>
 #include <utility>
+#include <variant>
 #include <vector>
 
 #include "hrimpact/core/error.hpp"
@@ -16,6 +18,10 @@
 #include "hrimpact/data/campaign.hpp"
 #include "hrimpact/data/params_io.hpp"
 #include "hrimpact/util/file_io.hpp"
+
+namespace CLI {
+class App;
+}  // namespace CLI
 
 namespace hrimpact::cli {
 
@@ -118,6 +124,16 @@ void WithFlags(F&& f, std::span<const FieldFlag> command = {}) {
     throw InputError(FieldsToFlags(e.what(), command));
   }
 }
+
+/// One row of a command's option table: its flag, the variable it sets (a bool: a flag
+/// without a value) and its help.
+struct OptionSpec {
+  const char* flag;
+  std::variant<std::string*, std::vector<std::string>*, double*, long*, unsigned*, bool*> target;
+  const char* help;
+};
+/// Adds the table's options to `cmd` in order (the order of its --help).
+void AddOptions(CLI::App* cmd, std::initializer_list<OptionSpec> options);
 
 /// Maps a SimResult's failure to an exit (code 3, message naming the cause and time).
 void ThrowIfFailed(const SimResult& res);

@@ -68,24 +68,23 @@ void RegisterFit(CLI::App& app) {
       app.add_subcommand("fit", "Estimate model parameters from a campaign (docs/model.md §6)");
   auto a = std::make_shared<FitArgs>();
   cmd->add_option("--campaign", a->campaign, "campaign folder (campaign.toml + CSVs)")->required();
-  cmd->add_option("--train", a->train,
-                  "training experiments NAME,... (default: h20_a3 if present, else the first)");
-  cmd->add_option("--fit", a->fit, "parameters to fit NAME,... (default: the model's fitted ones)");
-  cmd->add_option("--start", a->start,
-                  "start values and [bounds] (parameter file); default: the defaults");
-  cmd->add_option("--method", a->method,
-                  "robust (default) | fminsearch (the paper's) | sbplx | mlsl");
-  cmd->add_option("--criterion", a->criterion, "normalized (default) | paper");
-  cmd->add_option("--weights", a->weights, "wv,wf,wd,rho1,rho2,rho3 (override the preset's)");
-  cmd->add_option("--space", a->space, "log (default) | linear: coordinates of the search");
-  cmd->add_option("--contact", a->contact, "bilateral (default) | unilateral");
-  cmd->add_option("--max-evals", a->max_evals,
-                  "criterion evaluation budget (default: the method's)");
-  cmd->add_option("--filter-hz", a->filter_hz, "zero-phase low-pass of the measurements [Hz]");
-  cmd->add_option("--seed", a->seed, "seed of the multi-start / mlsl sampling (default 1)");
-  cmd->add_option("--output", a->output, "write the fitted parameter file (TOML)");
-  cmd->add_flag("--json", a->json, "print the result as one JSON object");
-  cmd->add_flag("--quiet", a->quiet, "no progress on stderr");
+  AddOptions(
+      cmd,
+      {{"--train", &a->train,
+        "training experiments NAME,... (default: h20_a3 if present, else the first)"},
+       {"--fit", &a->fit, "parameters to fit NAME,... (default: the model's fitted ones)"},
+       {"--start", &a->start, "start values and [bounds] (parameter file); default: the defaults"},
+       {"--method", &a->method, "robust (default) | fminsearch (the paper's) | sbplx | mlsl"},
+       {"--criterion", &a->criterion, "normalized (default) | paper"},
+       {"--weights", &a->weights, "wv,wf,wd,rho1,rho2,rho3 (override the preset's)"},
+       {"--space", &a->space, "log (default) | linear: coordinates of the search"},
+       {"--contact", &a->contact, "bilateral (default) | unilateral"},
+       {"--max-evals", &a->max_evals, "criterion evaluation budget (default: the method's)"},
+       {"--filter-hz", &a->filter_hz, "zero-phase low-pass of the measurements [Hz]"},
+       {"--seed", &a->seed, "seed of the multi-start / mlsl sampling (default 1)"},
+       {"--output", &a->output, "write the fitted parameter file (TOML)"},
+       {"--json", &a->json, "print the result as one JSON object"},
+       {"--quiet", &a->quiet, "no progress on stderr"}});
   cmd->callback([a] {
     const Campaign c = LoadCampaignFlag(a->campaign, a->filter_hz);
     {

@@ -50,25 +50,23 @@ void RegisterSynth(CLI::App& app) {
   auto a = std::make_shared<SynthArgs>();
   cmd->add_option("--model", a->model, "pmla | human")->required();
   cmd->add_option("--out", a->out, "output folder")->required();
-  cmd->add_option("--params", a->params, "true parameters (TOML); default: the model's defaults");
-  cmd->add_option("--set", a->sets, "override a true parameter NAME=VALUE (repeatable)");
-  cmd->add_option("--depths", a->depths,
-                  "stop depths, e.g. 5mm,10mm (default: docs/model.md §5 grid)");
-  cmd->add_option("--decels", a->decels, "decelerations [m/s^2], e.g. 1,2,3 (default 1..5)");
-  cmd->add_option("--contact", a->contact, "bilateral (default) | unilateral");
-  cmd->add_option("--rate", a->rate, "sample rate [Hz] (default 1000; 2kHz)");
-  cmd->add_option("--pre-trigger", a->pre_trigger,
-                  "logging before contact [s] (default 0.05; 50ms)");
-  cmd->add_option("--duration", a->duration, "logging after contact [s] (default 0.5; 500ms)");
-  cmd->add_option("--noise-force", a->noise_force, "force noise sigma [N] (default 0.2)");
-  cmd->add_option(
-      "--noise-vel", a->noise_vel,
-      "velocity noise sigma: PMLA omega [rad/s] (default 0.02), human vel [m/s] (0.002)");
-  cmd->add_option("--noise-disp", a->noise_disp, "displacement noise sigma [m] (default 5e-5)");
-  cmd->add_option("--ringing", a->ringing,
-                  "force-sensor resonance after the peak: HZ,DAMPING,AMPLITUDE[N]");
-  cmd->add_option("--seed", a->seed, "random seed (same seed: byte-identical files)");
-  cmd->add_flag("--force", a->force, "replace a campaign already in --out");
+  AddOptions(
+      cmd,
+      {{"--params", &a->params, "true parameters (TOML); default: the model's defaults"},
+       {"--set", &a->sets, "override a true parameter NAME=VALUE (repeatable)"},
+       {"--depths", &a->depths, "stop depths, e.g. 5mm,10mm (default: docs/model.md §5 grid)"},
+       {"--decels", &a->decels, "decelerations [m/s^2], e.g. 1,2,3 (default 1..5)"},
+       {"--contact", &a->contact, "bilateral (default) | unilateral"},
+       {"--rate", &a->rate, "sample rate [Hz] (default 1000; 2kHz)"},
+       {"--pre-trigger", &a->pre_trigger, "logging before contact [s] (default 0.05; 50ms)"},
+       {"--duration", &a->duration, "logging after contact [s] (default 0.5; 500ms)"},
+       {"--noise-force", &a->noise_force, "force noise sigma [N] (default 0.2)"},
+       {"--noise-vel", &a->noise_vel,
+        "velocity noise sigma: PMLA omega [rad/s] (default 0.02), human vel [m/s] (0.002)"},
+       {"--noise-disp", &a->noise_disp, "displacement noise sigma [m] (default 5e-5)"},
+       {"--ringing", &a->ringing, "force-sensor resonance after the peak: HZ,DAMPING,AMPLITUDE[N]"},
+       {"--seed", &a->seed, "random seed (same seed: byte-identical files)"},
+       {"--force", &a->force, "replace a campaign already in --out"}});
   cmd->callback([a, cmd] {
     const ModelKind kind = ParseModelFlag(a->model);
     SynthOptions o;

@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "hrimpact/estimation/optimize.hpp"
+#include "util/name_table.hpp"
 
 namespace hrimpact {
 namespace {
@@ -25,14 +26,12 @@ const char* StopMessage(bool converged, bool out_of_evaluations) {
   return "maximum number of iterations reached (MaxIter)";
 }
 
-// Each termination's name, in the enum's order.
-constexpr std::string_view kTerminationNames[] = {"convergence", "no_convergence", "failure"};
+constexpr auto kTerminationNames =
+    util::MakeNameTable<TerminationType::kFailure>("convergence", "no_convergence", "failure");
 
 }  // namespace
 
-std::string_view TerminationTypeName(TerminationType t) {
-  return kTerminationNames[static_cast<std::size_t>(t)];
-}
+std::string_view TerminationTypeName(TerminationType t) { return kTerminationNames.Name(t); }
 
 OptimResult Fminsearch(const Objective& fun, std::span<const double> x0,
                        const FminsearchOptions& opt) {

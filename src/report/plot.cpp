@@ -19,6 +19,7 @@
 #include <limits>
 #include <mutex>
 #include <sstream>
+#include <utility>
 
 #include "hrimpact/core/error.hpp"
 #include "hrimpact/util/file_io.hpp"
@@ -126,6 +127,14 @@ void Outputs(std::ostringstream& gp, const Figure& f, const std::vector<std::str
      << "}\n";
 }
 
+// The script with its series count and the text written into its data and commands.
+Script Finished(Script s, int series, const std::ostringstream& dat, const std::ostringstream& gp) {
+  s.series = series;
+  s.data = dat.str();
+  s.script = gp.str();
+  return s;
+}
+
 Script LineScript(const Figure& f, const LineChart& c) {
   Script s;
   std::ostringstream dat, gp;
@@ -163,10 +172,7 @@ Script LineScript(const Figure& f, const LineChart& c) {
         fmt::format("datafile index {} using 1:2 with lines lw {} dt {} lc rgb '{}' {}", i,
                     Num(se.width), DashType(se.dash), Color(se.color, i), title));
   }
-  s.series = static_cast<int>(c.series.size());
-  s.data = dat.str();
-  s.script = gp.str();
-  return s;
+  return Finished(std::move(s), static_cast<int>(c.series.size()), dat, gp);
 }
 
 Script BarScript(const Figure& f, const BarChart& c) {
@@ -235,10 +241,7 @@ Script BarScript(const Figure& f, const BarChart& c) {
     s.plots.push_back(fmt::format("datafile index {} using 1:2 with boxes lc rgb '{}' title {}", i,
                                   Color(g.color, nonempty[i]), Quote(g.label)));
   }
-  s.series = drawn;
-  s.data = dat.str();
-  s.script = gp.str();
-  return s;
+  return Finished(std::move(s), drawn, dat, gp);
 }
 
 Script HeatScript(const Figure& f, const HeatMap& h) {
@@ -331,10 +334,7 @@ Script HeatScript(const Figure& f, const HeatMap& h) {
     ++series;
   }
   s.plots = plots;
-  s.series = series;
-  s.data = dat.str();
-  s.script = gp.str();
-  return s;
+  return Finished(std::move(s), series, dat, gp);
 }
 
 std::string GnuplotPath(const RenderOptions& o) {
