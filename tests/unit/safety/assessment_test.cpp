@@ -310,13 +310,18 @@ TEST(AssessLimitRange, TruncatedWindowNeverGivesALimit) {
   }
 }
 
-TEST(AssessLimitRange, GeometryBoundIsNotAFailLimit) {
-  const ModelParams p(ModelKind::kPmla);
+// The lower-arm limit of `kind` at deceleration `decel` over depths up to `max_depth`
+// (settled window).
+LimitResult LowerArmLimit(ModelKind kind, double decel, double max_depth) {
   Scenario sc;
-  sc.robot.decel = 5;
+  sc.robot.decel = decel;
   Workspace ws;
-  const LimitResult r = LimitDepth(p, sc, Bundled(), {.region = "lower-arm"},
-                                   {.max_depth = 0.3, .settled_window = true}, {}, ws);
+  return LimitDepth(ModelParams(kind), sc, Bundled(), {.region = "lower-arm"},
+                    {.max_depth = max_depth, .settled_window = true}, {}, ws);
+}
+
+TEST(AssessLimitRange, GeometryBoundIsNotAFailLimit) {
+  const LimitResult r = LowerArmLimit(ModelKind::kPmla, 5, 0.3);
   ASSERT_EQ(r.status, SimStatus::kOk);
   ASSERT_TRUE(r.depth.has_value());
   ASSERT_TRUE(r.beyond.has_value());
@@ -328,17 +333,11 @@ TEST(AssessLimitRange, GeometryBoundIsNotAFailLimit) {
 }
 
 TEST(AssessLimitRange, WholeRangePassingHasNoDepth) {
-  const ModelParams p(ModelKind::kHuman);
-  Scenario sc;
-  sc.robot.decel = 3;
-  Workspace ws;
-  const LimitResult r = LimitDepth(p, sc, Bundled(), {.region = "lower-arm"},
-                                   {.max_depth = 0.02, .settled_window = true}, {}, ws);
+  const LimitResult r = LowerArmLimit(ModelKind::kHuman, 3, 0.02);
   EXPECT_EQ(r.bound, "range");
   EXPECT_FALSE(r.depth.has_value());
   EXPECT_EQ(r.verdict, Verdict::kPass);
-  EXPECT_THROW(LimitDepth(p, sc, Bundled(), {.region = "lower-arm"}, {.max_depth = 0}, {}, ws),
-               InputError);
+  EXPECT_THROW(LowerArmLimit(ModelKind::kHuman, 3, 0), InputError);
 }
 
 }  // namespace
