@@ -328,10 +328,15 @@ class FitSummary:
     simulations: int
     seconds: float
     converged: bool
+    termination: Literal["convergence", "no_convergence", "failure"]
     message: str
     train: List[str]
     time_shifts: List[float]  # [s]
     identifiability: Identifiability
+    def brief_report(self) -> str:
+        """One line: method, criterion start -> final, costs, termination."""
+    def full_report(self, budget: str = "max_evals") -> str:
+        """The text `hrimpact fit` prints (`budget` names the knob that raises the budget)."""
     def save(self, path: PathArg) -> None:
         """Writes the fitted parameter file (TOML), atomically."""
 

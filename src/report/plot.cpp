@@ -19,6 +19,7 @@
 #include <limits>
 #include <mutex>
 #include <sstream>
+#include <utility>
 
 #include "hrimpact/core/error.hpp"
 #include "hrimpact/util/file_io.hpp"
@@ -126,6 +127,14 @@ void Outputs(std::ostringstream& gp, const Figure& f, const std::vector<std::str
      << "}\n";
 }
 
+// The script with its series count and the text written into its data and commands.
+Script Finished(Script s, int series, const std::ostringstream& dat, const std::ostringstream& gp) {
+  s.series = series;
+  s.data = dat.str();
+  s.script = gp.str();
+  return s;
+}
+
 Script LineScript(const Figure& f, const LineChart& c) {
   Script s;
   std::ostringstream dat, gp;
@@ -163,10 +172,7 @@ Script LineScript(const Figure& f, const LineChart& c) {
         fmt::format("datafile index {} using 1:2 with lines lw {} dt {} lc rgb '{}' {}", i,
                     Num(se.width), DashType(se.dash), Color(se.color, i), title));
   }
-  s.series = static_cast<int>(c.series.size());
-  s.data = dat.str();
-  s.script = gp.str();
-  return s;
+  return Finished(std::move(s), static_cast<int>(c.series.size()), dat, gp);
 }
 
 Script BarScript(const Figure& f, const BarChart& c) {
@@ -235,10 +241,7 @@ Script BarScript(const Figure& f, const BarChart& c) {
     s.plots.push_back(fmt::format("datafile index {} using 1:2 with boxes lc rgb '{}' title {}", i,
                                   Color(g.color, nonempty[i]), Quote(g.label)));
   }
-  s.series = drawn;
-  s.data = dat.str();
-  s.script = gp.str();
-  return s;
+  return Finished(std::move(s), drawn, dat, gp);
 }
 
 Script HeatScript(const Figure& f, const HeatMap& h) {
@@ -331,10 +334,7 @@ Script HeatScript(const Figure& f, const HeatMap& h) {
     ++series;
   }
   s.plots = plots;
-  s.series = series;
-  s.data = dat.str();
-  s.script = gp.str();
-  return s;
+  return Finished(std::move(s), series, dat, gp);
 }
 
 std::string GnuplotPath(const RenderOptions& o) {
@@ -572,7 +572,7 @@ Rendered Render(const Figure& figure, const std::string& dir, const RenderOption
     throw PlotError(fmt::format("gnuplot failed on {} (exit {}): {}", r.script, rc,
                                 detail::ShownInMessage(first, 200, true)));
   }
-  auto publish = [&](const char* ext, std::string& path) {
+  auto publish = [&](const char* ext, std::string& path, std::string* text) {
     const fs::path from = d / (stem + ext), to = d / (figure.name + ext);
     if (!fs::exists(from, ec) || fs::file_size(from, ec) == 0)
       throw PlotError(
@@ -581,12 +581,13 @@ Rendered Render(const Figure& figure, const std::string& dir, const RenderOption
     struct stat st {};
     if (::lstat(to.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
       throw InputError(fmt::format("{}: not a regular file: not replaced", to.string()));
+    if (text) *text = ReadFileBounded(from.string(), kMaxCsvFileBytes, "an SVG figure");
     fs::rename(from, to, ec);
     if (ec) throw PlotError(fmt::format("{}: cannot replace file: {}", to.string(), ec.message()));
     path = to.string();
   };
-  if (options.svg) publish(".svg", r.svg);
-  if (options.png) publish(".png", r.png);
+  if (options.svg) publish(".svg", r.svg, &r.svg_text);
+  if (options.png) publish(".png", r.png, nullptr);
   return r;
 }
 
