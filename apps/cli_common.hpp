@@ -2,9 +2,14 @@
 #pragma once
 
 #include <cstdint>
+#include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <span>
 #include <string>
+#include <string_view>
+#include <utility>
+#include <variant>
 #include <vector>
 
 #include "hrimpact/core/error.hpp"
@@ -13,6 +18,10 @@
 #include "hrimpact/data/campaign.hpp"
 #include "hrimpact/data/params_io.hpp"
 #include "hrimpact/util/file_io.hpp"
+
+namespace CLI {
+class App;
+}  // namespace CLI
 
 namespace hrimpact::cli {
 
@@ -100,18 +109,31 @@ void WarnRun(ModelKind kind, const Scenario& sc, const Metrics& metrics);
 /// The domain line alone, from a list of domain reasons.
 void WarnOutsideDomain(const std::vector<std::string>& domain);
 
+/// An options field of the library and the flag that sets it ("fit_names", "--fit").
+using FieldFlag = std::pair<std::string_view, std::string_view>;
 /// A library message names fields ("region: ...", "allow_other_region"); this names the
-/// command-line flags instead ("--region: ...", "--allow-other-region").
-std::string FieldsToFlags(const std::string& message);
+/// command-line flags instead ("--region: ...", "--allow-other-region"): the command's own
+/// fields (`command`) first, then those every command shares.
+std::string FieldsToFlags(const std::string& message, std::span<const FieldFlag> command = {});
 /// Runs `f`, rethrowing its InputError with FieldsToFlags applied.
 template <class F>
-void WithFlags(F&& f) {
+void WithFlags(F&& f, std::span<const FieldFlag> command = {}) {
   try {
     f();
   } catch (const InputError& e) {
-    throw InputError(FieldsToFlags(e.what()));
+    throw InputError(FieldsToFlags(e.what(), command));
   }
 }
+
+/// One row of a command's option table: its flag, the variable it sets (a bool: a flag
+/// without a value) and its help.
+struct OptionSpec {
+  const char* flag;
+  std::variant<std::string*, std::vector<std::string>*, double*, long*, unsigned*, bool*> target;
+  const char* help;
+};
+/// Adds the table's options to `cmd` in order (the order of its --help).
+void AddOptions(CLI::App* cmd, std::initializer_list<OptionSpec> options);
 
 /// Maps a SimResult's failure to an exit (code 3, message naming the cause and time).
 void ThrowIfFailed(const SimResult& res);

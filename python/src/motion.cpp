@@ -109,6 +109,43 @@ cli::MotionArgs MotionArgTexts(const std::string& motion, const pb::handle& spee
   return a;
 }
 
+bool SetMotionKwarg(std::string_view name, const pb::handle& value, SimulateKwargs& k) {
+  using K = SimulateKwargs;
+  // The quantities and the profile (kept as given), then the texts, each by name.
+  static constexpr std::string_view kObjectNames[] = {
+      "depth", "decel", "speed", "detect_force", "latency", "brake", "retract_speed", "profile"};
+  static constexpr pb::object K::*kObjects[] = {&K::depth,         &K::decel,   &K::speed,
+                                                &K::detect_force,  &K::latency, &K::brake,
+                                                &K::retract_speed, &K::profile};
+  static constexpr std::string_view kTextNames[] = {"motion", "after", "contact"};
+  static constexpr std::string K::*kTexts[] = {&K::motion, &K::after, &K::contact};
+  for (std::size_t i = 0; i < std::size(kObjectNames); ++i)
+    if (name == kObjectNames[i]) {
+      k.*kObjects[i] = pb::reinterpret_borrow<pb::object>(value);
+      return true;
+    }
+  for (std::size_t i = 0; i < std::size(kTextNames); ++i)
+    if (name == kTextNames[i]) {
+      k.*kTexts[i] = value.cast<std::string>();
+      return true;
+    }
+  return false;
+}
+
+cli::MotionArgs MotionTexts(const SimulateKwargs& k, std::optional<ProfileKnots>& knots) {
+  cli::MotionArgs a = MotionArgTexts(k.motion, k.speed, k.detect_force, k.latency, k.brake, k.after,
+                                     k.retract_speed, &FlagText);
+  if (!k.profile.is_none()) {
+    if (IsPath(k.profile)) {
+      a.profile = PathArg(k.profile);
+    } else {
+      a.profile = "(arrays)";  // names them in a refusal ("profile: not used by ...")
+      if (k.motion == "profile") knots = ProfileArrays(k.profile);
+    }
+  }
+  return a;
+}
+
 RobotMotion MotionArg(const SimulateKwargs& k) {
   // The common call, the paper's motion given as numbers: when the library's check of a
   // depth and deceleration passes (it is at least as strict as the flags' parsing, and a
@@ -123,17 +160,8 @@ RobotMotion MotionArg(const SimulateKwargs& k) {
     const double h = k.depth.cast<double>(), a = k.decel.cast<double>();
     if (ValidateDepthDecel(h, a).empty()) return RobotMotion::Decel(h, a);
   }
-  cli::MotionArgs a = MotionArgTexts(k.motion, k.speed, k.detect_force, k.latency, k.brake, k.after,
-                                     k.retract_speed, &FlagText);
   std::optional<ProfileKnots> knots;
-  if (!k.profile.is_none()) {
-    if (IsPath(k.profile)) {
-      a.profile = PathArg(k.profile);
-    } else {
-      a.profile = "(arrays)";  // names them in a refusal ("profile: not used by ...")
-      if (k.motion == "profile") knots = ProfileArrays(k.profile);
-    }
-  }
+  const cli::MotionArgs a = MotionTexts(k, knots);
   return WithKwargNames([&] {
     return cli::ParseMotionFlags(a, FlagText(k.depth), FlagText(k.decel), std::move(knots));
   });

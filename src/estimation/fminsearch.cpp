@@ -4,8 +4,10 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <string_view>
 
 #include "hrimpact/estimation/optimize.hpp"
+#include "util/name_table.hpp"
 
 namespace hrimpact {
 namespace {
@@ -24,7 +26,12 @@ const char* StopMessage(bool converged, bool out_of_evaluations) {
   return "maximum number of iterations reached (MaxIter)";
 }
 
+constexpr auto kTerminationNames =
+    util::MakeNameTable<TerminationType::kFailure>("convergence", "no_convergence", "failure");
+
 }  // namespace
+
+std::string_view TerminationTypeName(TerminationType t) { return kTerminationNames.Name(t); }
 
 OptimResult Fminsearch(const Objective& fun, std::span<const double> x0,
                        const FminsearchOptions& opt) {
@@ -141,7 +148,7 @@ OptimResult Fminsearch(const Objective& fun, std::span<const double> x0,
   r.fval = fv[0];
   r.iterations = itercount;
   r.evaluations = func_evals;
-  r.converged = converged;
+  r.termination = converged ? TerminationType::kConvergence : TerminationType::kNoConvergence;
   r.message = StopMessage(converged, func_evals >= maxfun);
   return r;
 }
