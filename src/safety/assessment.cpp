@@ -217,6 +217,7 @@ json ToJson(const Assessment& a) {
   for (const auto& c : a.criteria) criteria.push_back(CriterionJson(c));
   const Metrics& m = a.metrics;
   const SafetyCriterion* gov = a.governing >= 0 ? &a.criteria[a.governing] : nullptr;
+  const bool decel = a.scenario.robot.kind == MotionKind::kDecel;
   json energy = nullptr;
   if (a.energy)
     energy = {{"transferred", *a.energy},
@@ -234,9 +235,13 @@ json ToJson(const Assessment& a) {
           {"region_name", a.region_name},
           {"site", a.site},
           {"area", Opt(a.area)},
-          {"depth", a.scenario.robot.depth},
-          {"decel", a.scenario.robot.decel},
+          {"motion", std::string(MotionKindName(a.scenario.robot.kind))},
+          // The stop depth and deceleration are the decel motion's inputs; another motion
+          // does not use them, and their defaults would read as the motion judged.
+          {"depth", decel ? json(a.scenario.robot.depth) : json(nullptr)},
+          {"decel", decel ? json(a.scenario.robot.decel) : json(nullptr)},
           {"speed", a.scenario.robot.ContactSpeed()},
+          {"stop_depth", m.stop_depth},
           {"contact", std::string(ContactName(a.scenario.contact))},
           {"t_end", a.scenario.t_end},
           {"status", std::string(SimStatusName(a.status))},

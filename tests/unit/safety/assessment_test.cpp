@@ -276,6 +276,29 @@ TEST(AssessJson, KeysOfTheContract) {
   EXPECT_EQ(j["run"]["truncated"], false);
 }
 
+// A reactive motion's assessment names its motion and the depth it reached; the decel
+// motion's stop depth and deceleration, which it does not use, are null.
+TEST(AssessJson, ReactiveMotionIsNamedAndHasNoDecelInputs) {
+  const ModelParams p(ModelKind::kPmla);
+  SimData ws;
+  Scenario sc = Settled();
+  sc.robot =
+      RobotMotion::Reactive({.speed = 0.25, .detect_force = 25, .latency = 0.01, .brake = 3});
+  sc.contact = Contact::kUnilateral;
+  sc.t_end = SettledEndTime(sc.robot);
+  const Assessment a = Assess(p, sc, Bundled(), {.region = "lower-arm"}, ws);
+  const auto j = nlohmann::json::parse(AssessmentJson(a));
+  EXPECT_EQ(j["motion"], "reactive");
+  EXPECT_TRUE(j["depth"].is_null());
+  EXPECT_TRUE(j["decel"].is_null());
+  EXPECT_GT(j["stop_depth"].get<double>(), 0);
+  EXPECT_EQ(j["stop_depth"].get<double>(), a.metrics.stop_depth);
+  const auto d = nlohmann::json::parse(
+      AssessmentJson(Assess(p, Settled(), Bundled(), {.region = "lower-arm"}, ws)));
+  EXPECT_EQ(d["motion"], "decel");
+  EXPECT_EQ(d["depth"].get<double>(), Settled().robot.depth);
+}
+
 // ---------------------------------------------------------------------- limit search
 
 struct LimitCase {
