@@ -163,10 +163,11 @@ const SimResult& SimulateAt(const ModelParams& params, const Scenario& scenario,
   SimOptions opt = options;
   opt.sampling = Sampling::At(times);
   const SimResult& res = Simulate(params, scenario, opt, data);
-  if (res.status == SimStatus::kOk)
-    out.assign(res.samples.begin(), res.samples.end());
-  else
-    out.clear();
+  // A fit calls this once per experiment and evaluation: the two buffers trade places
+  // instead of the samples being copied, and both keep their capacity for the next run.
+  out.swap(data.result.samples);
+  data.result.samples.clear();
+  if (res.status != SimStatus::kOk) out.clear();
   return res;
 }
 

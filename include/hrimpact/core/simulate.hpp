@@ -193,8 +193,9 @@ std::string ValidateDepthDecel(double depth, double decel);
 std::string ValidateScenario(const Scenario& scenario);
 
 /// Simulate() with Sampling::At(times) (any other sampling in `options` is replaced),
-/// the samples copied to `out`: the form of callers that keep their own sample buffer
-/// (fits, synthetic campaigns, co-simulation). `out` is cleared on failure.
+/// the samples handed to `out` (swapped with the SimData's buffer, not copied; the
+/// result's own samples are left empty): the form of callers that keep their own sample
+/// buffer (fits, synthetic campaigns, co-simulation). `out` is cleared on failure.
 const SimResult& SimulateAt(const ModelParams& params, const Scenario& scenario,
                             const SimOptions& options, SimData& data, std::span<const double> times,
                             std::vector<Sample>& out);
