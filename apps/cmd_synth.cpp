@@ -107,7 +107,9 @@ void RegisterSynth(CLI::App& app) {
           fmt::format("--out {}: holds a campaign already ({}); give --force to "
                       "replace it",
                       a->out, toml.string()));
-    WithFlags([&] { WriteSynthCampaign(a->out, o); }, kSynthFlags);
+    SynthResult r;
+    WithFlags([&] { r = WriteSynthCampaign(a->out, o); }, kSynthFlags);
+    if (!r.ok()) throw CliExit(3, r.message);  // numerical: nothing was written
     std::printf("wrote synthetic %s campaign to %s (seed %llu)\n", a->model.c_str(), a->out.c_str(),
                 static_cast<unsigned long long>(o.seed));
   });

@@ -54,7 +54,7 @@ std::string ExperimentName(double depth, double decel) {
                      fmt::format("{:g}", decel));
 }
 
-std::vector<SynthExperiment> Synthesize(const SynthOptions& o) {
+SynthResult Synthesize(const SynthOptions& o) {
   const ModelKind kind = o.params.kind();
   std::vector<double> depths = o.depths, decels = o.decels;
   if (depths.empty()) {
@@ -111,9 +111,12 @@ std::vector<SynthExperiment> Synthesize(const SynthOptions& o) {
       sc.contact = o.contact;
       sc.t_end = std::max(o.duration, times.back());
       const SimResult& res = SimulateAt(o.params, sc, SimOptions{}, ws, times, samples);
+      if (res.status == SimStatus::kInvalidInput) throw InputError(res.message);
       if (res.status != SimStatus::kOk)
-        throw std::runtime_error(
-            fmt::format("synth: simulation of {} failed: {}", e.name, res.message));
+        return {res.status,
+                fmt::format("simulation of {} failed ({}): {}", e.name, SimStatusName(res.status),
+                            res.message),
+                {}};
       const double t_peak = res.metrics.t_peak_force;
       std::string csv = kind == ModelKind::kPmla ? "t,force,omega,disp\n" : "t,force,vel,disp\n";
       csv.reserve(samples.size() * 48);
@@ -136,7 +139,7 @@ std::vector<SynthExperiment> Synthesize(const SynthOptions& o) {
       out.push_back(std::move(e));
     }
   }
-  return out;
+  return {SimStatus::kOk, "", std::move(out)};
 }
 
 std::string SynthCampaignToml(const SynthOptions& o, const std::vector<SynthExperiment>& exps) {
@@ -174,14 +177,16 @@ std::string SynthCampaignToml(const SynthOptions& o, const std::vector<SynthExpe
   return t;
 }
 
-void WriteSynthCampaign(const std::string& dir, const SynthOptions& o) {
+SynthResult WriteSynthCampaign(const std::string& dir, const SynthOptions& o) {
   // The campaign appears whole or not at all: written into a fresh folder, swapped in.
   OutputFolder folder(dir, "out_dir");
-  const auto exps = Synthesize(o);
+  SynthResult r = Synthesize(o);
+  if (!r.ok()) return r;  // the fresh folder is removed, DIR untouched
   const std::filesystem::path tmp(folder.path());
-  for (const auto& e : exps) WriteFileAtomic((tmp / (e.name + ".csv")).string(), e.csv);
-  WriteFileAtomic((tmp / "campaign.toml").string(), SynthCampaignToml(o, exps));
+  for (const auto& e : r.experiments) WriteFileAtomic((tmp / (e.name + ".csv")).string(), e.csv);
+  WriteFileAtomic((tmp / "campaign.toml").string(), SynthCampaignToml(o, r.experiments));
   folder.Commit();
+  return r;
 }
 
 }  // namespace hrimpact

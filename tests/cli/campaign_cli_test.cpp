@@ -49,7 +49,7 @@ TEST(CampaignTest, ImplausibleScalesSignsAndRatesWarn) {
     o.depths = {0.02};
     o.decels = {3};
     const auto n = TempDir("campaign_sign");
-    WriteSynthCampaign(n.string(), o);
+    ASSERT_TRUE(WriteSynthCampaign(n.string(), o).ok());
     std::string toml;
     {
       std::ifstream in(n / "campaign.toml");

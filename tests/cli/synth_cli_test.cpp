@@ -1,6 +1,8 @@
-// hrimpact synth: byte-identical output for one seed, an existing campaign kept unless --force.
+// hrimpact synth: byte-identical output for one seed, an existing campaign kept unless --force,
+// a failed simulation exit 3.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "cli_support.hpp"
@@ -48,6 +50,22 @@ TEST(SynthTest, OutRefusesAnExistingCampaignUnlessForce) {
   EXPECT_EQ(Slurp(d / "campaign.toml").rfind("# measured", 0), 0u);
   ASSERT_EQ(testing::RunCli(args + " --seed 9 --force").code, 0);
   EXPECT_EQ(Slurp(d / "campaign.toml").find("# measured"), std::string::npos);
+}
+
+// A simulation that cannot meet its tolerance is a numerical failure (exit 3, one line naming
+// the experiment, the cause and the time), not an internal error; no campaign is written.
+TEST(SynthTest, FailedSimulationExitsThreeAndWritesNothing) {
+  const auto d = testing::TempDir("synth_fail");
+  const auto out = d / "camp";
+  const auto r = testing::RunCli(
+      "synth --model pmla --set Kr=1e11 --depths 20mm --decels 3 --out " + out.string());
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_EQ(r.err.rfind("hrimpact: simulation of h20_a3 failed (too_many_steps): ", 0), 0u)
+      << r.err;
+  EXPECT_NE(r.err.find("at t = "), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_TRUE(std::filesystem::is_empty(d));  // no temporary folder left either
 }
 
 }  // namespace

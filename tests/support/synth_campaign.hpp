@@ -3,6 +3,7 @@
 #pragma once
 
 #include <initializer_list>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -36,7 +37,8 @@ inline SynthOptions SynthOf(const ModelParams& params, unsigned seed, bool one, 
 /// `o` written into the fresh temp folder `name` and loaded.
 inline Campaign SynthCampaign(const std::string& name, const SynthOptions& o) {
   const auto d = TempDir(name);
-  WriteSynthCampaign(d.string(), o);
+  const SynthResult r = WriteSynthCampaign(d.string(), o);
+  if (!r.ok()) throw std::runtime_error(r.message);  // a test's own options: a bug
   return LoadCampaign(d.string());
 }
 

@@ -47,9 +47,18 @@ struct SynthExperiment {
   std::string csv;
 };
 
-/// Generates the experiments (deterministic for a seed). Throws InputError on bad options,
-/// std::runtime_error if a simulation fails.
-std::vector<SynthExperiment> Synthesize(const SynthOptions& options);
+/// The experiments, or the simulation that failed (a numerical outcome, not an exception).
+struct SynthResult {
+  SimStatus status = SimStatus::kOk;  ///< the first failed simulation's; kOk: all ran
+  /// status != kOk: "simulation of h20_a3 failed (STATUS): CAUSE at t = T s".
+  std::string message;
+  std::vector<SynthExperiment> experiments;  ///< empty unless status is kOk
+  bool ok() const { return status == SimStatus::kOk; }
+};
+
+/// Generates the experiments (deterministic for a seed). Throws InputError on bad options
+/// (a simulation refusing its input included); a failed simulation is the result's status.
+[[nodiscard]] SynthResult Synthesize(const SynthOptions& options);
 
 /// The campaign.toml text describing `experiments` (marked synthetic, with the true
 /// parameters and the generator's settings in [meta]).
@@ -57,7 +66,8 @@ std::string SynthCampaignToml(const SynthOptions& options,
                               const std::vector<SynthExperiment>& experiments);
 
 /// Writes DIR/campaign.toml and DIR/<name>.csv (creates DIR; files written atomically).
-void WriteSynthCampaign(const std::string& dir, const SynthOptions& options);
+/// A failed simulation writes nothing and is the returned status.
+[[nodiscard]] SynthResult WriteSynthCampaign(const std::string& dir, const SynthOptions& options);
 
 /// Experiment name "h20_a3" for depth [m] and deceleration [m/s^2].
 std::string ExperimentName(double depth, double decel);

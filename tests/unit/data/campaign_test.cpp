@@ -119,9 +119,9 @@ TEST(CampaignTest, AlignmentRecoversContactWithinOneSample) {
     o.duration = 0.15;
     o.seed = rng();
     const auto d = TempDir("align" + std::to_string(trial));
-    WriteSynthCampaign(d.string(), o);
+    ASSERT_TRUE(WriteSynthCampaign(d.string(), o).ok());
     const Campaign c = LoadCampaign(d.string());
-    const auto exps = Synthesize(o);
+    const auto exps = Synthesize(o).experiments;
     ASSERT_EQ(c.experiments.size(), exps.size());
     for (std::size_t i = 0; i < exps.size(); ++i) {
       const Experiment& e = c.experiments[i];

@@ -23,7 +23,7 @@ TEST(ValidateTest, TrueParametersOnCleanDataGiveTinyErrors) {
   o.decels = {2, 4};
   o.noise_force = o.noise_vel = o.noise_disp = 0;
   const auto d = testing::TempDir("validate_clean");
-  WriteSynthCampaign(d.string(), o);
+  ASSERT_TRUE(WriteSynthCampaign(d.string(), o).ok());
   const Campaign c = LoadCampaign(d.string());
   const ValidationReport r = Validate(c, o.params, {"h10_a2"});
   ASSERT_EQ(r.rows.size(), 4u);
