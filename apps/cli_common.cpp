@@ -141,6 +141,34 @@ double RequireNonNegative(double v, const std::string& flag) {
   return v;
 }
 
+double CheckRtol(double v, const std::string& flag) {
+  if (!(v > 0 && v < 1)) throw InputError(fmt::format("{}: must be in (0, 1) (got {})", flag, v));
+  if (v < 1e-13)
+    throw InputError(
+        fmt::format("{}: {} is below what double precision can meet (>= 1e-13)", flag, v));
+  return v;
+}
+
+void AddRenderFlags(CLI::App* cmd, RenderFlags& r, std::string_view force_max_default) {
+  cmd->add_option("--haptic-scale", r.haptic_scale,
+                  "haptic scale kappa of the render force, in (0, 1] (default 1)");
+  cmd->add_option("--force-max", r.force_max,
+                  fmt::format("render force limit F_max (20N; default {})", force_max_default));
+  cmd->add_option("--rtol", r.rtol, "relative tolerance (default 1e-8)");
+}
+
+void ApplyRenderFlags(const RenderFlags& r, double& haptic_scale, double& force_max, double& rtol) {
+  if (!r.haptic_scale.empty()) {
+    haptic_scale = ParseNumber(r.haptic_scale, "--haptic-scale");
+    if (!(haptic_scale > 0 && haptic_scale <= 1))
+      throw InputError(fmt::format("--haptic-scale: must be in (0, 1] (got {})", r.haptic_scale));
+  }
+  if (!r.force_max.empty())
+    force_max =
+        RequirePositive(ParseQuantity(r.force_max, Quantity::kForce, "--force-max"), "--force-max");
+  if (!r.rtol.empty()) rtol = CheckRtol(ParseNumber(r.rtol, "--rtol"));
+}
+
 std::uint64_t ParseSeedFlag(const std::string& text, const std::string& flag) {
   std::uint64_t v = 0;
   const char* end = text.data() + text.size();
@@ -253,6 +281,30 @@ std::string FieldsToFlags(const std::string& message, std::span<const FieldFlag>
       }
     }
   return out;
+}
+
+void AddModelFlags(CLI::App* cmd, ModelFlags& m, std::string_view role) {
+  cmd->add_option("--model", m.model, "pmla | human")->required();
+  cmd->add_option("--params", m.params, fmt::format("{} file (TOML), see `hrimpact params`", role));
+  cmd->add_option("--set", m.sets, fmt::format("override a {}: NAME=VALUE (repeatable)", role));
+  cmd->add_option("--contact", m.contact, "bilateral (default, the paper's) | unilateral");
+}
+
+CLI::App* AddCampaignCommand(CLI::App& app, const std::string& name, const std::string& about,
+                             CampaignFlags& c) {
+  CLI::App* cmd = app.add_subcommand(name, about);
+  cmd->add_option("--campaign", c.campaign, "campaign folder (campaign.toml + CSVs)")->required();
+  cmd->add_option("--contact", c.contact, "bilateral (default) | unilateral");
+  cmd->add_option("--filter-hz", c.filter_hz, "zero-phase low-pass of the measurements [Hz]");
+  return cmd;
+}
+
+void AddIsoFlags(CLI::App* cmd, IsoFlags& f, const std::string& region_help, bool required) {
+  cmd->add_option("--region", f.region, region_help)->required(required);
+  cmd->add_option("--area", f.area, "contact area A [cm^2] (adds the pressure limit)");
+  cmd->add_option("--site", f.site, "specific area of the region (default: lowest pressure)");
+  cmd->add_option("--iso-data", f.iso_data,
+                  "ISO/TS 15066 body-model data file (TOML; default: the bundled iso15066.toml)");
 }
 
 void AddOptions(CLI::App* cmd, std::initializer_list<OptionSpec> options) {

@@ -34,12 +34,49 @@ Contact ParseContactFlag(const std::string& text);
 ModelParams LoadModelParams(ModelKind kind, const std::string& params_file,
                             const std::vector<std::string>& sets);
 
+/// The model flags of a command that simulates one model: --model (required), --params,
+/// --set NAME=VALUE (repeatable) and --contact. A command's arguments derive from it.
+struct ModelFlags {
+  std::string model, params, contact = "bilateral";
+  std::vector<std::string> sets;
+
+  ModelKind Kind() const { return ParseModelFlag(model); }
+  /// The defaults of Kind(), then --params, then each --set.
+  ModelParams Params() const { return LoadModelParams(Kind(), params, sets); }
+  Contact ContactLaw() const { return ParseContactFlag(contact); }
+};
+/// Adds the four flags to `cmd`; `role` names the parameters in the help ("true parameter":
+/// synth's, from which the data are simulated).
+void AddModelFlags(CLI::App* cmd, ModelFlags& m, std::string_view role = "parameter");
+
 /// CSV of the samples with the model's columns (header row; mode columns as integers).
 std::string SamplesCsv(ModelKind kind, const std::vector<Sample>& samples);
 
 /// Loads --campaign DIR with the optional zero-phase low-pass --filter-hz (0: none);
 /// prints the campaign's plausibility warnings to stderr.
 Campaign LoadCampaignFlag(const std::string& dir, double filter_hz);
+
+/// The campaign flags of fit and validate: --campaign DIR (required), --contact (the
+/// law the campaign is simulated with) and --filter-hz. A command's arguments derive from it.
+struct CampaignFlags {
+  std::string campaign, contact = "bilateral";
+  double filter_hz = 0;
+
+  Campaign Load() const { return LoadCampaignFlag(campaign, filter_hz); }
+  Contact ContactLaw() const { return ParseContactFlag(contact); }
+};
+/// The subcommand `name` of `app` over one campaign, with `c`'s flags added first.
+CLI::App* AddCampaignCommand(CLI::App& app, const std::string& name, const std::string& about,
+                             CampaignFlags& c);
+
+/// The ISO/TS 15066 limit flags: --region, --area, --site and --iso-data. A command's
+/// arguments derive from it.
+struct IsoFlags {
+  std::string region, area, site, iso_data;
+};
+/// Adds --region (with the command's help; required when `required`), --area, --site and
+/// --iso-data.
+void AddIsoFlags(CLI::App* cmd, IsoFlags& f, const std::string& region_help, bool required);
 
 /// The files a campaign was read from: campaign.toml and every experiment's CSV (for
 /// RefuseOutputIsInput).
@@ -78,6 +115,20 @@ std::optional<double> ParseArea(const std::string& text, const std::string& flag
 
 /// A value that must be finite and >= 0 (noise levels, filter frequencies).
 double RequireNonNegative(double v, const std::string& flag);
+
+/// --rtol: in (0, 1) and at least 1e-13 (what double precision can meet).
+double CheckRtol(double v, const std::string& flag = "--rtol");
+
+/// The render flags of rt and fmu, as given (empty: the library's default): --haptic-scale
+/// kappa and --force-max F_max of the render force min(F_max, max(0, kappa F)), and --rtol.
+struct RenderFlags {
+  std::string haptic_scale, force_max, rtol;
+};
+/// Adds the three flags; `force_max_default` is said in the help ("none", "1e6").
+void AddRenderFlags(CLI::App* cmd, RenderFlags& r, std::string_view force_max_default);
+/// Sets each given flag's value (kappa in (0, 1], F_max > 0 with a force unit allowed, rtol
+/// as CheckRtol); throws InputError naming the flag.
+void ApplyRenderFlags(const RenderFlags& r, double& haptic_scale, double& force_max, double& rtol);
 
 /// --seed: a non-negative integer below 2^64 given as text (CLI11 would wrap "-1").
 std::uint64_t ParseSeedFlag(const std::string& text, const std::string& flag = "--seed");
@@ -129,7 +180,9 @@ void WithFlags(F&& f, std::span<const FieldFlag> command = {}) {
 /// without a value) and its help.
 struct OptionSpec {
   const char* flag;
-  std::variant<std::string*, std::vector<std::string>*, double*, long*, unsigned*, bool*> target;
+  std::variant<std::string*, std::vector<std::string>*, double*, int*, long*, unsigned*,
+               std::uint64_t*, bool*>
+      target;
   const char* help;
 };
 /// Adds the table's options to `cmd` in order (the order of its --help).

@@ -15,11 +15,10 @@
 namespace hrimpact::cli {
 
 namespace {
-struct FitArgs {
-  std::string campaign, train, fit, start, method = "robust", criterion = "normalized", weights,
-                                           output, space = "log", contact = "bilateral";
+struct FitArgs : CampaignFlags {
+  std::string train, fit, start, method = "robust", criterion = "normalized", weights, output,
+                                 space = "log";
   long max_evals = 0;
-  double filter_hz = 0;
   unsigned seed = 1;
   bool json = false, quiet = false;
 };
@@ -48,7 +47,7 @@ FitOptions FitOptionsFromArgs(const FitArgs& a) {
   if (a.space != "log" && a.space != "linear")
     throw InputError(fmt::format("--space: '{}' (expected log or linear)", a.space));
   o.log_space = a.space == "log";
-  o.contact = ParseContactFlag(a.contact);
+  o.contact = a.ContactLaw();
   if (a.max_evals < 0) throw InputError("--max-evals: must be > 0");
   o.max_evals = a.max_evals;
   o.seed = a.seed;
@@ -64,10 +63,9 @@ constexpr FieldFlag kFitFlags[] = {
 }  // namespace
 
 void RegisterFit(CLI::App& app) {
-  auto* cmd =
-      app.add_subcommand("fit", "Estimate model parameters from a campaign (docs/model.md §6)");
   auto a = std::make_shared<FitArgs>();
-  cmd->add_option("--campaign", a->campaign, "campaign folder (campaign.toml + CSVs)")->required();
+  CLI::App* cmd = AddCampaignCommand(
+      app, "fit", "Estimate model parameters from a campaign (docs/model.md §6)", *a);
   AddOptions(
       cmd,
       {{"--train", &a->train,
@@ -78,15 +76,13 @@ void RegisterFit(CLI::App& app) {
        {"--criterion", &a->criterion, "normalized (default) | paper"},
        {"--weights", &a->weights, "wv,wf,wd,rho1,rho2,rho3 (override the preset's)"},
        {"--space", &a->space, "log (default) | linear: coordinates of the search"},
-       {"--contact", &a->contact, "bilateral (default) | unilateral"},
        {"--max-evals", &a->max_evals, "criterion evaluation budget (default: the method's)"},
-       {"--filter-hz", &a->filter_hz, "zero-phase low-pass of the measurements [Hz]"},
        {"--seed", &a->seed, "seed of the multi-start / mlsl sampling (default 1)"},
        {"--output", &a->output, "write the fitted parameter file (TOML)"},
        {"--json", &a->json, "print the result as one JSON object"},
        {"--quiet", &a->quiet, "no progress on stderr"}});
   cmd->callback([a] {
-    const Campaign c = LoadCampaignFlag(a->campaign, a->filter_hz);
+    const Campaign c = a->Load();
     {
       std::vector<std::string> inputs = CampaignFiles(c);
       inputs.push_back(a->start);

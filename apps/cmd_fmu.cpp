@@ -15,12 +15,10 @@
 namespace hrimpact::cli {
 namespace {
 
-struct FmuArgs {
-  std::string model, motion = "decel", params, contact = "bilateral", out;
-  std::vector<std::string> sets;
+struct FmuArgs : ModelFlags, RenderFlags {
+  std::string motion = "decel", out;
   std::string depth, decel;
   MotionArgs m;  // the reactive flags' texts (and --speed)
-  std::string haptic_scale, force_max, rtol;
 };
 
 // The FMU binary (target hrimpact_fmu): beside this executable in a build tree, else
@@ -60,28 +58,23 @@ void ApplyMotionFlags(const FmuArgs& a, FmuConfig& c) {
 void RegisterFmu(CLI::App& app) {
   auto* cmd = app.add_subcommand("fmu", "Write an FMI 2.0 co-simulation FMU of an impact model");
   auto a = std::make_shared<FmuArgs>();
-  cmd->add_option("--model", a->model, "pmla | human")->required();
-  cmd->add_option("--motion", a->motion,
-                  "driven (inputs s, v) | decel (default) | reactive: the robot's motion");
-  cmd->add_option("--params", a->params, "parameter file (TOML), see `hrimpact params`");
-  cmd->add_option("--set", a->sets, "override a parameter: NAME=VALUE (repeatable)");
-  cmd->add_option("--contact", a->contact, "bilateral (default, the paper's) | unilateral");
-  cmd->add_option("--depth", a->depth, "decel: stop depth h (20mm, 0.02 [m])");
-  cmd->add_option("--decel", a->decel, "decel: deceleration a [m/s^2]");
-  cmd->add_option("--speed", a->m.speed,
-                  "decel: contact speed instead of --depth; reactive: speed [m/s]");
-  cmd->add_option("--detect-force", a->m.detect_force, "reactive: detection threshold [N]");
-  cmd->add_option("--latency", a->m.latency, "reactive: reaction latency [s] (10ms)");
-  cmd->add_option("--brake", a->m.brake, "reactive: braking deceleration [m/s^2]");
-  cmd->add_option("--after", a->m.after, "reactive: hold (default) | retract");
-  cmd->add_option("--retract-speed", a->m.retract_speed, "reactive: retract speed [m/s]");
-  cmd->add_option("--haptic-scale", a->haptic_scale, "render force scale in (0, 1] (default 1)");
-  cmd->add_option("--force-max", a->force_max, "render force limit [N] (default 1e6)");
-  cmd->add_option("--rtol", a->rtol, "relative tolerance (default 1e-8)");
+  AddModelFlags(cmd, *a);
   cmd->add_option("--out", a->out, "the FMU file to write (FILE.fmu)")->required();
+  AddOptions(cmd, {{"--motion", &a->motion,
+                    "driven (inputs s, v) | decel (default) | reactive: the robot's motion"},
+                   {"--depth", &a->depth, "decel: stop depth h (20mm, 0.02 [m])"},
+                   {"--decel", &a->decel, "decel: deceleration a [m/s^2]"},
+                   {"--speed", &a->m.speed,
+                    "decel: contact speed instead of --depth; reactive: speed [m/s]"},
+                   {"--detect-force", &a->m.detect_force, "reactive: detection threshold [N]"},
+                   {"--latency", &a->m.latency, "reactive: reaction latency [s] (10ms)"},
+                   {"--brake", &a->m.brake, "reactive: braking deceleration [m/s^2]"},
+                   {"--after", &a->m.after, "reactive: hold (default) | retract"},
+                   {"--retract-speed", &a->m.retract_speed, "reactive: retract speed [m/s]"}});
+  AddRenderFlags(cmd, *a, "1e6");
   cmd->callback([a] {
     FmuConfig c;
-    c.params = LoadModelParams(ParseModelFlag(a->model), a->params, a->sets);
+    c.params = a->Params();
     const auto motion = ParseFmuMotion(a->motion);
     if (!motion)
       throw InputError(
@@ -89,10 +82,8 @@ void RegisterFmu(CLI::App& app) {
                       "reactive)",
                       a->motion));
     c.motion = *motion;
-    c.contact = ParseContactFlag(a->contact);
-    if (!a->haptic_scale.empty()) c.haptic_scale = ParseNumber(a->haptic_scale, "--haptic-scale");
-    if (!a->force_max.empty()) c.force_max = ParseNumber(a->force_max, "--force-max", "N");
-    if (!a->rtol.empty()) c.rtol = ParseNumber(a->rtol, "--rtol");
+    c.contact = a->ContactLaw();
+    ApplyRenderFlags(*a, c.haptic_scale, c.force_max, c.rtol);
     ApplyMotionFlags(*a, c);
     if (std::filesystem::path(a->out).extension() != ".fmu")
       throw InputError(fmt::format("--out: '{}' must end in .fmu", a->out));

@@ -23,12 +23,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct ReportArgs {
+struct ReportArgs : IsoFlags {
+  ReportArgs() { region = "lower-arm"; }
   std::vector<std::string> campaigns, params, fits, truths, subjects, titles, trains, figures;
   std::vector<std::string> links;
   std::vector<std::string> sweeps;
-  std::string out, title = "hrimpact report", intro, commands_file, gnuplot, iso_file;
-  std::string region = "lower-arm", area, site;
+  std::string out, title = "hrimpact report", intro, commands_file, gnuplot;
   bool no_png = false;
   // The robot motion judged with each section's parameters (none unless given).
   MotionArgs motion;
@@ -95,12 +95,8 @@ void AddReportFlags(CLI::App* cmd, ReportArgs& a) {
   cmd->add_option("--link", a.links, "TEXT=HREF: a link in the navigation bar (repeatable)");
   cmd->add_option("--commands", a.commands_file,
                   "text file of the commands that produced the inputs (shown in the report)");
-  cmd->add_option("--iso-data", a.iso_file, "ISO/TS 15066 body-model file (default: bundled)");
-  cmd->add_option("--region", a.region,
-                  "ISO/TS 15066 body region of the maps' limit contours (default lower-arm)");
-  cmd->add_option("--area", a.area,
-                  "contact area [cm^2]: the maps also draw the pressure limit's force p*A");
-  cmd->add_option("--site", a.site, "specific area of the region (default: lowest pressure)");
+  AddIsoFlags(cmd, a, "ISO/TS 15066 body region of the maps' limit contours (default lower-arm)",
+              false);
   cmd->add_option("--gnuplot", a.gnuplot,
                   "gnuplot executable (default: $HRIMPACT_GNUPLOT or gnuplot)");
   cmd->add_flag("--no-png", a.no_png, "write SVG figures only");
@@ -138,7 +134,7 @@ std::string ReproduceCommand(const ReportArgs& a) {
       {"--intro", one(a.intro)},
       {"--link", a.links},
       {"--commands", one(a.commands_file)},
-      {"--iso-data", one(a.iso_file)},
+      {"--iso-data", one(a.iso_data)},
       {"--region", one(a.region, "lower-arm")},
       {"--area", one(a.area)},
       {"--site", one(a.site)},
@@ -237,7 +233,7 @@ void RunReport(const ReportArgs& a) {
       throw InputError(fmt::format("--link: expected TEXT=HREF (got '{}')", l));
     in.links.emplace_back(l.substr(0, eq), l.substr(eq + 1));
   }
-  in.iso_file = a.iso_file;
+  in.iso_file = a.iso_data;
   in.iso_region = a.region;
   in.iso_area = ParseArea(a.area);
   in.iso_site = a.site;

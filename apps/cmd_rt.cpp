@@ -31,9 +31,8 @@ namespace {
 volatile std::sig_atomic_t g_stop = 0;
 extern "C" void OnSigint(int) { g_stop = 1; }
 
-struct RtArgs {
-  std::string model, params, contact = "bilateral", udp, scale = "1", force_max, rtol = "1e-8";
-  std::vector<std::string> sets;
+struct RtArgs : ModelFlags, RenderFlags {
+  std::string udp;
 };
 
 // One tick's text `t,s[,v]`: false when malformed (the reason in `why`).
@@ -210,26 +209,15 @@ void RegisterRt(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "rt", "Real-time session: ticks t,s[,v] from stdin or UDP in, force and state out");
   auto a = std::make_shared<RtArgs>();
-  cmd->add_option("--model", a->model, "pmla | human")->required();
-  cmd->add_option("--params", a->params, "parameter file (TOML)");
-  cmd->add_option("--set", a->sets, "override a parameter: NAME=VALUE (repeatable)");
-  cmd->add_option("--contact", a->contact, "bilateral (default; start at s = 0) | unilateral");
-  cmd->add_option("--haptic-scale", a->scale, "haptic scale kappa in (0, 1] (default 1)");
-  cmd->add_option("--force-max", a->force_max, "device force limit F_max (20N; default none)");
-  cmd->add_option("--rtol", a->rtol, "relative tolerance (default 1e-8)");
+  AddModelFlags(cmd, *a);
+  AddRenderFlags(cmd, *a, "none");
   cmd->add_option("--udp", a->udp, "HOST:PORT: one datagram per tick, replied to the sender");
   cmd->callback([a] {
-    const ModelKind kind = ParseModelFlag(a->model);
+    const ModelKind kind = a->Kind();
     RealtimeConfig cfg;
-    cfg.params = LoadModelParams(kind, a->params, a->sets);
-    cfg.contact = ParseContactFlag(a->contact);
-    cfg.haptic_scale = ParseNumber(a->scale, "--haptic-scale");
-    if (!(cfg.haptic_scale > 0 && cfg.haptic_scale <= 1))
-      throw InputError(fmt::format("--haptic-scale: must be in (0, 1] (got {})", a->scale));
-    if (!a->force_max.empty())
-      cfg.force_max = RequirePositive(ParseQuantity(a->force_max, Quantity::kForce, "--force-max"),
-                                      "--force-max");
-    cfg.options.rtol = ParseNumber(a->rtol, "--rtol");
+    cfg.params = a->Params();
+    cfg.contact = a->ContactLaw();
+    ApplyRenderFlags(*a, cfg.haptic_scale, cfg.force_max, cfg.options.rtol);
     Bridge b{kind, RealtimeSession(cfg)};
     b.us.reserve(1 << 16);
     struct sigaction sa {};

@@ -30,10 +30,9 @@ json Opt(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); 
 std::string Pct(double margin) { return fmt::format("{:+.1f} %", margin); }
 
 // Flags shared by assess and limit.
-struct ModelArgs {
-  std::string model, decel, region, area, site, params, iso_data, contact = "bilateral";
+struct ModelArgs : ModelFlags, IsoFlags {
+  std::string decel;
   MotionArgs motion;
-  std::vector<std::string> sets;
   std::string t_end;
   const CLI::Option* t_end_flag = nullptr;
   bool json = false, allow_other_region = false, fail_exit = false;
@@ -48,27 +47,19 @@ struct ModelArgs {
   }
 };
 
-void AddModelFlags(CLI::App* cmd, ModelArgs& a) {
-  cmd->add_option("--model", a.model, "pmla | human")->required();
+void AddJudgedFlags(CLI::App* cmd, ModelArgs& a) {
+  AddModelFlags(cmd, a);
   cmd->add_option("--decel", a.decel, "decel: deceleration a after contact [m/s^2]");
   AddMotionFlags(cmd, a.motion);
-  cmd->add_option("--contact", a.contact, "bilateral (default, the paper's) | unilateral");
-  cmd->add_option("--region", a.region, "ISO/TS 15066 body region (see `hrimpact iso regions`)")
-      ->required();
-  cmd->add_option("--area", a.area, "contact area A [cm^2] (adds the pressure limits)");
-  cmd->add_option("--site", a.site, "specific area of the region (default: lowest pressure)");
-  cmd->add_option("--params", a.params, "parameter file (TOML), see `hrimpact params`");
-  cmd->add_option("--set", a.sets, "override a parameter: NAME=VALUE (repeatable)");
+  AddIsoFlags(cmd, a, "ISO/TS 15066 body region (see `hrimpact iso regions`)", true);
   a.t_end_flag = cmd->add_option("--t-end", a.t_end,
                                  "end time [s] (default: the robot's stop + 0.5 s settling, at "
                                  "least 0.5 s); F(t_end) is the clamping force");
-  cmd->add_option("--iso-data", a.iso_data,
-                  "ISO/TS 15066 body-model data file (TOML; default: the bundled iso15066.toml)");
-  cmd->add_flag(
-      "--allow-other-region", a.allow_other_region,
-      "judge a region other than lower-arm with the forearm models (the verdict says so)");
-  cmd->add_flag("--fail-exit", a.fail_exit, "exit with code 1 unless the verdict is PASS");
-  cmd->add_flag("--json", a.json, "print the result as one JSON object");
+  AddOptions(cmd,
+             {{"--allow-other-region", &a.allow_other_region,
+               "judge a region other than lower-arm with the forearm models (the verdict says so)"},
+              {"--fail-exit", &a.fail_exit, "exit with code 1 unless the verdict is PASS"},
+              {"--json", &a.json, "print the result as one JSON object"}});
 }
 
 // --fail-exit: the verdict as the exit code, after the output.
@@ -81,8 +72,8 @@ IsoData LoadIso(const std::string& path) {
 }
 
 // ----------------------------------------------------------------------------- iso speed
-struct SpeedArgs {
-  std::string region, robot_mass, payload = "0", area, site, contact = "transient", iso_data;
+struct SpeedArgs : IsoFlags {
+  std::string robot_mass, payload = "0", contact = "transient";
   bool json = false;
 };
 
@@ -264,15 +255,15 @@ std::string MotionText(const RobotMotion& robot, const Metrics& m) {
 }
 
 void RunAssess(const AssessArgs& a) {
-  const ModelKind kind = ParseModelFlag(a.model);
+  const ModelKind kind = a.Kind();
   Scenario sc;
   sc.robot = ParseMotionFlags(a.motion, a.depth, a.decel);
-  sc.contact = ParseContactFlag(a.contact);
+  sc.contact = a.ContactLaw();
   sc.t_end = EndTimeOrSettled(a.t_end_flag->count() > 0, a.t_end, sc.robot);
   const AssessOptions opt = a.Options();
   const IsoData iso = LoadIso(a.iso_data);
   (void)ResolveRegion(iso, opt);  // bad region/site/area: fail before loading parameters
-  const ModelParams params = LoadModelParams(kind, a.params, a.sets);
+  const ModelParams params = a.Params();
 
   SimData ws;
   const Assessment as = Assess(params, sc, iso, opt, ws);
@@ -374,7 +365,7 @@ std::string LimitSpeedText(const LimitResult& lr) {
 }
 
 void RunLimit(const LimitArgs& a) {
-  const ModelKind kind = ParseModelFlag(a.model);
+  const ModelKind kind = a.Kind();
   Scenario sc;
   LimitOptions lim;
   const MotionKind motion = LimitSetup(a.motion, a.decel, a.max_depth, a.max_speed, a.contact,
@@ -382,7 +373,7 @@ void RunLimit(const LimitArgs& a) {
   const AssessOptions opt = a.Options();
   const IsoData iso = LoadIso(a.iso_data);
   (void)ResolveRegion(iso, opt);
-  const ModelParams params = LoadModelParams(kind, a.params, a.sets);
+  const ModelParams params = a.Params();
 
   SimData ws;
   const bool by_speed = motion == MotionKind::kReactive;
@@ -435,15 +426,13 @@ void RegisterSafety(CLI::App& app) {
     auto* cmd =
         iso->add_subcommand("speed", "Permissible relative speed (ISO/TS 15066 spring-mass model)");
     auto a = std::make_shared<SpeedArgs>();
-    cmd->add_option("--region", a->region, "body region (see `hrimpact iso regions`)")->required();
+    AddIsoFlags(cmd, *a, "body region (see `hrimpact iso regions`)", true);
     cmd->add_option("--robot-mass", a->robot_mass, "total mass M of the moving robot parts [kg]")
         ->required();
-    cmd->add_option("--payload", a->payload, "effective payload incl. tool m_L [kg] (default 0)");
-    cmd->add_option("--area", a->area, "contact area A [cm^2] (adds the pressure limit)");
-    cmd->add_option("--site", a->site, "specific area (default: the lowest pressure)");
-    cmd->add_option("--contact", a->contact, "transient (default) | quasi-static");
-    cmd->add_option("--iso-data", a->iso_data, "body-model data file (default: bundled)");
-    cmd->add_flag("--json", a->json, "print one JSON object");
+    AddOptions(cmd,
+               {{"--payload", &a->payload, "effective payload incl. tool m_L [kg] (default 0)"},
+                {"--contact", &a->contact, "transient (default) | quasi-static"},
+                {"--json", &a->json, "print one JSON object"}});
     cmd->callback([a] { WithFlags([&] { RunIsoSpeed(*a); }); });
   }
   {
@@ -459,10 +448,8 @@ void RegisterSafety(CLI::App& app) {
     auto* cmd = app.add_subcommand(
         "assess", "Simulate one impact and judge it against ISO/TS 15066 limits (PASS/FAIL)");
     auto a = std::make_shared<AssessArgs>();
-    AddModelFlags(cmd, *a);
-    cmd->add_option("--depth", a->depth, "stop depth h (20mm, 2cm, 0.02m or 0.02 [m])");
-    cmd->add_option("--speed", a->motion.speed,
-                    "contact speed V [m/s] (decel: instead of --depth, h = V^2/(2a); reactive)");
+    AddJudgedFlags(cmd, *a);
+    AddDepthSpeedFlags(cmd, a->depth, a->motion);
     cmd->callback([a] { WithFlags([&] { RunAssess(*a); }); });
   }
   {
@@ -471,7 +458,7 @@ void RegisterSafety(CLI::App& app) {
         "Largest stop depth (decel) or contact speed (reactive) whose full ISO/TS 15066 verdict "
         "(transient and quasi-static) is PASS");
     auto a = std::make_shared<LimitArgs>();
-    AddModelFlags(cmd, *a);
+    AddJudgedFlags(cmd, *a);
     cmd->add_option("--max-depth", a->max_depth, "upper end of the search (default 50mm)");
     cmd->add_option("--max-speed", a->max_speed,
                     "decel: upper end as a contact speed V [m/s] instead, h = V^2/(2a); "

@@ -29,10 +29,9 @@ void RegisterParams(CLI::App& app) {
 }
 
 namespace {
-struct SimulateArgs {
-  std::string model, depth, decel, params, contact = "bilateral", output;
+struct SimulateArgs : ModelFlags {
+  std::string depth, decel, output;
   MotionArgs motion;
-  std::vector<std::string> sets;
   std::string t_end = "0.5", dt = "1ms";
   double rtol = 1e-8;
   bool metrics_json = false;
@@ -43,36 +42,26 @@ struct SimulateArgs {
 void RegisterSimulate(CLI::App& app) {
   auto* cmd = app.add_subcommand("simulate", "Simulate one impact and report metrics / samples");
   auto a = std::make_shared<SimulateArgs>();
-  cmd->add_option("--model", a->model, "pmla | human")->required();
-  cmd->add_option("--depth", a->depth, "stop depth h (20mm, 2cm, 0.02m or 0.02 [m])");
-  cmd->add_option("--speed", a->motion.speed,
-                  "contact speed V [m/s] (decel: instead of --depth, h = V^2/(2a); reactive)");
+  AddModelFlags(cmd, *a);
+  AddDepthSpeedFlags(cmd, a->depth, a->motion);
   cmd->add_option("--decel", a->decel, "decel: deceleration a [m/s^2]");
   AddMotionFlags(cmd, a->motion);
-  cmd->add_option("--params", a->params, "parameter file (TOML), see `hrimpact params`");
-  cmd->add_option("--set", a->sets, "override a parameter: NAME=VALUE (repeatable)");
-  cmd->add_option("--contact", a->contact, "bilateral (default, the paper's) | unilateral");
   a->t_end_flag = cmd->add_option("--t-end", a->t_end,
                                   "end time (500ms, 0.5s or 0.5 [s]; default: the robot's stop "
                                   "+ 0.5 s settling)");
-  cmd->add_option("--dt", a->dt, "output sample spacing (1ms or 0.001 [s]; default 1ms)");
-  cmd->add_option("--rtol", a->rtol, "relative tolerance (default 1e-8)");
-  cmd->add_option("--output", a->output, "write samples as CSV to FILE, or - for stdout");
-  cmd->add_flag("--metrics-json", a->metrics_json, "print the metrics as one JSON object");
+  AddOptions(cmd, {{"--dt", &a->dt, "output sample spacing (1ms or 0.001 [s]; default 1ms)"},
+                   {"--rtol", &a->rtol, "relative tolerance (default 1e-8)"},
+                   {"--output", &a->output, "write samples as CSV to FILE, or - for stdout"},
+                   {"--metrics-json", &a->metrics_json, "print the metrics as one JSON object"}});
   cmd->callback([a] {
-    const ModelKind kind = ParseModelFlag(a->model);
+    const ModelKind kind = a->Kind();
     Scenario sc;
     sc.robot = ParseMotionFlags(a->motion, a->depth, a->decel);
-    sc.contact = ParseContactFlag(a->contact);
+    sc.contact = a->ContactLaw();
     sc.t_end = EndTimeOrSettled(a->t_end_flag->count() > 0, a->t_end, sc.robot);
     SimOptions opt;
     const double dt = RequirePositive(ParseQuantity(a->dt, Quantity::kTime, "--dt"), "--dt");
-    if (!(a->rtol > 0 && a->rtol < 1))
-      throw InputError(fmt::format("--rtol: must be in (0, 1) (got {})", a->rtol));
-    if (a->rtol < 1e-13)
-      throw InputError(
-          fmt::format("--rtol: {} is below what double precision can meet (>= 1e-13)", a->rtol));
-    opt.rtol = a->rtol;
+    opt.rtol = CheckRtol(a->rtol);
     if (sc.t_end / dt > 5e7)
       throw InputError(
           fmt::format("--dt: {} s gives {:.3g} samples over --t-end {} s (at most 5e7)", dt,
@@ -83,7 +72,7 @@ void RegisterSimulate(CLI::App& app) {
           "--output - and --metrics-json both write to standard output: give "
           "--output FILE for the samples, or drop one of them");
     opt.sampling = a->output.empty() ? Sampling::None() : Sampling::Grid(dt);
-    const ModelParams params = LoadModelParams(kind, a->params, a->sets);
+    const ModelParams params = a->Params();
     RefuseOutputIsInput(a->output, "--output", {a->params});
 
     SimData ws;

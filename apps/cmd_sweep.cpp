@@ -32,7 +32,7 @@ namespace {
 // The plan's fields as flags.
 constexpr FieldFlag kSweepPlanFlags[] = {{"random", "--random"}};
 
-struct SweepArgs {
+struct SweepArgs : IsoFlags {
   std::string model, depth, decel, params, contact = "bilateral", output = "-";
   MotionArgs motion;  // --motion and the reactive inputs (each a value or a range)
   std::vector<std::string> sets;
@@ -45,7 +45,6 @@ struct SweepArgs {
   std::string part;         // --part K/N: this part of the scenarios only (a job array)
   std::size_t chunk = 256;  // scenarios per work unit
   // Safety column (ISO/TS 15066): --region R [--area CM2] [--site S] [--iso-data FILE].
-  std::string region, site, iso_data, area;
   bool allow_other_region = false;
 };
 
@@ -78,9 +77,7 @@ SweepPlan BuildPlan(const SweepArgs& a) {
   plan.base = LoadModelParams(kind, a.params, fixed);
   plan.contact = ParseContactFlag(a.contact);
   plan.t_end = ParseEndTime(a.t_end, "--t-end");
-  if (!(a.rtol >= 1e-13 && a.rtol < 1))
-    throw InputError(fmt::format("--rtol: must be in [1e-13, 1) (got {})", a.rtol));
-  plan.options.rtol = a.rtol;
+  plan.options.rtol = CheckRtol(a.rtol);
   plan.random = a.random;
   plan.seed = ParseSeedFlag(a.seed);
   RefuseOutputIsInput(a.output, "--output", {a.params, a.iso_data});
@@ -321,21 +318,7 @@ void RegisterSweep(CLI::App& app) {
       "Simulate a grid (or Monte Carlo samples) of scenarios/parameters, one CSV row each");
   auto a = std::make_shared<SweepArgs>();
   cmd->add_option("--model", a->model, "pmla | human")->required();
-  cmd->add_option("--depth", a->depth,
-                  "decel: stop depth range A:B:STEP (e.g. 5mm:30mm:5mm), or a value");
-  cmd->add_option("--decel", a->decel, "decel: deceleration range A:B:STEP [m/s^2], or a value");
-  cmd->add_option("--motion", a->motion.motion, "decel (default) | reactive");
-  cmd->add_option("--speed", a->motion.speed,
-                  "reactive: contact speed range A:B:STEP [m/s], or a value");
-  cmd->add_option("--detect-force", a->motion.detect_force,
-                  "reactive: F_det range [N], or a value");
-  cmd->add_option("--latency", a->motion.latency,
-                  "reactive: latency range [s], or a value (default 0)");
-  cmd->add_option("--brake", a->motion.brake,
-                  "reactive: braking deceleration range [m/s^2], or a value");
-  cmd->add_option("--after", a->motion.after, "reactive: hold (default) | retract");
-  cmd->add_option("--retract-speed", a->motion.retract_speed,
-                  "reactive retract: speed range [m/s]");
+  AddMotionAxisFlags(cmd, a->depth, a->decel, a->motion);
   cmd->add_option(
       "--set", a->sets,
       "sweep a parameter NAME=A:B:STEP (repeatable, cartesian grid), or fix NAME=VALUE");
@@ -357,13 +340,10 @@ void RegisterSweep(CLI::App& app) {
   cmd->add_option("--chunk", a->chunk,
                   "scenarios per work unit (default 256; see docs/cluster.md); the output "
                   "does not depend on it");
-  cmd->add_option(
-      "--region", a->region,
-      "add iso_pass (1/0, nan: no verdict) and iso_margin [%] columns: ISO/TS 15066 body region "
-      "(e.g. lower-arm; see `hrimpact iso regions`)");
-  cmd->add_option("--area", a->area, "contact area [cm^2] for the pressure limit (with --region)");
-  cmd->add_option("--site", a->site, "specific area of the region (default: lowest pressure)");
-  cmd->add_option("--iso-data", a->iso_data, "ISO body-model data file (default: bundled)");
+  AddIsoFlags(cmd, *a,
+              "add iso_pass (1/0, nan: no verdict) and iso_margin [%] columns: ISO/TS 15066 body "
+              "region (e.g. lower-arm; see `hrimpact iso regions`)",
+              false);
   cmd->add_flag("--allow-other-region", a->allow_other_region,
                 "judge a region other than lower-arm with the forearm models");
   cmd->callback([a] { WithFlags([&] { RunSweepCommand(*a); }); });

@@ -14,10 +14,9 @@
 namespace hrimpact::cli {
 
 namespace {
-struct SynthArgs {
-  std::string model, out, params, depths, decels, ringing, contact = "bilateral";
+struct SynthArgs : ModelFlags {
+  std::string out, depths, decels, ringing;
   std::string rate = "1000", pre_trigger = "0.05", duration = "0.5";
-  std::vector<std::string> sets;
   double noise_force = 0.2, noise_vel = -1, noise_disp = 5e-5;
   std::string seed = "1";
   bool force = false;
@@ -48,15 +47,12 @@ constexpr FieldFlag kSynthFlags[] = {
 void RegisterSynth(CLI::App& app) {
   auto* cmd = app.add_subcommand("synth", "Write a synthetic campaign (campaign.toml + CSVs)");
   auto a = std::make_shared<SynthArgs>();
-  cmd->add_option("--model", a->model, "pmla | human")->required();
+  AddModelFlags(cmd, *a, "true parameter");
   cmd->add_option("--out", a->out, "output folder")->required();
   AddOptions(
       cmd,
-      {{"--params", &a->params, "true parameters (TOML); default: the model's defaults"},
-       {"--set", &a->sets, "override a true parameter NAME=VALUE (repeatable)"},
-       {"--depths", &a->depths, "stop depths, e.g. 5mm,10mm (default: docs/model.md §5 grid)"},
+      {{"--depths", &a->depths, "stop depths, e.g. 5mm,10mm (default: docs/model.md §5 grid)"},
        {"--decels", &a->decels, "decelerations [m/s^2], e.g. 1,2,3 (default 1..5)"},
-       {"--contact", &a->contact, "bilateral (default) | unilateral"},
        {"--rate", &a->rate, "sample rate [Hz] (default 1000; 2kHz)"},
        {"--pre-trigger", &a->pre_trigger, "logging before contact [s] (default 0.05; 50ms)"},
        {"--duration", &a->duration, "logging after contact [s] (default 0.5; 500ms)"},
@@ -68,16 +64,15 @@ void RegisterSynth(CLI::App& app) {
        {"--seed", &a->seed, "random seed (same seed: byte-identical files)"},
        {"--force", &a->force, "replace a campaign already in --out"}});
   cmd->callback([a, cmd] {
-    const ModelKind kind = ParseModelFlag(a->model);
     SynthOptions o;
-    o.params = LoadModelParams(kind, a->params, a->sets);
+    o.params = a->Params();
     for (const auto& d : SplitList(a->depths))
       o.depths.push_back(RequirePositive(ParseLength(d, "--depths"), "--depths"));
     for (const auto& d : SplitList(a->decels))
       o.decels.push_back(RequirePositive(ParseNumber(d, "--decels", "m/s^2"), "--decels"));
     if (!a->depths.empty() && o.depths.empty()) throw InputError("--depths: empty list");
     if (!a->decels.empty() && o.decels.empty()) throw InputError("--decels: empty list");
-    o.contact = ParseContactFlag(a->contact);
+    o.contact = a->ContactLaw();
     o.rate = RequirePositive(ParseQuantity(a->rate, Quantity::kFrequency, "--rate"), "--rate");
     o.pre_trigger = RequirePositive(ParseQuantity(a->pre_trigger, Quantity::kTime, "--pre-trigger"),
                                     "--pre-trigger");

@@ -13,9 +13,8 @@
 namespace hrimpact::cli {
 
 namespace {
-struct ValidateArgs {
-  std::string campaign, params, train, contact = "bilateral";
-  double filter_hz = 0;
+struct ValidateArgs : CampaignFlags {
+  std::string params, train;
   bool json = false;
 };
 
@@ -144,19 +143,16 @@ std::string ValidateText(const ValidateArgs& a, const ValidationReport& rep) {
 }  // namespace
 
 void RegisterValidate(CLI::App& app) {
-  auto* cmd =
-      app.add_subcommand("validate", "Compare parameters with every experiment of a campaign");
   auto a = std::make_shared<ValidateArgs>();
-  cmd->add_option("--campaign", a->campaign, "campaign folder")->required();
+  CLI::App* cmd = AddCampaignCommand(app, "validate",
+                                     "Compare parameters with every experiment of a campaign", *a);
   cmd->add_option("--params", a->params, "parameter file (e.g. written by `hrimpact fit --output`)")
       ->required();
-  cmd->add_option("--train", a->train,
-                  "experiments to mark as training (default: the file's [meta] train)");
-  cmd->add_option("--contact", a->contact, "bilateral (default) | unilateral");
-  cmd->add_option("--filter-hz", a->filter_hz, "zero-phase low-pass of the measurements [Hz]");
-  cmd->add_flag("--json", a->json, "print the report as one JSON object");
+  AddOptions(cmd, {{"--train", &a->train,
+                    "experiments to mark as training (default: the file's [meta] train)"},
+                   {"--json", &a->json, "print the report as one JSON object"}});
   cmd->callback([a] {
-    const Campaign c = LoadCampaignFlag(a->campaign, a->filter_hz);
+    const Campaign c = a->Load();
     const ModelParams p = LoadParamFile(a->params, c.model).params;
     std::vector<std::string> train;
     if (!a->train.empty()) {
@@ -173,7 +169,7 @@ void RegisterValidate(CLI::App& app) {
     } else {
       train = ReadTrainList(a->params);
     }
-    const ValidationReport rep = Validate(c, p, train, ParseContactFlag(a->contact));
+    const ValidationReport rep = Validate(c, p, train, a->ContactLaw());
     if (a->json)
       std::puts(ValidateJson(*a, c, rep).dump(2).c_str());
     else

@@ -28,6 +28,12 @@ void AddMotionFlags(CLI::App* cmd, MotionArgs& a) {
                   "profile: factors to SI per column, numbers or units (t=ms,s=mm or t=1e-3)");
 }
 
+void AddDepthSpeedFlags(CLI::App* cmd, std::string& depth, MotionArgs& a) {
+  cmd->add_option("--depth", depth, "stop depth h (20mm, 2cm, 0.02m or 0.02 [m])");
+  cmd->add_option("--speed", a.speed,
+                  "contact speed V [m/s] (decel: instead of --depth, h = V^2/(2a); reactive)");
+}
+
 namespace {
 double Positive(const std::string& text, Quantity q, const std::string& flag, bool required,
                 double fallback) {
@@ -211,6 +217,19 @@ MotionKind LimitSetup(const MotionArgs& motion, const std::string& decel,
   sc.robot.decel = ParseDecel(decel, "--decel");
   lim.max_depth = ParseLimitMaxDepth(max_depth, max_speed, sc.robot.decel, lim.max_depth);
   return kind;
+}
+
+void AddMotionAxisFlags(CLI::App* cmd, std::string& depth, std::string& decel, MotionArgs& m) {
+  AddOptions(
+      cmd, {{"--depth", &depth, "decel: stop depth range A:B:STEP (e.g. 5mm:30mm:5mm), or a value"},
+            {"--decel", &decel, "decel: deceleration range A:B:STEP [m/s^2], or a value"},
+            {"--motion", &m.motion, "decel (default) | reactive"},
+            {"--speed", &m.speed, "reactive: contact speed range A:B:STEP [m/s], or a value"},
+            {"--detect-force", &m.detect_force, "reactive: F_det range [N], or a value"},
+            {"--latency", &m.latency, "reactive: latency range [s], or a value (default 0)"},
+            {"--brake", &m.brake, "reactive: braking deceleration range [m/s^2], or a value"},
+            {"--after", &m.after, "reactive: hold (default) | retract"},
+            {"--retract-speed", &m.retract_speed, "reactive retract: speed range [m/s]"}});
 }
 
 void AddMotionAxes(const MotionArgs& m, const std::string& depth, const std::string& decel,

@@ -25,6 +25,10 @@ struct MotionArgs {
 /// and --decel itself).
 void AddMotionFlags(CLI::App* cmd, MotionArgs& a);
 
+/// Adds --depth and --speed (into a.speed) as simulate and assess take them: the stop depth,
+/// or the contact speed instead (decel: h = V^2/(2a); reactive: its speed).
+void AddDepthSpeedFlags(CLI::App* cmd, std::string& depth, MotionArgs& a);
+
 /// The reactive motion of the flags (speed taken from --speed); throws InputError naming
 /// the flag. `defaults` null: --speed, --detect-force and --brake are required; otherwise
 /// a flag not given keeps its value there, and --retract-speed is accepted with --after
@@ -60,6 +64,10 @@ MotionKind LimitSetup(const MotionArgs& motion, const std::string& decel,
                       const std::string& max_depth, const std::string& max_speed,
                       const std::string& contact, const std::string* t_end, Scenario& sc,
                       LimitOptions& lim);
+
+/// Adds the flags AddMotionAxes reads: --depth and --decel, --motion (decel | reactive) and
+/// the reactive inputs, each a value or a range A:B:STEP.
+void AddMotionAxisFlags(CLI::App* cmd, std::string& depth, std::string& decel, MotionArgs& m);
 
 /// The sweep axes of the motion flags: decel sweeps `depth` and `decel` (both required,
 /// the corners checked by CheckMotion); reactive sets plan.motion and takes --speed,

@@ -84,12 +84,17 @@ Scenario ScenarioArgs(const SimulateKwargs& k);
 std::unique_ptr<PyResult> RunSimulate(const SimulateKwargs& k, const double* times,
                                       std::size_t n_times);
 
+// The parts of the module, each adding its types and functions (module.cpp calls them in
+// order: a type before the functions that take or return it).
 void RegisterSimulate(pb::module_& m);
 void RegisterSweep(pb::module_& m);
-void RegisterCampaign(pb::module_& m);
+void BindExperiment(pb::module_& m);
+void BindCampaign(pb::module_& m);
+void BindIdentifiability(pb::module_& m);
+void BindFit(pb::module_& m);       // fit (after Campaign)
+void BindValidate(pb::module_& m);  // validate (after Campaign)
 void RegisterSafety(pb::module_& m);
 void RegisterAssess(pb::module_& m);  // assess, limit
 void RegisterRealtime(pb::module_& m);
-void RegisterFit(pb::module_& m);  // fit, validate (after Campaign)
 
 }  // namespace hrimpact::py

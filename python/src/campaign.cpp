@@ -18,6 +18,8 @@ pb::array View(const std::vector<double>& v, const pb::handle& owner) {
   return a;
 }
 
+}  // namespace
+
 void BindExperiment(pb::module_& m) {
   pb::class_<Experiment>(m, "Experiment", "One aligned experiment (contact at t = 0).")
       .def_readonly("name", &Experiment::name)
@@ -94,14 +96,6 @@ void BindCampaign(pb::module_& m) {
             return &c.experiments[c.Select({name}, "experiment")[0]];
           },
           pb::return_value_policy::reference_internal, "The experiment of that name.");
-}
-
-}  // namespace
-
-void RegisterCampaign(pb::module_& m) {
-  BindExperiment(m);
-  BindCampaign(m);
-  RegisterFit(m);
 }
 
 }  // namespace hrimpact::py

@@ -32,6 +32,18 @@ Class& DefFields(Class& cls, const Field<T, M> (&fields)[N]) {
   return cls;
 }
 
+/// Adds read-only attributes without a docstring to `cls`: name, member, name, member, ...
+/// (members of any type: one bin-packed table instead of a chain of def_readonly calls).
+template <class Class>
+Class& DefReadonly(Class& cls) {
+  return cls;
+}
+template <class Class, class M, class... Rest>
+Class& DefReadonly(Class& cls, const char* name, M member, Rest... rest) {
+  cls.def_readonly(name, member);
+  return DefReadonly(cls, rest...);
+}
+
 /// Registers hrimpact.InputError (a ValueError) and hrimpact.SimulationError (a
 /// RuntimeError with a `status` attribute) and the translation of the library's
 /// InputError into the first.

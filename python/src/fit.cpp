@@ -25,6 +25,8 @@ pb::dict ParamsDict(const ModelParams& p) {
   return d;
 }
 
+}  // namespace
+
 void BindIdentifiability(pb::module_& m) {
   using Id = Identifiability;
   pb::class_<Id> id(m, "Identifiability",
@@ -43,28 +45,20 @@ void BindIdentifiability(pb::module_& m) {
       .def_readonly("value", &Id::Determined::value)
       .def_readonly("ci_low", &Id::Determined::ci_low, "95 % interval")
       .def_readonly("ci_high", &Id::Determined::ci_high);
-  id.def_readonly("names", &Id::names)
-      .def_readonly("log_space", &Id::log_space)
-      .def_readonly("value", &Id::value)
-      .def_readonly("unit", &Id::unit)
-      .def_readonly("at_bound", &Id::at_bound)
-      .def_readonly("sensitivity", &Id::sensitivity)
-      .def_readonly("singular_values", &Id::singular_values)
-      .def_readonly("correlation", &Id::correlation)
-      .def_readonly("unidentifiable", &Id::unidentifiable)
-      .def_readonly("correlated", &Id::correlated)
-      .def_readonly("flagged", &Id::flagged)
-      .def_readonly("weak", &Id::weak)
-      .def_readonly("identifiable", &Id::identifiable)
-      .def_readonly("std_error", &Id::std_error, "NaN: not determined")
+  DefReadonly(id, "names", &Id::names, "log_space", &Id::log_space, "value", &Id::value, "unit",
+              &Id::unit, "at_bound", &Id::at_bound, "sensitivity", &Id::sensitivity,
+              "singular_values", &Id::singular_values, "correlation", &Id::correlation,
+              "unidentifiable", &Id::unidentifiable, "correlated", &Id::correlated, "flagged",
+              &Id::flagged, "weak", &Id::weak, "identifiable", &Id::identifiable, "ci_high",
+              &Id::ci_high, "residual_sigma", &Id::residual_sigma, "combinations",
+              &Id::combinations, "note", &Id::note);
+  id.def_readonly("std_error", &Id::std_error, "NaN: not determined")
       .def_readonly("ci_low", &Id::ci_low, "95 % interval (NaN: not determined)")
-      .def_readonly("ci_high", &Id::ci_high)
-      .def_readonly("residual_sigma", &Id::residual_sigma)
-      .def_readonly("combinations", &Id::combinations)
-      .def_readonly("note", &Id::note)
       .def("summary", &IdentifiabilitySummary,
            "The report as text lines, as `hrimpact fit` prints it.");
 }
+
+namespace {
 
 // Fit results keep the bounds they were fitted within (for the parameter file).
 struct PyFit {
@@ -116,6 +110,8 @@ PyFit RunFit(const Campaign& c, const pb::object& train, const pb::object& fit,
   out.result = Fit(c, idx, p, o);
   return out;
 }
+
+}  // namespace
 
 void BindFit(pb::module_& m) {
   pb::class_<PyFit>(m, "FitSummary", "Outcome of fit() (`hrimpact fit`).")
@@ -203,18 +199,18 @@ Returns a FitSummary. The GIL is released while it runs.)");
 }
 
 void BindValidate(pb::module_& m) {
-  pb::class_<ValidationStats>(m, "ValidationStats",
-                              "Mean and max of |error| [%] over a group of experiments (NaN "
-                              "when no experiment of the group has the channel).")
-      .def_readonly("count", &ValidationStats::count)
-      .def_readonly("count_vel", &ValidationStats::count_vel)
-      .def_readonly("count_disp", &ValidationStats::count_disp)
-      .def_readonly("mean_force", &ValidationStats::mean_force, "[%]")
-      .def_readonly("max_force", &ValidationStats::max_force, "[%]")
-      .def_readonly("mean_vel", &ValidationStats::mean_vel, "[%]")
-      .def_readonly("max_vel", &ValidationStats::max_vel, "[%]")
-      .def_readonly("mean_disp", &ValidationStats::mean_disp, "[%]")
-      .def_readonly("max_disp", &ValidationStats::max_disp, "[%]");
+  using VS = ValidationStats;
+  pb::class_<VS> stats(m, "ValidationStats",
+                       "Mean and max of |error| [%] over a group of experiments (NaN when no "
+                       "experiment of the group has the channel).");
+  DefReadonly(stats, "count", &VS::count, "count_vel", &VS::count_vel, "count_disp",
+              &VS::count_disp);
+  // The mean and max |error| of each channel.
+  constexpr Field<VS, double> kErrors[] = {
+      {"mean_force", &VS::mean_force, "[%]"}, {"max_force", &VS::max_force, "[%]"},
+      {"mean_vel", &VS::mean_vel, "[%]"},     {"max_vel", &VS::max_vel, "[%]"},
+      {"mean_disp", &VS::mean_disp, "[%]"},   {"max_disp", &VS::max_disp, "[%]"}};
+  DefFields(stats, kErrors);
   pb::class_<ValidationRow>(m, "ValidationRow", "One experiment compared with the model.")
       .def_readonly("name", &ValidationRow::name)
       .def_readonly("train", &ValidationRow::train)
@@ -277,14 +273,6 @@ void BindValidate(pb::module_& m) {
       "Simulates every experiment with `params` (a FitSummary, a parameter file, a dict or "
       "None) and compares peaks and RMSE (`hrimpact validate`). `train` marks training "
       "experiments (default: the FitSummary's or the file's [meta] train).");
-}
-
-}  // namespace
-
-void RegisterFit(pb::module_& m) {
-  BindIdentifiability(m);
-  BindFit(m);
-  BindValidate(m);
 }
 
 }  // namespace hrimpact::py

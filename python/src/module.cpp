@@ -9,13 +9,12 @@ PYBIND11_MODULE(_hrimpact, m) {
       "campaigns and ISO/TS 15066 verdicts, at C++ speed. SI units throughout unless a "
       "name says otherwise.";
   m.attr("__version__") = hrimpact::kVersion;
-  py::RegisterErrors(m);
-  py::RegisterSimulate(m);
-  py::RegisterSweep(m);
-  py::RegisterCampaign(m);
-  py::RegisterSafety(m);
-  py::RegisterAssess(m);
-  py::RegisterRealtime(m);
+  // The one list of the module's parts, in order (bind.hpp).
+  using Part = void (*)(pybind11::module_&);
+  for (Part bind : {py::RegisterErrors, py::RegisterSimulate, py::RegisterSweep, py::BindExperiment,
+                    py::BindCampaign, py::BindIdentifiability, py::BindFit, py::BindValidate,
+                    py::RegisterSafety, py::RegisterAssess, py::RegisterRealtime})
+    bind(m);
   m.def("_set_default_iso_data", &py::SetDefaultIsoData,
         "Sets the ISO data file used when none is given (the package's bundled copy).");
 }

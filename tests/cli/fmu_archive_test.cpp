@@ -145,7 +145,7 @@ TEST(FmuArchive, CliRefusesBadFlagsWithoutWritingAFile) {
            {"--model pmla --motion bogus", "--motion: unknown motion 'bogus'"},
            {"--model pmla --motion driven --depth 20mm", "a flag of another motion"},
            {"--model pmla --set Kr=-5", "Kr"},
-           {"--model pmla --haptic-scale 2", "haptic_scale = 2 must be in (0, 1]"},
+           {"--model pmla --haptic-scale 2", "--haptic-scale: must be in (0, 1] (got 2)"},
            {"--model pmla --motion reactive --latency -1", "--latency"},
        }) {
     const auto r = RunCli("fmu " + c.args + " --out " + out);
