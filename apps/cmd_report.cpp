@@ -259,10 +259,10 @@ void RunReport(const ReportArgs& a) {
     WithFlags([&] { out = report::BuildReport(in); }, kReportFlags);
   } catch (const plot::PlotError& e) {
     throw CliExit(5, e.what());
-  } catch (const InputError&) {
-    throw;
-  } catch (const std::runtime_error& e) {
-    throw CliExit(3, e.what());
+  } catch (const fs::filesystem_error& e) {
+    // The report reads its inputs through the library's readers (InputError): what the file
+    // system refuses here is the output folder.
+    throw InputError(fmt::format("--out {}: {}", a.out, e.what()));
   }
   std::printf("report: %s\n", out.html.c_str());
   for (const report::SectionOut& s : out.sections)

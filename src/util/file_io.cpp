@@ -281,7 +281,12 @@ OutputFolder::OutputFolder(const std::string& dir, std::string_view flag) : dir_
   fs::path target = fs::path(dir).lexically_normal();
   if (target.has_filename() == false && target.has_parent_path()) target = target.parent_path();
   std::error_code ec;
-  const fs::path canon = fs::weakly_canonical(fs::absolute(target), ec);
+  // A relative path needs the current folder, which may have been removed meanwhile.
+  const fs::path absolute = fs::absolute(target, ec);
+  if (ec)
+    throw InputError(
+        fmt::format("{} {}: cannot make an absolute path ({})", flag, Shown(dir), ec.message()));
+  const fs::path canon = fs::weakly_canonical(absolute, ec);
   const fs::path cwd = fs::current_path(ec);
   if (canon == canon.root_path() || (!ec && cwd.string().rfind(canon.string(), 0) == 0 &&
                                      (cwd == canon || cwd.string()[canon.string().size()] == '/')))

@@ -58,6 +58,21 @@ TEST(ReportCli, BuildsAndReportsErrors) {
   EXPECT_NE(r.err.find("h99_a9"), std::string::npos) << r.err;
 }
 
+// A relative --out that cannot be resolved (the current folder was removed) is the
+// output's fault: exit 2 naming --out and why, not a numerical failure.
+TEST(ReportCli, OutInARemovedCurrentFolderIsBadInput) {
+  const testing::Fixture fx = testing::MakeFixture("report_gone_cwd");
+  testing::CleanUp cleanup{fx.root};
+  const fs::path gone = fx.root / "gone";
+  fs::create_directories(gone);
+  const auto r = testing::RunShell(fmt::format(
+      "cd {} && rmdir {} && {} report --campaign {} --params {} --no-png --out rep", gone.string(),
+      gone.string(), HRIMPACT_CLI, fx.pmla.string(), fx.pmla_params.string()));
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(r.err.rfind("hrimpact: --out rep: cannot make an absolute path (", 0), 0u) << r.err;
+  EXPECT_EQ(testing::Count(r.err, "\n"), 1) << r.err;
+}
+
 // --motion on report: a "Robot motion" table judging that motion with the section's
 // parameters, and the flags in the reproduce command; a bad motion flag is exit 2.
 TEST(ReportCli, JudgesTheRobotMotionWithEachSection) {

@@ -68,5 +68,20 @@ TEST(SynthTest, FailedSimulationExitsThreeAndWritesNothing) {
   EXPECT_TRUE(std::filesystem::is_empty(d));  // no temporary folder left either
 }
 
+// A relative --out in a removed current folder is bad input (exit 2 naming --out), not an
+// internal error.
+TEST(SynthTest, OutInARemovedCurrentFolderIsBadInput) {
+  const auto d = testing::TempDir("synth_gone_cwd");
+  const auto gone = d / "gone";
+  std::filesystem::create_directories(gone);
+  const auto r = testing::RunShell("cd " + gone.string() + " && rmdir " + gone.string() + " && " +
+                                   HRIMPACT_CLI + " synth --model pmla --depths 20mm --decels 3 " +
+                                   "--out camp");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(r.err.rfind("hrimpact: --out camp: cannot make an absolute path (", 0), 0u) << r.err;
+  EXPECT_TRUE(std::filesystem::is_empty(d));
+  std::filesystem::remove_all(d);
+}
+
 }  // namespace
 }  // namespace hrimpact
