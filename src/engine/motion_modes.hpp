@@ -72,6 +72,17 @@ int ToggleContact(bool& pushing, double t, Sink& events) {
   return 1;
 }
 
+/// The resets both models make alike: the robot's motion break and detection, and the
+/// unilateral contact's toggle. Returns the switches made, or nullopt for a reset of the
+/// model's own joints (the model's Apply handles those).
+template <class ResetT, class Sink>
+std::optional<int> ApplyArmReset(ResetT ev, ArmModes& m, double t, Sink& events) {
+  if (ev == ResetT::kMotionBreak) return AdvanceMotion(m.track, t, events);
+  if (ev == ResetT::kDetect) return DetectMotion(m.track, t, events);
+  if (ev == ResetT::kContact) return ToggleContact(m.pushing, t, events);
+  return std::nullopt;
+}
+
 /// Consistent motion modes at t: a detection already reached (F(t) >= F_det, e.g. at
 /// t = 0) happens now; a break already due (t_r = t_det with no latency) is taken now.
 /// `force()` is the contact force at t in the current modes. Returns the switches made.

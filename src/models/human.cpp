@@ -134,21 +134,9 @@ struct HumanSystem {
 
   template <class Sink>
   int Apply(Reset ev, double t, State& q, Sink& events) {
-    switch (ev) {
-      case Reset::kMotionBreak:
-        return AdvanceMotion(m.track, t, events);
-      case Reset::kDetect:
-        return DetectMotion(m.track, t, events);
-      case Reset::kShoulder:
-        JointReset(0, t, q, events);
-        return 1;
-      case Reset::kElbow:
-        JointReset(1, t, q, events);
-        return 1;
-      case Reset::kContact:
-        return ToggleContact(m.pushing, t, events);
-    }
-    return 0;
+    if (const std::optional<int> n = ApplyArmReset(ev, m, t, events)) return *n;
+    JointReset(ev == Reset::kShoulder ? 0 : 1, t, q, events);  // kShoulder or kElbow
+    return 1;
   }
   // Joint j's stick/slip witness crossed: break away, stick or reverse.
   template <class Sink>

@@ -145,18 +145,9 @@ struct PmlaSystem {
 
   template <class Sink>
   int Apply(Reset ev, double t, State& x, Sink& events) {
-    switch (ev) {
-      case Reset::kMotionBreak:
-        return AdvanceMotion(m.track, t, events);
-      case Reset::kDetect:
-        return DetectMotion(m.track, t, events);
-      case Reset::kElbow:
-        ElbowReset(t, x, events);
-        return 1;
-      case Reset::kContact:
-        return ToggleContact(m.pushing, t, events);
-    }
-    return 0;
+    if (const std::optional<int> n = ApplyArmReset(ev, m, t, events)) return *n;
+    ElbowReset(t, x, events);  // kElbow: the model's one joint
+    return 1;
   }
   // The elbow's stick/slip witness crossed: break away, stick or reverse.
   template <class Sink>
