@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "engine/session_engine.hpp"
+#include "engine/tolerances.hpp"
 #include "hrimpact/core/error.hpp"
 #include "util/name_table.hpp"
 
@@ -69,14 +70,9 @@ std::uint64_t ConfigTag(const RealtimeConfig& c) {
 
 std::string ValidateConfig(const RealtimeConfig& c) {
   if (std::string why = c.params.Validate(); !why.empty()) return why;
-  const SimOptions& o = c.options;
-  if (!(std::isfinite(o.rtol) && o.rtol >= 1e-13 && o.rtol < 1))
-    return fmt::format("rtol must be in [1e-13, 1) (got {})", o.rtol);
-  if (!(std::isfinite(o.atol_scale) && o.atol_scale > 0))
-    return fmt::format("atol_scale must be > 0 (got {})", o.atol_scale);
-  if (!(std::isfinite(o.max_step) && o.max_step > 0))
-    return fmt::format("max_step must be > 0 (got {})", o.max_step);
-  if (!(o.event_tol > 0)) return "event_tol must be > 0";
+  if (std::string why = detail::ValidateTolerances(c.options, detail::kMinMeetableRtol);
+      !why.empty())
+    return why;
   if (!(c.haptic_scale > 0 && c.haptic_scale <= 1))
     return fmt::format("haptic scale must be in (0, 1] (got {})", c.haptic_scale);
   if (!(c.force_max > 0)) return fmt::format("force max must be > 0 N (got {})", c.force_max);

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 
+#include "engine/tolerances.hpp"
 #include "hrimpact/core/error.hpp"
 #include "models/models.hpp"
 #include "util/name_table.hpp"
@@ -65,6 +66,18 @@ std::string ValidateScenario(const Scenario& sc) {
   return {};
 }
 
+std::string detail::ValidateTolerances(const SimOptions& o, double rtol_min) {
+  if (!(std::isfinite(o.rtol) && o.rtol >= rtol_min && o.rtol > 0 && o.rtol < 1))
+    return rtol_min > 0 ? fmt::format("rtol must be in [{}, 1) (got {})", rtol_min, o.rtol)
+                        : fmt::format("rtol must be in (0, 1) (got {})", o.rtol);
+  if (!(std::isfinite(o.atol_scale) && o.atol_scale > 0))
+    return fmt::format("atol_scale must be > 0 (got {})", o.atol_scale);
+  if (!(std::isfinite(o.max_step) && o.max_step > 0))
+    return fmt::format("max_step must be > 0 (got {})", o.max_step);
+  if (!(o.event_tol > 0)) return "event_tol must be > 0";
+  return {};
+}
+
 namespace {
 
 std::string ValidateSampling(const Sampling& s, double t_end) {
@@ -89,13 +102,9 @@ std::string ValidateSampling(const Sampling& s, double t_end) {
 }
 
 std::string ValidateOptions(const SimOptions& o, double t_end) {
-  if (!(std::isfinite(o.rtol) && o.rtol > 0 && o.rtol < 1))
-    return fmt::format("rtol must be in (0, 1) (got {})", o.rtol);
-  if (!(std::isfinite(o.atol_scale) && o.atol_scale > 0))
-    return fmt::format("atol_scale must be > 0 (got {})", o.atol_scale);
-  if (!(std::isfinite(o.max_step) && o.max_step > 0))
-    return fmt::format("max_step must be > 0 (got {})", o.max_step);
-  if (!(o.event_tol > 0)) return "event_tol must be > 0";
+  // A batch run takes any rtol > 0: one too small for double precision is a numerical
+  // failure (a status), not bad input.
+  if (std::string why = detail::ValidateTolerances(o, 0); !why.empty()) return why;
   return ValidateSampling(o.sampling, t_end);
 }
 

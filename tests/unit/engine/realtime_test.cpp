@@ -177,6 +177,42 @@ TEST(Realtime, InvalidConfigurationThrows) {
   EXPECT_THROW(RealtimeSession({.max_steps_per_tick = 0}), InputError);
 }
 
+// A session and a batch run check the tolerances alike; only the session refuses an rtol
+// double precision cannot meet (it must not fail mid-run): a batch run makes it a status.
+TEST(Realtime, TolerancesAreCheckedAsInABatchRun) {
+  auto session_error = [](const SimOptions& o) {
+    try {
+      RealtimeSession s({.options = o});
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const Model model(ModelParams(ModelKind::kPmla));
+  const Scenario sc;
+  SimData data;
+  const std::pair<SimOptions, const char*> bad[] = {
+      {{.rtol = 0}, "rtol must be in "},
+      {{.rtol = 1}, "rtol must be in "},
+      {{.atol_scale = 0}, "atol_scale must be > 0 (got 0)"},
+      {{.max_step = std::numeric_limits<double>::infinity()}, "max_step must be > 0 (got inf)"},
+      {{.event_tol = -1}, "event_tol must be > 0"}};
+  for (const auto& [o, why] : bad) {
+    EXPECT_NE(session_error(o).find(why), std::string::npos) << session_error(o);
+    const SimResult& r = Simulate(model, sc, o, data);
+    EXPECT_EQ(r.status, SimStatus::kInvalidInput) << why;
+    EXPECT_NE(r.message.find(why), std::string::npos) << r.message;
+  }
+  EXPECT_NE(session_error({.rtol = 0}).find("rtol must be in [1e-13, 1) (got 0)"),
+            std::string::npos);
+  EXPECT_NE(Simulate(model, sc, {.rtol = 0}, data).message.find("rtol must be in (0, 1) (got 0)"),
+            std::string::npos);
+  const SimOptions tiny{.rtol = 1e-14, .max_steps = 2000};
+  EXPECT_NE(session_error(tiny).find("rtol must be in [1e-13, 1) (got 1e-14)"), std::string::npos);
+  EXPECT_EQ(session_error({.rtol = 1e-13}), "");
+  EXPECT_NE(Simulate(model, sc, tiny, data).status, SimStatus::kInvalidInput);
+}
+
 std::vector<Event::Kind> Kinds(const TickResult& r) {
   std::vector<Event::Kind> out;
   for (std::size_t i = 0; i < r.n_events; ++i) out.push_back(r.events[i].kind);
