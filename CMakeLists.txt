@@ -86,6 +86,7 @@ add_library(hrimpact
   src/sweep/sweep.cpp
   src/sweep/sweep_result.cpp
   src/util/file_io.cpp
+  src/util/toml_read.cpp
   src/util/units.cpp
   src/util/zip_store.cpp)
 add_library(hrimpact::hrimpact ALIAS hrimpact)

@@ -57,6 +57,7 @@ add_executable(hrimpact_tests
   unit/safety/limit_speed_test.cpp
   unit/sweep/sweep_result_test.cpp
   unit/sweep/sweep_test.cpp
+  unit/util/toml_read_test.cpp
   unit/util/units_test.cpp)
 target_include_directories(hrimpact_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/apps
   ${CMAKE_CURRENT_SOURCE_DIR}/support

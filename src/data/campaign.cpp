@@ -16,6 +16,7 @@
 #include "hrimpact/data/csv.hpp"
 #include "hrimpact/util/file_io.hpp"
 #include "util/message_text.hpp"
+#include "util/toml_read.hpp"
 
 namespace hrimpact {
 namespace {
@@ -23,12 +24,9 @@ namespace {
 constexpr std::array<std::string_view, kNumChannels> kChannelNames{"force", "omega", "vel", "disp"};
 constexpr std::array<std::string_view, kNumChannels> kChannelUnits{"N", "rad/s", "m/s", "m"};
 
-// A key as it may appear in a one-line message.
-std::string Shown(std::string_view s) { return detail::ShownInMessage(s, 60, true); }
-
-std::string Where(std::string_view src, const toml::source_region& r) {
-  return fmt::format("{}:{}:{}", src, r.begin.line, r.begin.column);
-}
+using detail::ReadTomlKeys;
+using detail::TomlKey;
+using detail::Where;
 
 double TomlNumber(const toml::node& n, std::string_view src, std::string_view key,
                   std::string_view unit) {
@@ -55,60 +53,55 @@ struct Source {
 };
 using ChannelMapping = std::map<std::string, Source, std::less<>>;  // "t", "force", ...
 
-bool IsChannelKey(std::string_view k) {
-  return k == "t" ||
-         std::find(kChannelNames.begin(), kChannelNames.end(), k) != kChannelNames.end();
+// One channel's mapping: a column name or { column = ..., scale = ..., sign = ... }.
+Source ReadSource(const toml::node& val, std::string_view src, std::string_view k) {
+  Source s;
+  s.explicit_map = true;
+  if (val.is_string()) {
+    s.column = *val.value<std::string>();
+  } else if (const toml::table* m = val.as_table()) {
+    double scale = 1, sign = 1;
+    s.column = std::string(k);
+    auto read_scale = [&](const toml::node& n) {
+      scale = TomlNumber(n, src, "scale", "");
+      if (!(std::isfinite(scale) && scale != 0))
+        throw InputError(
+            fmt::format("{}: scale must be finite and nonzero", Where(src, n.source())));
+    };
+    auto read_sign = [&](const toml::node& n) {
+      sign = TomlNumber(n, src, "sign", "");
+      if (sign != 1 && sign != -1)
+        throw InputError(fmt::format("{}: sign must be 1 or -1", Where(src, n.source())));
+    };
+    ReadTomlKeys(*m, src,
+                 {{"column", [&](const toml::node& n) { s.column = TomlString(n, src, "column"); }},
+                  {"scale", read_scale},
+                  {"sign", read_sign}},
+                 {.in = fmt::format(" in channel '{}'", k)});
+    s.factor = scale * sign;
+  } else {
+    throw InputError(
+        fmt::format("{}: channel '{}' must be a column name or "
+                    "{{ column = ..., scale = ..., sign = ... }}",
+                    Where(src, val.source()), k));
+  }
+  if (s.column.empty())
+    throw InputError(
+        fmt::format("{}: channel '{}': empty column name", Where(src, val.source()), k));
+  return s;
 }
 
 void ReadMapping(const toml::node& node, std::string_view src, ChannelMapping& map) {
   const toml::table* tbl = node.as_table();
   if (!tbl)
     throw InputError(fmt::format("{}: channels must be a table", Where(src, node.source())));
-  for (auto&& [key, val] : *tbl) {
-    const std::string_view k = key.str();
-    if (!IsChannelKey(k))
-      throw InputError(fmt::format("{}: unknown channel '{}' (expected t, force, omega, vel, disp)",
-                                   Where(src, key.source()), k));
-    Source s;
-    s.explicit_map = true;
-    if (val.is_string()) {
-      s.column = *val.value<std::string>();
-    } else if (const toml::table* m = val.as_table()) {
-      double scale = 1, sign = 1;
-      bool have_column = false;
-      for (auto&& [mk, mv] : *m) {
-        const std::string_view f = mk.str();
-        if (f == "column") {
-          s.column = TomlString(mv, src, "column");
-          have_column = true;
-        } else if (f == "scale") {
-          scale = TomlNumber(mv, src, "scale", "");
-          if (!(std::isfinite(scale) && scale != 0))
-            throw InputError(
-                fmt::format("{}: scale must be finite and nonzero", Where(src, mv.source())));
-        } else if (f == "sign") {
-          sign = TomlNumber(mv, src, "sign", "");
-          if (sign != 1 && sign != -1)
-            throw InputError(fmt::format("{}: sign must be 1 or -1", Where(src, mv.source())));
-        } else {
-          throw InputError(
-              fmt::format("{}: unknown key '{}' in channel '{}' (expected column, scale, sign)",
-                          Where(src, mk.source()), f, k));
-        }
-      }
-      if (!have_column) s.column = std::string(k);
-      s.factor = scale * sign;
-    } else {
-      throw InputError(
-          fmt::format("{}: channel '{}' must be a column name or "
-                      "{{ column = ..., scale = ..., sign = ... }}",
-                      Where(src, val.source()), k));
-    }
-    if (s.column.empty())
-      throw InputError(
-          fmt::format("{}: channel '{}': empty column name", Where(src, val.source()), k));
-    map[std::string(k)] = s;
+  std::array<TomlKey, kNumChannels + 1> keys;
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    const std::string_view k = i == 0 ? "t" : kChannelNames[i - 1];
+    keys[i] = {
+        k, [&map, src, k](const toml::node& n) { map[std::string(k)] = ReadSource(n, src, k); }};
   }
+  ReadTomlKeys(*tbl, src, keys, {.noun = "channel"});
 }
 
 double Median(std::vector<double> v) {
@@ -273,18 +266,7 @@ toml::table ParseCampaignToml(const std::string& dir, std::string& path) {
   const std::string text = ReadFileBounded(path, kMaxSmallFileBytes, "a campaign.toml");
   if (text.find_first_not_of(" \t\r\n") == std::string::npos)
     throw InputError(fmt::format("{}:1:1: empty file", path));
-  try {
-    return toml::parse(text, path);
-  } catch (const toml::parse_error& e) {
-    throw InputError(
-        fmt::format("{}: malformed TOML: {}", Where(path, e.source()),
-                    [&] {  // one-line message: toml++ may quote a raw newline ("saw 'f\n'")
-                      std::string s(e.description());
-                      std::replace_if(
-                          s.begin(), s.end(), [](unsigned char c) { return c < 0x20; }, ' ');
-                      return s;
-                    }()));
-  }
+  return detail::ParseTomlText(text, path);
 }
 
 // The top level of campaign.toml: the model, the flags, the common [channels]; returns
@@ -304,32 +286,31 @@ const toml::array& ReadCampaignTop(const toml::table& tbl, const std::string& pa
   }
   const toml::array* exps = nullptr;
   const toml::node* exps_node = nullptr;
-  for (auto&& [key, node] : tbl) {
-    const std::string_view k = key.str();
-    if (k == "model" || k == "description" || k == "synthetic_note") continue;
-    if (k == "meta") {  // free-form provenance (generator settings, true parameters, ...)
-      if (!node.is_table())
-        throw InputError(fmt::format("{}: meta must be a table", Where(path, node.source())));
-    } else if (k == "synthetic") {
-      auto b = node.value_exact<bool>();
-      c.synthetic = b ? *b : true;  // a table or a note: generator information
-    } else if (k == "channels") {
-      ReadMapping(node, path, common);
-    } else if (k == "experiment") {
-      exps = node.as_array();
-      exps_node = &node;
-      if (!exps)
-        throw InputError(fmt::format("{}: experiment must be an array of tables ([[experiment]])",
-                                     Where(path, node.source())));
-    } else {
-      // A misspelt key or table ([chanels]) would silently be ignored: refuse it.
-      throw InputError(
-          fmt::format("{}: unknown {} '{}' (expected model, synthetic, description, "
-                      "[channels], [meta], [[experiment]]; free-form data go in "
-                      "[meta])",
-                      Where(path, key.source()), node.is_table() ? "table" : "key", Shown(k)));
-    }
-  }
+  auto meta = [&](const toml::node& node) {  // free-form provenance (generator settings, ...)
+    if (!node.is_table())
+      throw InputError(fmt::format("{}: meta must be a table", Where(path, node.source())));
+  };
+  auto synthetic = [&](const toml::node& node) {
+    auto b = node.value_exact<bool>();
+    c.synthetic = b ? *b : true;  // a table or a note: generator information
+  };
+  auto experiment = [&](const toml::node& node) {
+    exps = node.as_array();
+    exps_node = &node;
+    if (!exps)
+      throw InputError(fmt::format("{}: experiment must be an array of tables ([[experiment]])",
+                                   Where(path, node.source())));
+  };
+  ReadTomlKeys(
+      tbl, path,
+      {{"model", nullptr},
+       {"synthetic", synthetic},
+       {"synthetic_note", nullptr, ""},
+       {"description", nullptr},
+       {"channels", [&](const toml::node& n) { ReadMapping(n, path, common); }, "[channels]"},
+       {"meta", meta, "[meta]"},
+       {"experiment", experiment, "[[experiment]]"}},
+      {.table_noun = "table", .hint = "; free-form data go in [meta]"});
   if (!exps || exps->empty())
     throw InputError(fmt::format("{}: no [[experiment]] entries",
                                  exps_node ? Where(path, exps_node->source()) : path + ":1:1"));
@@ -354,35 +335,41 @@ void ReadExperimentKeys(const toml::table& et, const std::string& path, const st
                         const Campaign& c, Experiment& e, ChannelMapping& map) {
   namespace fs = std::filesystem;
   bool have_depth = false, have_decel = false;
-  for (auto&& [key, node] : et) {
-    const std::string_view k = key.str();
-    if (k == "name")
-      e.name = TomlString(node, path, "name");
-    else if (k == "file")
-      e.file = TomlString(node, path, "file");
-    else if (k == "subject")
-      e.subject = TomlString(node, path, "subject");
-    else if (k == "depth") {
-      e.robot.depth = RobotNumber(node, path, "depth", "m", kMaxStopDepth, " m");
-      have_depth = true;
-    } else if (k == "decel") {
-      e.robot.decel = RobotNumber(node, path, "decel", "m/s^2", kMaxDeceleration, "");
-      have_decel = true;
-    } else if (k == "channels") {
-      ReadMapping(node, path, map);
-    } else if (k == "meta") {
-      continue;  // free-form metadata
-    } else if ((node.is_table() || node.is_array()) ||
-               (k != "note" && k != "comment" && k != "description" && k != "date" &&
-                k != "operator" && k != "trial")) {
-      // A misspelt key or table would silently be ignored: refuse it.
-      throw InputError(
-          fmt::format("{}: unknown experiment key '{}' (expected name, file, depth, "
-                      "decel, subject, channels, note, comment, description, date, "
-                      "operator, trial; free-form data go in meta = {{ ... }})",
-                      Where(path, key.source()), Shown(k)));
-    }
-  }
+  auto text = [&](std::string_view key, std::string& to) -> TomlKey {
+    return {key, [&to, &path, key](const toml::node& n) { to = TomlString(n, path, key); }};
+  };
+  // A note on the experiment: one value (a table or an array belongs in meta).
+  auto note = [&](std::string_view key) -> TomlKey {
+    return {key, [&path, key](const toml::node& n) {
+              if (n.is_table() || n.is_array())
+                throw InputError(fmt::format(
+                    "{}: {} must be a single value (free-form data go in meta = {{ ... }})",
+                    Where(path, n.source()), key));
+            }};
+  };
+  ReadTomlKeys(et, path,
+               {text("name", e.name),
+                text("file", e.file),
+                {"depth",
+                 [&](const toml::node& n) {
+                   e.robot.depth = RobotNumber(n, path, "depth", "m", kMaxStopDepth, " m");
+                   have_depth = true;
+                 }},
+                {"decel",
+                 [&](const toml::node& n) {
+                   e.robot.decel = RobotNumber(n, path, "decel", "m/s^2", kMaxDeceleration, "");
+                   have_decel = true;
+                 }},
+                text("subject", e.subject),
+                {"channels", [&](const toml::node& n) { ReadMapping(n, path, map); }},
+                note("note"),
+                note("comment"),
+                note("description"),
+                note("date"),
+                note("operator"),
+                note("trial"),
+                {"meta", nullptr, ""}},
+               {.noun = "experiment key", .hint = "; free-form data go in meta = { ... }"});
   if (e.name.empty()) throw InputError(fmt::format("{}: experiment without a name", here));
   if (c.Find(e.name))
     throw InputError(fmt::format("{}: duplicate experiment name '{}'", here, e.name));

@@ -21,6 +21,7 @@
 #include "hrimpact/core/error.hpp"
 #include "hrimpact/core/units.hpp"
 #include "util/message_text.hpp"
+#include "util/toml_read.hpp"
 
 namespace hrimpact {
 namespace {
@@ -35,10 +36,7 @@ std::string Shown(std::string_view s, std::size_t limit = 60) {
 // A message is one line, whatever toml++ or the file's keys put in it.
 std::string OneLine(std::string_view s) { return Shown(s, 400); }
 
-std::string Where(std::string_view src, const toml::source_region& r) {
-  if (r.begin.line == 0) return fmt::format("{}:1:1", src);
-  return fmt::format("{}:{}:{}", src, r.begin.line, r.begin.column);
-}
+using detail::Where;
 
 // "m\0o\0d\0" (or "\0m\0o\0d"): ASCII text in UTF-16 without a byte order mark.
 bool LooksUtf16(std::string_view text) {

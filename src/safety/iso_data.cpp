@@ -13,6 +13,7 @@
 #include "hrimpact/safety/iso.hpp"
 #include "hrimpact/util/file_io.hpp"
 #include "util/message_text.hpp"
+#include "util/toml_read.hpp"
 
 #ifndef HRIMPACT_DATA_DIR
 #define HRIMPACT_DATA_DIR "data"
@@ -81,9 +82,8 @@ const BodyRegion& IsoData::Region(std::string_view want) const {
 // Data file.
 namespace {
 
-std::string Where(std::string_view src, const toml::source_region& r) {
-  return fmt::format("{}:{}:{}", src, r.begin.line, r.begin.column);
-}
+using detail::ReadTomlKeys;
+using detail::Where;
 
 std::string TypeName(const toml::node& n) {
   std::ostringstream os;
@@ -128,6 +128,17 @@ const toml::table& Table(const toml::node& n, std::string_view src, std::string_
   return *t;
 }
 
+// The key `name` of a table as a string, or a number > 0 times `scale` (to SI).
+detail::TomlKey StringKey(std::string_view name, std::string_view src, std::string& to) {
+  return {name, [name, src, &to](const toml::node& n) { to = String(n, src, name); }};
+}
+detail::TomlKey NumberKey(std::string_view name, std::string_view src, double& to,
+                          double scale = 1) {
+  return {name, [name, src, &to, scale](const toml::node& n) {
+            to = scale * PositiveNumber(n, src, name);
+          }};
+}
+
 void Require(const toml::table& t, std::string_view src, std::string_view what,
              std::initializer_list<std::string_view> keys) {
   for (auto k : keys)
@@ -138,27 +149,19 @@ void Require(const toml::table& t, std::string_view src, std::string_view what,
 SpecificArea ParseSite(const toml::table& t, std::string_view src, std::string_view region) {
   const std::string what = fmt::format("region.{}.site", region);
   SpecificArea s;
-  for (auto&& [key, node] : t) {
-    const std::string_view k = key.str();
-    if (k == "id")
-      s.id = String(node, src, "site id");
-    else if (k == "name")
-      s.name = String(node, src, "site name");
-    else if (k == "pressure_qs")
-      s.pressure_qs = PositiveNumber(node, src, "pressure_qs");
-    else if (k == "number") {
-      auto i = node.value_exact<int64_t>();
-      if (!i || *i <= 0)
-        throw InputError(fmt::format("{}: number must be a positive integer (Figure A.2 no.)",
-                                     Where(src, node.source())));
-      s.number = static_cast<int>(*i);
-    } else {
-      throw InputError(
-          fmt::format("{}: unknown key '{}' in [[{}]] (expected id, name, number, "
-                      "pressure_qs)",
-                      Where(src, key.source()), k, what));
-    }
-  }
+  auto number = [&](const toml::node& node) {
+    auto i = node.value_exact<int64_t>();
+    if (!i || *i <= 0)
+      throw InputError(fmt::format("{}: number must be a positive integer (Figure A.2 no.)",
+                                   Where(src, node.source())));
+    s.number = static_cast<int>(*i);
+  };
+  ReadTomlKeys(t, src,
+               {{"id", [&](const toml::node& n) { s.id = String(n, src, "site id"); }},
+                {"name", [&](const toml::node& n) { s.name = String(n, src, "site name"); }},
+                {"number", number},
+                NumberKey("pressure_qs", src, s.pressure_qs)},
+               {.in = fmt::format(" in [[{}]]", what)});
   Require(t, src, fmt::format("[[{}]]", what), {"id", "pressure_qs"});
   if (s.name.empty()) s.name = s.id;
   return s;
@@ -170,46 +173,38 @@ BodyRegion ParseRegion(const toml::table& t, std::string_view src, std::string_v
   r.id = std::string(id);
   r.transient_factor = factor;
   r.edition = standard;
-  for (auto&& [key, node] : t) {
-    const std::string_view k = key.str();
-    if (k == "name")
-      r.name = String(node, src, "name");
-    else if (k == "force_qs")
-      r.force_qs = PositiveNumber(node, src, "force_qs");
-    else if (k == "stiffness")
-      r.stiffness = 1e3 * PositiveNumber(node, src, "stiffness");  // N/mm
-    else if (k == "mass")
-      r.mass = PositiveNumber(node, src, "mass");
-    else if (k == "edition")
-      r.edition = String(node, src, "edition");
-    else if (k == "transient") {
-      auto b = node.value_exact<bool>();
-      if (!b)
-        throw InputError(fmt::format("{}: transient must be true or false (got {})",
-                                     Where(src, node.source()), TypeName(node)));
-      r.transient_allowed = *b;
-    } else if (k == "site") {
-      const toml::array* arr = node.as_array();
-      if (!arr || !arr->is_array_of_tables() || arr->empty())
-        throw InputError(
-            fmt::format("{}: region.{}.site must be an array of tables "
-                        "([[region.{}.site]])",
-                        Where(src, node.source()), id, id));
-      for (auto&& e : *arr) {
-        SpecificArea s = ParseSite(*e.as_table(), src, id);
-        for (const auto& o : r.sites)
-          if (o.id == s.id)
-            throw InputError(fmt::format("{}: duplicate site id '{}' in region '{}'",
-                                         Where(src, e.source()), s.id, id));
-        r.sites.push_back(std::move(s));
-      }
-    } else {
+  auto transient = [&](const toml::node& node) {
+    auto b = node.value_exact<bool>();
+    if (!b)
+      throw InputError(fmt::format("{}: transient must be true or false (got {})",
+                                   Where(src, node.source()), TypeName(node)));
+    r.transient_allowed = *b;
+  };
+  auto site = [&](const toml::node& node) {
+    const toml::array* arr = node.as_array();
+    if (!arr || !arr->is_array_of_tables() || arr->empty())
       throw InputError(
-          fmt::format("{}: unknown key '{}' in [region.{}] (expected name, edition, "
-                      "force_qs, stiffness, mass, transient, site)",
-                      Where(src, key.source()), k, id));
+          fmt::format("{}: region.{}.site must be an array of tables "
+                      "([[region.{}.site]])",
+                      Where(src, node.source()), id, id));
+    for (auto&& e : *arr) {
+      SpecificArea s = ParseSite(*e.as_table(), src, id);
+      for (const auto& o : r.sites)
+        if (o.id == s.id)
+          throw InputError(fmt::format("{}: duplicate site id '{}' in region '{}'",
+                                       Where(src, e.source()), s.id, id));
+      r.sites.push_back(std::move(s));
     }
-  }
+  };
+  ReadTomlKeys(t, src,
+               {StringKey("name", src, r.name),
+                StringKey("edition", src, r.edition),
+                NumberKey("force_qs", src, r.force_qs),
+                NumberKey("stiffness", src, r.stiffness, 1e3),
+                NumberKey("mass", src, r.mass),
+                {"transient", transient},
+                {"site", site}},
+               {.in = fmt::format(" in [region.{}]", id)});
   Require(t, src, fmt::format("[region.{}]", id), {"force_qs", "stiffness", "mass", "site"});
   if (r.name.empty()) r.name = r.id;
   return r;
@@ -218,50 +213,31 @@ BodyRegion ParseRegion(const toml::table& t, std::string_view src, std::string_v
 }  // namespace
 
 IsoData ParseIsoText(std::string_view text, std::string_view src) {
-  toml::table tbl;
-  try {
-    tbl = toml::parse(text, src);
-  } catch (const toml::parse_error& e) {
-    throw InputError(
-        fmt::format("{}: malformed TOML: {}", Where(src, e.source()),
-                    [&] {  // one-line message: toml++ may quote a raw newline ("saw 'f\n'")
-                      std::string s(e.description());
-                      std::replace_if(
-                          s.begin(), s.end(), [](unsigned char c) { return c < 0x20; }, ' ');
-                      return s;
-                    }()));
-  }
+  const toml::table tbl = detail::ParseTomlText(text, src);
   IsoData d;
   d.source = std::string(src);
   double factor = 2.0;
   const toml::table* regions = nullptr;
-  for (auto&& [key, node] : tbl) {
-    const std::string_view k = key.str();
-    if (k == "standard")
-      d.standard = String(node, src, "standard");
-    else if (k == "tables")
-      d.tables = String(node, src, "tables");
-    else if (k == "also_in")
-      d.also_in = String(node, src, "also_in");
-    else if (k == "sources") {
-      const toml::array* arr = node.as_array();
-      if (!arr || arr->empty())
-        throw InputError(fmt::format("{}: sources must be a non-empty array of strings",
-                                     Where(src, node.source())));
-      for (auto&& e : *arr) d.sources.push_back(String(e, src, "sources entry"));
-    } else if (k == "transient_factor") {
-      factor = PositiveNumber(node, src, "transient_factor");
-      if (factor < 1)
-        throw InputError(fmt::format("{}: transient_factor must be >= 1 (got {})",
-                                     Where(src, node.source()), factor));
-    } else if (k == "region")
-      regions = &Table(node, src, "region");
-    else
-      throw InputError(
-          fmt::format("{}: unknown key '{}' (expected standard, also_in, "
-                      "tables, sources, transient_factor, region)",
-                      Where(src, key.source()), k));
-  }
+  auto sources = [&](const toml::node& node) {
+    const toml::array* arr = node.as_array();
+    if (!arr || arr->empty())
+      throw InputError(fmt::format("{}: sources must be a non-empty array of strings",
+                                   Where(src, node.source())));
+    for (auto&& e : *arr) d.sources.push_back(String(e, src, "sources entry"));
+  };
+  auto transient_factor = [&](const toml::node& node) {
+    factor = PositiveNumber(node, src, "transient_factor");
+    if (factor < 1)
+      throw InputError(fmt::format("{}: transient_factor must be >= 1 (got {})",
+                                   Where(src, node.source()), factor));
+  };
+  ReadTomlKeys(tbl, src,
+               {StringKey("standard", src, d.standard),
+                StringKey("also_in", src, d.also_in),
+                StringKey("tables", src, d.tables),
+                {"sources", sources},
+                {"transient_factor", transient_factor},
+                {"region", [&](const toml::node& n) { regions = &Table(n, src, "region"); }}});
   if (d.standard.empty())
     throw InputError(
         fmt::format("{}:1:1: missing key 'standard' (cite the standard's version)", src));

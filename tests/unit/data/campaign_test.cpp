@@ -97,6 +97,16 @@ TEST(CampaignTest, UnknownKeysAndTablesAreErrors) {
   EXPECT_NE(e.find("campaign.toml:2:1: unknown key 'synthetc'"), std::string::npos) << e;
   e = err("model = \"pmla\"\n" + exp + "chanels = { force = \"Fz\" }\n");
   EXPECT_NE(e.find("campaign.toml:6:1: unknown experiment key 'chanels'"), std::string::npos) << e;
+  // A note is one value; free-form tables go in meta.
+  e = err("model = \"pmla\"\n" + exp + "note = { by = \"me\" }\n");
+  EXPECT_NE(e.find("campaign.toml:6:8: note must be a single value (free-form data go in meta"),
+            std::string::npos)
+      << e;
+  e =
+      err("model = \"pmla\"\n[channels]\nforce = \"Fz\"\nt = { column = \"time_ms\", scale = 0.001 "
+          "}\n" +
+          exp + "note = \"second trial\"\ntrial = 2\n");
+  EXPECT_EQ(e, "");
   // Free-form data in [meta] and an experiment's meta stay allowed.
   e =
       err("model = \"pmla\"\n[meta]\nrig = { site = \"lab\" }\n[channels]\nforce = \"Fz\"\n"
