@@ -25,8 +25,6 @@ using nlohmann::json;
 
 void Print(const std::string& s) { std::fputs(s.c_str(), stdout); }
 
-json Opt(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
-
 std::string Pct(double margin) { return fmt::format("{:+.1f} %", margin); }
 
 // Flags shared by assess and limit.
@@ -102,30 +100,7 @@ void RunIsoSpeed(const SpeedArgs& a) {
   const BodyRegion& r = iso.Region(a.region);
   const PermissibleSpeed v = IsoSpeed(r, a.site, *contact, mass, payload, area);
   if (a.json) {
-    json j{{"standard", r.edition},
-           {"also_in", iso.also_in},
-           {"tables", iso.tables},
-           {"region", r.id},
-           {"region_name", r.name},
-           {"site", v.site},
-           {"contact", std::string(ContactTypeName(*contact))},
-           {"robot_mass", mass},
-           {"payload", payload},
-           {"robot_effective_mass", v.robot_effective_mass},
-           {"human_effective_mass", r.mass},
-           {"reduced_mass", v.reduced_mass},
-           {"stiffness", r.stiffness},
-           {"force_limit", v.force_limit},
-           {"pressure_limit", v.pressure_limit},
-           {"area", Opt(v.area)},
-           {"speed_force", v.speed_force},
-           {"speed_pressure", Opt(v.speed_pressure)},
-           {"speed", v.speed},
-           {"governing", v.governing},
-           {"energy_force", v.energy_force},
-           {"energy_pressure", Opt(v.energy_pressure)},
-           {"energy", v.energy}};
-    std::puts(j.dump(2).c_str());
+    std::puts(PermissibleSpeedJson(iso, r, mass, payload, v).c_str());
     return;
   }
   std::string out = fmt::format(

@@ -11,6 +11,15 @@
 #include "hrimpact/core/error.hpp"
 #include "util/name_table.hpp"
 
+// A missing figure is null in JSON (nlohmann 3.11 has no std::optional support).
+template <class T>
+struct nlohmann::adl_serializer<std::optional<T>> {
+  static void to_json(json& j, const std::optional<T>& v) { j = v ? json(*v) : json(nullptr); }
+  static void from_json(const json& j, std::optional<T>& v) {
+    v = j.is_null() ? std::nullopt : std::optional<T>(j.get<T>());
+  }
+};
+
 namespace hrimpact {
 
 namespace {
@@ -202,7 +211,19 @@ namespace {
 
 using nlohmann::json;
 
-json Opt(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+// What an assessment and a limit both say: the verdict, its reasons and warnings, and
+// what was judged (model, standard, body region and site, contact area, motion).
+json JudgedJson(const Assessment& a, Verdict verdict) {
+  return {{"verdict", std::string(VerdictName(verdict))},
+          {"reasons", a.reasons},
+          {"warnings", a.warnings},
+          {"model", std::string(ModelName(a.model))},
+          {"standard", a.standard},
+          {"region", a.region},
+          {"site", a.site},
+          {"area", a.area},
+          {"motion", std::string(MotionKindName(a.scenario.robot.kind))}};
+}
 
 json CriterionJson(const SafetyCriterion& c) {
   return {{"id", c.id},        {"quantity", c.quantity},
@@ -224,45 +245,38 @@ json ToJson(const Assessment& a) {
               {"definition",
                "work of the contact force along the robot's motion, integral of F ds/dt dt"},
               {"density", a.area ? json(*a.energy / *a.area) : json(nullptr)}};
-  return {{"verdict", std::string(VerdictName(a.verdict))},
-          {"pass", a.verdict == Verdict::kPass},
-          {"reasons", a.reasons},
-          {"warnings", a.warnings},
-          {"model", std::string(ModelName(a.model))},
-          {"standard", a.standard},
-          {"also_in", a.also_in},
-          {"region", a.region},
-          {"region_name", a.region_name},
-          {"site", a.site},
-          {"area", Opt(a.area)},
-          {"motion", std::string(MotionKindName(a.scenario.robot.kind))},
-          // The stop depth and deceleration are the decel motion's inputs; another motion
-          // does not use them, and their defaults would read as the motion judged.
-          {"depth", decel ? json(a.scenario.robot.depth) : json(nullptr)},
-          {"decel", decel ? json(a.scenario.robot.decel) : json(nullptr)},
-          {"speed", a.scenario.robot.ContactSpeed()},
-          {"stop_depth", m.stop_depth},
-          {"contact", std::string(ContactName(a.scenario.contact))},
-          {"t_end", a.scenario.t_end},
-          {"status", std::string(SimStatusName(a.status))},
-          {"t_imp", m.t_imp},
-          {"peak_force", m.peak_force},
-          {"t_peak_force", m.t_peak_force},
-          {"peak_pressure", a.area ? json(m.peak_force / *a.area) : json(nullptr)},
-          {"final_force", m.final_force},
-          {"final_force_rate", m.final_force_rate},
-          {"max_rotation", m.max_rotation},
-          {"criteria", criteria},
-          {"governing", gov ? json(gov->quantity) : json(nullptr)},
-          {"margin", gov ? json(gov->margin) : json(nullptr)},
-          {"run",
-           {{"truncated", a.run.truncated()},
-            {"geometry_valid", a.run.geometry_valid()},
-            {"in_domain", a.run.in_domain()},
-            {"invalid", a.run.invalid},
-            {"domain", a.run.domain}}},
-          {"effective_mass", {{"model", a.model_effective_mass}, {"iso", a.iso_effective_mass}}},
-          {"energy", energy}};
+  json j = JudgedJson(a, a.verdict);
+  j.update({{"pass", a.verdict == Verdict::kPass},
+            {"also_in", a.also_in},
+            {"region_name", a.region_name},
+            // The stop depth and deceleration are the decel motion's inputs; another motion
+            // does not use them, and their defaults would read as the motion judged.
+            {"depth", decel ? json(a.scenario.robot.depth) : json(nullptr)},
+            {"decel", decel ? json(a.scenario.robot.decel) : json(nullptr)},
+            {"speed", a.scenario.robot.ContactSpeed()},
+            {"stop_depth", m.stop_depth},
+            {"contact", std::string(ContactName(a.scenario.contact))},
+            {"t_end", a.scenario.t_end},
+            {"status", std::string(SimStatusName(a.status))},
+            {"t_imp", m.t_imp},
+            {"peak_force", m.peak_force},
+            {"t_peak_force", m.t_peak_force},
+            {"peak_pressure", a.area ? json(m.peak_force / *a.area) : json(nullptr)},
+            {"final_force", m.final_force},
+            {"final_force_rate", m.final_force_rate},
+            {"max_rotation", m.max_rotation},
+            {"criteria", criteria},
+            {"governing", gov ? json(gov->quantity) : json(nullptr)},
+            {"margin", gov ? json(gov->margin) : json(nullptr)},
+            {"run",
+             {{"truncated", a.run.truncated()},
+              {"geometry_valid", a.run.geometry_valid()},
+              {"in_domain", a.run.in_domain()},
+              {"invalid", a.run.invalid},
+              {"domain", a.run.domain}}},
+            {"effective_mass", {{"model", a.model_effective_mass}, {"iso", a.iso_effective_mass}}},
+            {"energy", energy}});
+  return j;
 }
 
 }  // namespace
@@ -273,36 +287,29 @@ std::string LimitJson(const LimitResult& r, int indent) {
   const Assessment& a = r.at;
   const RobotMotion& m = a.scenario.robot;
   const bool by_depth = r.searched == LimitSearched::kDepth;
-  json j{{"verdict", std::string(VerdictName(r.verdict))},
-         {"reasons", a.reasons},
-         {"bound", r.bound},
-         {"model", std::string(ModelName(a.model))},
-         {"standard", a.standard},
-         {"region", a.region},
-         {"site", a.site},
-         {"area", Opt(a.area)},
-         {"motion", std::string(MotionKindName(m.kind))},
-         {"searched", std::string(LimitSearchedName(r.searched))},
-         {"decel", by_depth ? json(m.decel) : json(nullptr)},
-         {"max_depth", by_depth ? json(r.max_depth) : json(nullptr)},
-         {"max_speed", r.max_speed},
-         {"depth", Opt(r.depth)},
-         {"speed", Opt(r.speed)},
-         {"force_limit", r.force_limit.value},
-         {"force_limit_governing", r.force_limit.governing},
-         {"transient_force_limit", r.force_limit.force},
-         {"transient_pressure_force_limit", Opt(r.force_limit.pressure_force)},
-         {"peak_force", a.metrics.peak_force},
-         {"peak_force_depth", by_depth ? m.depth : a.metrics.stop_depth},
-         {"governing", a.governing >= 0 ? json(a.criteria[a.governing].quantity) : json(nullptr)},
-         {"max_rotation", a.metrics.max_rotation},
-         {"rel_tol", r.rel_tol},
-         {"simulations", r.simulations},
-         {"iso_speed_rigid_robot", r.iso_speed_rigid_robot},
-         {"warnings", a.warnings},
-         {"assessment", ToJson(a)},
-         {"beyond", r.beyond ? ToJson(*r.beyond) : json(nullptr)},
-         {"below", r.below ? ToJson(*r.below) : json(nullptr)}};
+  json j = JudgedJson(a, r.verdict);
+  j.update(
+      {{"bound", r.bound},
+       {"searched", std::string(LimitSearchedName(r.searched))},
+       {"decel", by_depth ? json(m.decel) : json(nullptr)},
+       {"max_depth", by_depth ? json(r.max_depth) : json(nullptr)},
+       {"max_speed", r.max_speed},
+       {"depth", r.depth},
+       {"speed", r.speed},
+       {"force_limit", r.force_limit.value},
+       {"force_limit_governing", r.force_limit.governing},
+       {"transient_force_limit", r.force_limit.force},
+       {"transient_pressure_force_limit", r.force_limit.pressure_force},
+       {"peak_force", a.metrics.peak_force},
+       {"peak_force_depth", by_depth ? m.depth : a.metrics.stop_depth},
+       {"governing", a.governing >= 0 ? json(a.criteria[a.governing].quantity) : json(nullptr)},
+       {"max_rotation", a.metrics.max_rotation},
+       {"rel_tol", r.rel_tol},
+       {"simulations", r.simulations},
+       {"iso_speed_rigid_robot", r.iso_speed_rigid_robot},
+       {"assessment", ToJson(a)},
+       {"beyond", r.beyond ? ToJson(*r.beyond) : json(nullptr)},
+       {"below", r.below ? ToJson(*r.below) : json(nullptr)}});
   if (m.kind == MotionKind::kReactive) {
     // The fixed inputs of the speed search (the reaction the limit holds for).
     const ReactiveParams& p = m.reactive;
@@ -312,9 +319,31 @@ std::string LimitJson(const LimitResult& r, int indent) {
         {"brake", p.brake},
         {"after", std::string(AfterStopName(p.after))},
         {"retract_speed", p.after == AfterStop::kRetract ? json(p.retract_speed) : json(nullptr)},
-        {"t_detect", Opt(a.metrics.t_detect)},
-        {"t_stop", Opt(a.metrics.t_stop)}};
+        {"t_detect", a.metrics.t_detect},
+        {"t_stop", a.metrics.t_stop}};
   }
+  return j.dump(indent);
+}
+
+// The permissible speed's figures under their field names.
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(PermissibleSpeed, site, robot_effective_mass, reduced_mass,
+                                   force_limit, pressure_limit, area, speed_force, speed_pressure,
+                                   speed, governing, energy_force, energy_pressure, energy)
+
+std::string PermissibleSpeedJson(const IsoData& iso, const BodyRegion& region, double robot_mass,
+                                 double payload, const PermissibleSpeed& v, int indent) {
+  json j = v;
+  // The region's figures the speed rests on, and the data they come from.
+  j.update({{"standard", region.edition},
+            {"also_in", iso.also_in},
+            {"tables", iso.tables},
+            {"region", region.id},
+            {"region_name", region.name},
+            {"human_effective_mass", region.mass},
+            {"stiffness", region.stiffness},
+            {"contact", std::string(ContactTypeName(v.contact))},
+            {"robot_mass", robot_mass},
+            {"payload", payload}});
   return j.dump(indent);
 }
 

@@ -237,4 +237,9 @@ LimitResult LimitSpeed(const ModelParams& params, const Scenario& scenario, cons
 /// The `limit --json` object.
 std::string LimitJson(const LimitResult& r, int indent = 2);
 
+/// The `iso speed --json` object: the permissible speed `v` (IsoSpeed) of a robot of
+/// `robot_mass` [kg] with `payload` [kg] against `region` of `iso`.
+std::string PermissibleSpeedJson(const IsoData& iso, const BodyRegion& region, double robot_mass,
+                                 double payload, const PermissibleSpeed& v, int indent = 2);
+
 }  // namespace hrimpact
