@@ -134,6 +134,22 @@ void BM_Sweep(benchmark::State& state) {
 }
 BENCHMARK(BM_Sweep)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The same driver over the motion alone (depth x decel, 2121 scenarios, one parameter
+// set: one model compiled per work unit), one thread.
+void BM_SweepMotion(benchmark::State& state) {
+  SweepPlan plan;
+  plan.base = ModelParams(ModelKind::kPmla);
+  plan.axes = {{"depth", 0.005, 0.03, 0.00125}, {"decel", 1, 5, 0.04}};
+  std::size_t rows = 0;
+  for (auto _ : state) {
+    RunSweep(plan, {.threads = 1}, [&](std::span<const SweepRow> r) { rows += r.size(); });
+  }
+  benchmark::DoNotOptimize(rows);
+  state.SetItemsProcessed(static_cast<long>(rows));
+  state.counters["scenarios"] = static_cast<double>(plan.size());
+}
+BENCHMARK(BM_SweepMotion)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 }  // namespace
 }  // namespace hrimpact
 

@@ -10,6 +10,7 @@
 #include <exception>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "hrimpact/core/error.hpp"
@@ -158,16 +159,38 @@ IndexRange PartRange(std::size_t total, std::size_t k, std::size_t n) {
   return {edge(k - 1), edge(k)};
 }
 
+namespace {
+
+bool SameParams(const ModelParams& a, const ModelParams& b) {
+  if (a.kind() != b.kind()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a.Get(i) != b.Get(i)) return false;
+  return true;
+}
+
+}  // namespace
+
 void RunChunk(const SweepPlan& plan, IndexRange range, SimData& ws, std::vector<SweepRow>& rows) {
   SimOptions opt = plan.options;
   opt.sampling = Sampling::None();
   ModelParams params;
   Scenario sc;
+  // The model is compiled once per distinct parameter set: once for the chunk when no
+  // axis sweeps a parameter, else when the parameters change from the previous point.
+  std::optional<Model> model;
   for (std::size_t i = range.begin; i < range.end; ++i) {
     SweepRow row;
     row.index = i;
     plan.PointAt(i, params, sc, row.inputs);
-    const SimResult& res = Simulate(params, sc, opt, ws);
+    if (!model || !SameParams(model->params(), params)) {
+      model.reset();
+      try {
+        model.emplace(params);
+      } catch (const InputError&) {
+      }
+    }
+    // Rejected parameters: the overload that makes them a status (kInvalidInput).
+    const SimResult& res = model ? Simulate(*model, sc, opt, ws) : Simulate(params, sc, opt, ws);
     row.status = res.status;
     row.metrics = res.metrics;
     rows.push_back(row);

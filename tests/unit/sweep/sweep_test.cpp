@@ -84,6 +84,37 @@ TEST(SweepPlan, RowsAreTheSimulationsOfTheirScenarios) {
   EXPECT_LT(k[1].metrics.peak_force, k[2].metrics.peak_force);
 }
 
+// A chunk compiles its model once per parameter set (here the slow axis), and a rejected
+// parameter set is the status the per-point simulation gives, between valid ones.
+TEST(SweepPlan, CompiledModelsGiveThePerPointRows) {
+  SweepPlan plan;
+  plan.base = ModelParams(ModelKind::kPmla);
+  plan.axes = {{"Kr", -2000, 4000, 2000}, {"depth", 0.01, 0.03, 0.01}, {"decel", 3, 3, 0}};
+  ASSERT_EQ(plan.size(), 12u);
+  const std::vector<SweepRow> rows = RunChunk(plan, {0, plan.size()});
+  ASSERT_EQ(rows.size(), plan.size());
+  SimData ws;
+  int invalid = 0;
+  for (const SweepRow& r : rows) {
+    ModelParams p;
+    Scenario sc;
+    std::array<double, kMaxSweepAxes> in{};
+    plan.PointAt(r.index, p, sc, in);
+    SimOptions opt = plan.options;
+    opt.sampling = Sampling::None();
+    const SimResult& res = Simulate(p, sc, opt, ws);
+    EXPECT_EQ(r.status, res.status) << r.index;
+    EXPECT_EQ(r.metrics.peak_force, res.metrics.peak_force) << r.index;
+    EXPECT_EQ(r.metrics.v_init, res.metrics.v_init) << r.index;
+    EXPECT_EQ(r.metrics.steps, res.metrics.steps) << r.index;
+    EXPECT_EQ(r.metrics.rhs_evals, res.metrics.rhs_evals) << r.index;
+    invalid += r.status == SimStatus::kInvalidInput;
+  }
+  EXPECT_EQ(invalid, 6);  // Kr = -2000 and 0 N/m
+  EXPECT_EQ(rows[6].status, SimStatus::kOk);
+  EXPECT_LT(rows[6].metrics.peak_force, rows[9].metrics.peak_force);  // Kr 2000 < 4000 N/m
+}
+
 TEST(SweepPlan, ChunksConcatenateToTheWholeRange) {
   const SweepPlan plan = SmallGrid();
   const auto whole = RunChunk(plan, {0, plan.size()});
