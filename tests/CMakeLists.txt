@@ -3,10 +3,7 @@ include(GoogleTest)
 # One test binary. unit/<dir>/<unit>[_<aspect>]_test.cpp tests src/<dir>/<unit>.* through
 # the library; cli/ runs the built tool; fuzz/ replays the fuzz corpora.
 add_executable(hrimpact_tests
-  cli/bad_input_campaign_test.cpp
-  cli/bad_input_flags_test.cpp
-  cli/bad_input_iso_test.cpp
-  cli/bad_input_params_test.cpp
+  cli/bad_input_cases.cpp
   cli/bad_input_test.cpp
   cli/bench_cli_test.cpp
   cli/campaign_cli_test.cpp

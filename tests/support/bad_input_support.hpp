@@ -1,6 +1,7 @@
 // The bad-input battery's shared parts: the valid base files each case breaks once, the
-// case type, and the check every case runs (tests/cli/bad_input_*_test.cpp hold the cases
-// by input kind).
+// case type, and the battery as read from its case files (tests/cli/bad_input/*.toml,
+// read by tests/cli/bad_input_cases.cpp; the check every case runs is in
+// tests/cli/bad_input_test.cpp).
 //
 // A case marked `known_defect` documents a known parser defect: it runs, and while the
 // CLI still misbehaves it is skipped with the reason (GTEST_SKIP); once fixed, the case
@@ -13,7 +14,6 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -26,28 +26,10 @@ using hrimpact::testing::RunCli;
 using hrimpact::testing::Slurp;
 using hrimpact::testing::WriteText;
 
-inline std::string Replace(std::string s, const std::string& from, const std::string& to) {
-  const auto p = s.find(from);
-  if (p == std::string::npos)
-    ADD_FAILURE() << "fixture text lacks '" << from << "'";
-  else
-    s.replace(p, from.size(), to);
-  return s;
-}
-
 inline std::string ReplaceAll(std::string s, const std::string& from, const std::string& to) {
   for (auto p = s.find(from); p != std::string::npos; p = s.find(from, p + to.size()))
     s.replace(p, from.size(), to);
   return s;
-}
-
-inline std::string Utf16(const std::string& ascii, bool bom) {
-  std::string out = bom ? std::string("\xFF\xFE", 2) : std::string();
-  for (char c : ascii) {
-    out += c;
-    out += '\0';
-  }
-  return out;
 }
 
 // ---- Valid base files; each case breaks one thing ------------------------------------
@@ -92,27 +74,6 @@ inline const std::string& MeasuredCsv() {
   return csv;
 }
 
-// The CSV with line `line` (1-based) replaced by `text`.
-inline std::string CsvWithLine(int line, const std::string& text) {
-  std::istringstream in(MeasuredCsv());
-  std::string out, l;
-  for (int n = 1; std::getline(in, l); ++n) out += (n == line ? text : l) + "\n";
-  return out;
-}
-// Line `line` of the CSV.
-inline std::string CsvLine(int line) {
-  std::istringstream in(MeasuredCsv());
-  std::string l;
-  for (int n = 1; n <= line; ++n) std::getline(in, l);
-  return l;
-}
-// The CSV with the second cell (the force) of line `line` replaced by `cell`.
-inline std::string CsvWithForceCell(int line, const std::string& cell) {
-  const std::string l = CsvLine(line);
-  const auto a = l.find(','), b = l.find(',', a + 1);
-  return CsvWithLine(line, l.substr(0, a + 1) + cell + l.substr(b));
-}
-
 // ---- The cases ----------------------------------------------------------------------
 
 struct BadCase {
@@ -121,49 +82,40 @@ struct BadCase {
   std::string args;                                ///< {d}: case folder, {o}: output file
   std::vector<std::string> expect;                 ///< substrings of the message
   std::string known_defect;                        ///< non-empty: skip while it misbehaves
+  std::string error;  ///< non-empty: the case file's entry is malformed (the case fails)
 };
 
 // Test names in ctest's listing: the case name, not the struct's bytes.
 inline void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
 
-// Command lines that write an output file.
-inline const std::string kSim =
-    "simulate --model pmla --depth 20mm --decel 3 --t-end 0.05 --output {o} ";
-inline const std::string kSimP = kSim + "--params {d}/p.toml";
-inline const std::string kFit = "fit --campaign {d}/c --max-evals 3 --quiet --output {o}";
-inline const std::string kFit1 = "fit --campaign {d}/c --max-evals 1 --quiet --output {o}";
-const std::string kSweepIso =
-    "sweep --model pmla --depth 20mm --decel 3 --t-end 0.05 --quiet --region lower-arm "
-    "--iso-data {d}/iso.toml --output {o}";
+// One case file of tests/cli/bad_input/ as read.
+struct CaseFile {
+  std::string path;     ///< repository-relative, for messages
+  std::string base;     ///< the kind of input its cases break ("" for flags only)
+  std::string command;  ///< the command of its cases that name none
+  int headers = 0;      ///< "[[case]]" lines in its text
+  int cases = 0;        ///< cases read from it
+};
 
-inline auto Param(std::string text) {
-  return [text](const fs::path& d) { WriteText(d / "p.toml", text); };
-}
-inline auto Campaign(std::string toml, std::function<std::string()> csv = MeasuredCsv) {
-  return [toml, csv](const fs::path& d) {
-    fs::create_directories(d / "c");
-    WriteText(d / "c" / "campaign.toml", toml);
-    const std::string c = csv();
-    if (c != "<none>") WriteText(d / "c" / "h20_a3.csv", c);
-  };
-}
-inline auto Iso(std::string text) {
-  return [text](const fs::path& d) { WriteText(d / "iso.toml", text); };
-}
-inline void Nothing(const fs::path&) {}
+// The battery as read from tests/cli/bad_input/*.toml (bad_input_cases.cpp): its cases,
+// its files, and what could not be read (a missing folder, a file that is not TOML).
+struct Battery {
+  std::vector<BadCase> cases;
+  std::vector<CaseFile> files;
+  std::vector<std::string> errors;
+};
+const Battery& TheBattery();
+// The battery of the case files in `dir`, named `label/FILE` in its messages.
+Battery ReadBattery(const fs::path& dir, const std::string& label);
 
-// The cases of several tables, in order.
-inline std::vector<BadCase> Joined(std::initializer_list<std::vector<BadCase>> tables) {
-  std::vector<BadCase> v;
-  for (const auto& t : tables) v.insert(v.end(), t.begin(), t.end());
-  return v;
+// `args` with {d} the case's folder and {o} the output file.
+inline std::string Expanded(const std::string& args, const fs::path& dir, const fs::path& out) {
+  return ReplaceAll(ReplaceAll(args, "{d}", dir.string()), "{o}", out.string());
 }
 
-// The cases, by input kind (each defined in its tests/cli/bad_input_<kind>_test.cpp).
-std::vector<BadCase> ParamCases();
-std::vector<BadCase> FlagCases();
-std::vector<BadCase> CampaignCases();
-std::vector<BadCase> IsoCases();
+// Writes the valid base of an input kind ("params", "campaign", "csv", "iso") in `dir`:
+// what a case file's cases break, accepted by its command.
+void WriteBase(const std::string& kind, const fs::path& dir);
 
 class BadInput : public ::testing::TestWithParam<BadCase> {};
 
