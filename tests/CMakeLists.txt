@@ -25,13 +25,13 @@ add_executable(hrimpact_tests
   cli/validate_cli_test.cpp
   cli/verdict_cli_test.cpp
   fuzz/regression_test.cpp
+  unit/core/simulate_test.cpp
   unit/data/campaign_test.cpp
   unit/data/csv_test.cpp
   unit/data/params_io_test.cpp
   unit/data/synth_test.cpp
-  unit/engine/hybrid_root_test.cpp
+  unit/engine/hybrid_test.cpp
   unit/engine/realtime_test.cpp
-  unit/engine/simulate_alloc_test.cpp
   unit/engine/simulate_test.cpp
   unit/engine/sincos_test.cpp
   unit/estimation/criterion_test.cpp
@@ -41,9 +41,9 @@ add_executable(hrimpact_tests
   unit/estimation/identifiability_test.cpp
   unit/estimation/validate_test.cpp
   unit/fmu/fmu_engine_test.cpp
-  unit/models/models_property_test.cpp
   unit/models/human_test.cpp
   unit/models/model_test.cpp
+  unit/models/models_test.cpp
   unit/models/motion_test.cpp
   unit/models/params_test.cpp
   unit/models/pmla_test.cpp
@@ -51,7 +51,7 @@ add_executable(hrimpact_tests
   unit/report/report_test.cpp
   unit/safety/assessment_test.cpp
   unit/safety/iso_test.cpp
-  unit/safety/limit_speed_test.cpp
+  unit/safety/limit_search_test.cpp
   unit/sweep/sweep_result_test.cpp
   unit/sweep/sweep_test.cpp
   unit/util/units_test.cpp)

@@ -1,5 +1,6 @@
-// The speed search of the reactive motion (LimitSpeed, include/hrimpact/safety/assessment.hpp):
-// the largest contact speed whose full verdict is PASS.
+// The limit search (src/safety/limit_search.cpp), for the speed of the reactive motion
+// (LimitSpeed, include/hrimpact/safety/assessment.hpp): the largest contact speed whose
+// full verdict is PASS.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>

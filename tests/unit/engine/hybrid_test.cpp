@@ -1,10 +1,10 @@
 // The event root finder (src/engine/hybrid.hpp RootIllinois): its bracket contract and how
 // many evaluations it needs.
+#include "engine/hybrid.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
-
-#include "engine/hybrid.hpp"
 
 namespace hrimpact::detail {
 namespace {

@@ -1,6 +1,7 @@
-// Property tests over random valid parameters and scenarios, and the
-// reporting of simulations that cannot meet their tolerance (status, message, exit 3, no
-// output file). Fixed seed: the cases are the same on every run and every machine
+// The models' simulations (src/models/models.hpp: SimulatePmla, SimulateHuman, reached
+// through Simulate) under property tests over random valid parameters and scenarios, and
+// the reporting of simulations that cannot meet their tolerance (status, message, exit 3,
+// no output file). Fixed seed: the cases are the same on every run and every machine
 // (mt19937_64's output is specified by the standard; the mapping to doubles is ours).
 #include <gtest/gtest.h>
 

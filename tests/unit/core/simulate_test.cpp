@@ -1,8 +1,11 @@
-// Zero heap allocations per simulation once a SimData exists.
+// SimData's contract (include/hrimpact/core/simulate.hpp): zero heap allocations per
+// simulation once a SimData has grown.
 //
 // The global operator new/delete are replaced by counting versions. The count is only
 // read around the code under test, so other tests in this binary are unaffected (they
 // merely bump the counter). This is a count, not a timing.
+#include "hrimpact/core/simulate.hpp"
+
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -11,7 +14,6 @@
 #include <vector>
 
 #include "hrimpact/core/params.hpp"
-#include "hrimpact/core/simulate.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};
