@@ -55,6 +55,11 @@ add_executable(hrimpact_tests
   unit/sweep/sweep_result_test.cpp
   unit/sweep/sweep_test.cpp
   unit/util/units_test.cpp)
+# The bad-input battery's cases are data read at start-up: an edited case file rebuilds the
+# binary, so that the test list (gtest_discover_tests) follows it.
+file(GLOB HRIMPACT_BAD_INPUT_CASES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input/*.toml)
+set_source_files_properties(cli/bad_input_cases.cpp PROPERTIES
+  OBJECT_DEPENDS "${HRIMPACT_BAD_INPUT_CASES}")
 target_include_directories(hrimpact_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/apps
   ${CMAKE_CURRENT_SOURCE_DIR}/support
   ${PROJECT_SOURCE_DIR}/third_party/fmi2)
