@@ -40,6 +40,7 @@ EM_LDFLAGS  := -O3 --bind $(EM_EXCEPTIONS) -sSINGLE_FILE=1 -sMODULARIZE=1 \
 VIEWER_LIB_SRCS := $(addprefix src/,engine/simulate.cpp engine/realtime.cpp models/model.cpp \
   models/pmla.cpp models/human.cpp models/params.cpp models/motion.cpp models/profile.cpp \
   data/params_io.cpp data/campaign.cpp data/csv.cpp util/units.cpp util/file_io.cpp \
+  util/toml_read.cpp \
   core/metrics_json.cpp \
   safety/iso_data.cpp safety/iso_formulas.cpp safety/assessment.cpp safety/run_checks.cpp) \
   apps/cli_common.cpp apps/motion_flags.cpp
