@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "engine/tolerances.hpp"
 #include "fmu/fmu_vr.hpp"
 #include "hrimpact/core/error.hpp"
 #include "hrimpact/data/params_io.hpp"
@@ -122,8 +123,9 @@ std::string FmuConfig::Validate() const {
   }
   if (haptic_scale > 1)
     return fmt::format("parameter haptic_scale = {:g} must be in (0, 1]", haptic_scale);
-  if (!(rtol >= 1e-13 && rtol < 1))
-    return fmt::format("parameter rtol = {:g} must be in [1e-13, 1)", rtol);
+  if (!(rtol >= detail::kMinMeetableRtol && rtol < 1))
+    return fmt::format("parameter rtol = {:g} must be in [{:g}, 1)", rtol,
+                       detail::kMinMeetableRtol);
   return {};
 }
 
