@@ -3,10 +3,7 @@ include(GoogleTest)
 # One test binary. unit/<dir>/<unit>[_<aspect>]_test.cpp tests src/<dir>/<unit>.* through
 # the library; cli/ runs the built tool; fuzz/ replays the fuzz corpora.
 add_executable(hrimpact_tests
-  cli/bad_input_campaign_test.cpp
-  cli/bad_input_flags_test.cpp
-  cli/bad_input_iso_test.cpp
-  cli/bad_input_params_test.cpp
+  cli/bad_input_cases.cpp
   cli/bad_input_test.cpp
   cli/bench_cli_test.cpp
   cli/campaign_cli_test.cpp
@@ -28,13 +25,13 @@ add_executable(hrimpact_tests
   cli/validate_cli_test.cpp
   cli/verdict_cli_test.cpp
   fuzz/regression_test.cpp
+  unit/core/simulate_test.cpp
   unit/data/campaign_test.cpp
   unit/data/csv_test.cpp
   unit/data/params_io_test.cpp
   unit/data/synth_test.cpp
-  unit/engine/hybrid_root_test.cpp
+  unit/engine/hybrid_test.cpp
   unit/engine/realtime_test.cpp
-  unit/engine/simulate_alloc_test.cpp
   unit/engine/simulate_test.cpp
   unit/engine/sincos_test.cpp
   unit/estimation/criterion_test.cpp
@@ -44,9 +41,9 @@ add_executable(hrimpact_tests
   unit/estimation/identifiability_test.cpp
   unit/estimation/validate_test.cpp
   unit/fmu/fmu_engine_test.cpp
-  unit/models/models_property_test.cpp
   unit/models/human_test.cpp
   unit/models/model_test.cpp
+  unit/models/models_test.cpp
   unit/models/motion_test.cpp
   unit/models/params_test.cpp
   unit/models/pmla_test.cpp
@@ -54,10 +51,16 @@ add_executable(hrimpact_tests
   unit/report/report_test.cpp
   unit/safety/assessment_test.cpp
   unit/safety/iso_test.cpp
-  unit/safety/limit_speed_test.cpp
+  unit/safety/limit_search_test.cpp
   unit/sweep/sweep_result_test.cpp
   unit/sweep/sweep_test.cpp
+  unit/util/toml_read_test.cpp
   unit/util/units_test.cpp)
+# The bad-input battery's cases are data read at start-up: an edited case file rebuilds the
+# binary, so that the test list (gtest_discover_tests) follows it.
+file(GLOB HRIMPACT_BAD_INPUT_CASES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input/*.toml)
+set_source_files_properties(cli/bad_input_cases.cpp PROPERTIES
+  OBJECT_DEPENDS "${HRIMPACT_BAD_INPUT_CASES}")
 target_include_directories(hrimpact_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/apps
   ${CMAKE_CURRENT_SOURCE_DIR}/support
   ${PROJECT_SOURCE_DIR}/third_party/fmi2)
