@@ -116,7 +116,7 @@ std::optional<double> ParseArea(const std::string& text, const std::string& flag
 /// A value that must be finite and >= 0 (noise levels, filter frequencies).
 double RequireNonNegative(double v, const std::string& flag);
 
-/// --rtol: in (0, 1) and at least 1e-13 (what double precision can meet).
+/// --rtol: in (0, 1) and at least detail::kMinMeetableRtol (what double precision can meet).
 double CheckRtol(double v, const std::string& flag = "--rtol");
 
 /// The render flags of rt and fmu, as given (empty: the library's default): --haptic-scale
