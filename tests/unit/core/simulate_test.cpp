@@ -11,9 +11,12 @@
 #include <atomic>
 #include <cstdlib>
 #include <new>
+#include <sstream>
+#include <string>
 #include <vector>
 
 #include "hrimpact/core/params.hpp"
+#include "param_name.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};
@@ -58,6 +61,11 @@ struct AllocCase {
   Contact contact;
   bool samples;
 };
+// The test's name (tests/support/param_name.hpp).
+void PrintTo(const AllocCase& c, std::ostream* os) {
+  *os << ModelName(c.kind) << '_' << ContactName(c.contact)
+      << (c.samples ? "_samples" : "_metrics");
+}
 
 class AllocTest : public ::testing::TestWithParam<AllocCase> {};
 
@@ -112,7 +120,8 @@ INSTANTIATE_TEST_SUITE_P(Models, AllocTest,
                                            AllocCase{ModelKind::kHuman, Contact::kBilateral, true},
                                            AllocCase{ModelKind::kHuman, Contact::kBilateral, false},
                                            AllocCase{ModelKind::kHuman, Contact::kUnilateral,
-                                                     true}));
+                                                     true}),
+                         hrimpact::testing::PrintedName());
 
 // A failed simulation (message formatted) may allocate; a valid one after it must not
 // need to again beyond the message buffer it already holds.

@@ -35,6 +35,9 @@ struct ConformanceCase {
   ModelParams params;
   std::array<double, 5> want;
 };
+// gtest prints a parameter it cannot format as its raw bytes (padding included), which
+// would put changing bytes into the ctest names.
+void PrintTo(const ConformanceCase& c, std::ostream* os) { *os << ModelName(c.params.kind()); }
 class Conformance : public testing::TestWithParam<ConformanceCase> {};
 TEST_P(Conformance, H20A3) {
   SimData data;

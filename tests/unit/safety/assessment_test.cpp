@@ -4,14 +4,17 @@
 
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "hrimpact/core/error.hpp"
 #include "hrimpact/core/metrics_json.hpp"
+#include "param_name.hpp"
 
 namespace hrimpact {
 namespace {
@@ -308,6 +311,13 @@ struct LimitCase {
   const char* governs;  // the criterion expected to govern at the limit
   double kcoul = 0;     // > 0: the PMLA elbow's Coulomb friction (1e7: it never slips)
 };
+// The test's name (tests/support/param_name.hpp):
+// the model and the criterion expected to govern.
+void PrintTo(const LimitCase& c, std::ostream* os) {
+  *os << ModelName(c.kind) << '_';
+  for (const char* p = c.governs; *p; ++p)
+    *os << (std::isalnum(static_cast<unsigned char>(*p)) ? *p : '_');
+}
 
 class AssessLimit : public ::testing::TestWithParam<LimitCase> {};
 
@@ -349,7 +359,8 @@ INSTANTIATE_TEST_SUITE_P(
         // Transient pressure governs (the arm gives way, no clamping).
         LimitCase{ModelKind::kHuman, 5.0, 0.2, "transient pressure"},
         // Force governs (no area): an elbow that never slips clamps with F = Kr h.
-        LimitCase{ModelKind::kPmla, 3.0, std::nullopt, "quasi-static force", 1e7}));
+        LimitCase{ModelKind::kPmla, 3.0, std::nullopt, "quasi-static force", 1e7}),
+    hrimpact::testing::PrintedName());
 
 TEST(AssessLimitRange, TruncatedWindowNeverGivesALimit) {
   const ModelParams p(ModelKind::kPmla);

@@ -3,11 +3,14 @@
 // full verdict is PASS.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 
 #include "hrimpact/core/error.hpp"
 #include "hrimpact/safety/assessment.hpp"
+#include "param_name.hpp"
 
 namespace hrimpact {
 namespace {
@@ -57,6 +60,12 @@ struct SpeedCase {
   std::optional<double> area;
 };
 
+// The test's name (tests/support/param_name.hpp).
+void PrintTo(const SpeedCase& c, std::ostream* os) {
+  *os << ModelName(c.kind) << "_Fdet" << c.detect_force << "N_latency"
+      << std::lround(c.latency * 1e3) << "ms";
+}
+
 class LimitSpeedCases : public ::testing::TestWithParam<SpeedCase> {};
 
 // At the reported speed the full verdict is PASS; a hair (0.2 %) faster it is FAIL.
@@ -79,7 +88,8 @@ TEST_P(LimitSpeedCases, PassAtTheLimitFailAHairBeyond) {
 
 INSTANTIATE_TEST_SUITE_P(Cases, LimitSpeedCases,
                          ::testing::Values(SpeedCase{ModelKind::kPmla, 50, 0.01, 0.2},
-                                           SpeedCase{ModelKind::kHuman, 50, 0.02, 0.2}));
+                                           SpeedCase{ModelKind::kHuman, 50, 0.02, 0.2}),
+                         hrimpact::testing::PrintedName());
 
 // A later detection (a higher threshold or a longer latency) never allows a faster robot.
 TEST(LimitSpeedMonotone, DetectionThresholdAndLatency) {
