@@ -302,7 +302,7 @@ CLI::App* AddCampaignCommand(CLI::App& app, const std::string& name, const std::
 
 void AddIsoFlags(CLI::App* cmd, IsoFlags& f, const std::string& region_help, bool required) {
   cmd->add_option("--region", f.region, region_help)->required(required);
-  cmd->add_option("--area", f.area, "contact area A [cm^2] (adds the pressure limit)");
+  cmd->add_option("--area", f.area, "contact area A [cm^2] (adds the pressure limits)");
   cmd->add_option("--site", f.site, "specific area of the region (default: lowest pressure)");
   cmd->add_option("--iso-data", f.iso_data,
                   "ISO/TS 15066 body-model data file (TOML; default: the bundled iso15066.toml)");
