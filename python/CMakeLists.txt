@@ -12,11 +12,12 @@ find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 2.6 CONFIG REQUIRED)
 
 set(HRIMPACT_PY_PACKAGE ${CMAKE_BINARY_DIR}/python/hrimpact)
-file(GLOB HRIMPACT_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-# The metrics JSON and the sample columns are the command-line tool's own (one serialiser).
-list(APPEND HRIMPACT_PY_SOURCES ${PROJECT_SOURCE_DIR}/apps/cli_common.cpp
-  ${PROJECT_SOURCE_DIR}/apps/motion_flags.cpp)
-pybind11_add_module(hrimpact_python MODULE ${HRIMPACT_PY_SOURCES})
+# The metrics JSON, the sample columns and the motion flags are the command-line tool's
+# own (one serialiser, one flag parser).
+pybind11_add_module(hrimpact_python MODULE
+  src/assess.cpp src/campaign.cpp src/common.cpp src/fit.cpp src/module.cpp src/motion.cpp
+  src/realtime.cpp src/safety.cpp src/simulate.cpp src/simulate_bind.cpp src/sweep.cpp
+  ${PROJECT_SOURCE_DIR}/apps/cli_common.cpp ${PROJECT_SOURCE_DIR}/apps/motion_flags.cpp)
 set_target_properties(hrimpact_python PROPERTIES
   OUTPUT_NAME _hrimpact
   LIBRARY_OUTPUT_DIRECTORY ${HRIMPACT_PY_PACKAGE})
@@ -25,7 +26,8 @@ target_compile_options(hrimpact_python PRIVATE -Wall -Wextra)
 target_link_libraries(hrimpact_python PRIVATE hrimpact nlohmann_json::nlohmann_json CLI11::CLI11)
 
 # The pure-Python part and the bundled data, copied beside the compiled module.
-file(GLOB HRIMPACT_PY_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/hrimpact/*)
+set(HRIMPACT_PY_FILES __init__.py __init__.pyi iso.py iso.pyi py.typed)
+list(TRANSFORM HRIMPACT_PY_FILES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/hrimpact/)
 set(HRIMPACT_PY_COPIES)
 foreach(f ${HRIMPACT_PY_FILES} ${PROJECT_SOURCE_DIR}/data/iso15066.toml)
   get_filename_component(name ${f} NAME)
