@@ -87,9 +87,14 @@ else()
 endif()
 
 # The installed package works in a separate project (find_package + hrimpact::hrimpact).
+set(HRIMPACT_CONSUMER_FLAGS "")
+if(HRIMPACT_SANITIZE)
+  set(HRIMPACT_CONSUMER_FLAGS "-fsanitize=address,undefined")
+endif()
 add_test(NAME installed_package_consumer
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
-          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer -P ${PROJECT_SOURCE_DIR}/tests/consumer/run_consumer.cmake)
+          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer "-DCONSUMER_FLAGS=${HRIMPACT_CONSUMER_FLAGS}"
+          -P ${PROJECT_SOURCE_DIR}/tests/consumer/run_consumer.cmake)
 set_tests_properties(installed_package_consumer PROPERTIES TIMEOUT 300)
 
 # The browser viewer (docs/viewer.md): built by `make viewer` (emscripten + npm), tested in

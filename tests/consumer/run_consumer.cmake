@@ -1,6 +1,8 @@
 # Installs hrimpact into a fresh prefix, builds the consumer project against it (the first
 # example as its program) and compares the program's output with the example's.
 #   -DBUILD_DIR=<hrimpact build> -DSOURCE_DIR=<hrimpact source> -DWORK=<scratch folder>
+#   [-DCONSUMER_FLAGS=<flags>]: compile and link flags of the consumer (a sanitized
+#   hrimpact's static library needs the sanitizer runtime in the program that links it)
 file(REMOVE_RECURSE ${WORK})
 function(run)
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
@@ -12,7 +14,8 @@ endfunction()
 run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${WORK}/prefix)
 run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/tests/consumer -B ${WORK}/build -G Ninja
     -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${WORK}/prefix
-    -DEXAMPLE_SOURCE=${SOURCE_DIR}/examples/01_simulate_once.cpp)
+    -DEXAMPLE_SOURCE=${SOURCE_DIR}/examples/01_simulate_once.cpp
+    "-DCMAKE_CXX_FLAGS=${CONSUMER_FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${CONSUMER_FLAGS}")
 run(${CMAKE_COMMAND} --build ${WORK}/build)
 run(${WORK}/build/consumer)
 file(READ ${SOURCE_DIR}/examples/01_simulate_once.out expected)
