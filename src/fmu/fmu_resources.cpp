@@ -13,6 +13,7 @@
 #include "hrimpact/data/params_io.hpp"
 #include "hrimpact/fmu/fmu.hpp"
 #include "hrimpact/util/file_io.hpp"
+#include "util/toml_read.hpp"
 #include "util/zip_store.hpp"
 
 namespace hrimpact {
@@ -153,16 +154,8 @@ FmuConfig LoadFmuResources(const std::string& dir) {
   } catch (const InputError& e) {
     throw InputError(fmt::format("cannot read the FMU settings: {}", e.what()));
   }
-  toml::table t;
-  try {
-    t = toml::parse(text, src);
-  } catch (const toml::parse_error& e) {
-    throw InputError(fmt::format("{}:{}:{}: malformed TOML: {}", src, e.source().begin.line,
-                                 e.source().begin.column, e.description()));
-  }
-  auto where = [&](const toml::node& n) {
-    return fmt::format("{}:{}:{}", src, n.source().begin.line, n.source().begin.column);
-  };
+  const toml::table t = detail::ParseTomlText(text, src);
+  auto where = [&](const toml::node& n) { return detail::Where(src, n.source()); };
   const auto model = ParseModelKind(t["model"].value_or(std::string{}));
   const auto motion = ParseFmuMotion(t["motion"].value_or(std::string{}));
   if (!model || !motion)
