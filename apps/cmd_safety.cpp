@@ -17,6 +17,7 @@
 #include "hrimpact/core/units.hpp"
 #include "hrimpact/safety/assessment.hpp"
 #include "motion_flags.hpp"
+#include "util/json_null.hpp"
 
 namespace hrimpact::cli {
 namespace {
@@ -132,7 +133,7 @@ void RunIsoRegions(const std::string& path, bool as_json) {
       for (const auto& s : r.sites)
         sites.push_back({{"id", s.id},
                          {"name", s.name},
-                         {"number", s.number ? json(*s.number) : json(nullptr)},
+                         {"number", s.number},
                          {"pressure_qs", s.pressure_qs},
                          {"pressure_transient",
                           transient([&] { return r.PressureLimit(ContactType::kTransient, s); })}});

@@ -9,6 +9,7 @@
 #include "commands.hpp"
 #include "hrimpact/core/error.hpp"
 #include "hrimpact/estimation/validate.hpp"
+#include "util/json_null.hpp"
 
 namespace hrimpact::cli {
 
@@ -19,9 +20,7 @@ struct ValidateArgs : CampaignFlags {
 };
 
 // A figure of a channel the experiment lacks: null in JSON, "—" in text.
-nlohmann::json Num(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-}
+using util::FiniteOrNull;
 
 // `spec` is the format after the width (".4g"), with a leading '+' for a sign.
 std::string Cell(double v, int width, std::string_view spec) {
@@ -36,12 +35,12 @@ nlohmann::json StatsJson(const ValidationStats& s) {
   return {{"count", s.count},
           {"count_vel", s.count_vel},
           {"count_disp", s.count_disp},
-          {"mean_abs_err_force_pct", Num(s.mean_force)},
-          {"max_abs_err_force_pct", Num(s.max_force)},
-          {"mean_abs_err_vel_pct", Num(s.mean_vel)},
-          {"max_abs_err_vel_pct", Num(s.max_vel)},
-          {"mean_abs_err_disp_pct", Num(s.mean_disp)},
-          {"max_abs_err_disp_pct", Num(s.max_disp)}};
+          {"mean_abs_err_force_pct", FiniteOrNull(s.mean_force)},
+          {"max_abs_err_force_pct", FiniteOrNull(s.max_force)},
+          {"mean_abs_err_vel_pct", FiniteOrNull(s.mean_vel)},
+          {"max_abs_err_vel_pct", FiniteOrNull(s.max_vel)},
+          {"mean_abs_err_disp_pct", FiniteOrNull(s.mean_disp)},
+          {"max_abs_err_disp_pct", FiniteOrNull(s.max_disp)}};
 }
 
 // The compared velocity's symbol and unit: ω [rad/s] (PMLA gyroscope) or v [m/s].
@@ -61,20 +60,20 @@ nlohmann::json RowJson(const ValidationRow& r) {
                    {"decel", r.decel},
                    {"peak_force_meas", r.peak_force_meas},
                    {"peak_force_model", r.peak_force_model},
-                   {"err_peak_force_pct", Num(r.err_force_pct)}};
+                   {"err_peak_force_pct", FiniteOrNull(r.err_force_pct)}};
   o["vel_channel"] =
       r.has_vel ? nlohmann::json(std::string(ChannelName(r.vel_channel))) : nlohmann::json(nullptr);
   o["vel_unit"] =
       r.has_vel ? nlohmann::json(std::string(ChannelUnit(r.vel_channel))) : nlohmann::json(nullptr);
-  o["peak_vel_meas"] = Num(r.peak_vel_meas);
-  o["peak_vel_model"] = Num(r.peak_vel_model);
-  o["err_peak_vel_pct"] = Num(r.err_vel_pct);
-  o["max_disp_meas"] = Num(r.max_disp_meas);
-  o["max_disp_model"] = Num(r.max_disp_model);
-  o["err_max_disp_pct"] = Num(r.err_disp_pct);
+  o["peak_vel_meas"] = FiniteOrNull(r.peak_vel_meas);
+  o["peak_vel_model"] = FiniteOrNull(r.peak_vel_model);
+  o["err_peak_vel_pct"] = FiniteOrNull(r.err_vel_pct);
+  o["max_disp_meas"] = FiniteOrNull(r.max_disp_meas);
+  o["max_disp_model"] = FiniteOrNull(r.max_disp_model);
+  o["err_max_disp_pct"] = FiniteOrNull(r.err_disp_pct);
   nlohmann::json rm;
   for (int ci = 0; ci < kNumChannels; ++ci)
-    rm[std::string(ChannelName(static_cast<Channel>(ci)))] = Num(r.rmse[ci]);
+    rm[std::string(ChannelName(static_cast<Channel>(ci)))] = FiniteOrNull(r.rmse[ci]);
   o["rmse"] = rm;
   return o;
 }

@@ -8,16 +8,10 @@
 
 #include "hrimpact/safety/assessment.hpp"
 #include "hrimpact/safety/iso.hpp"
+#include "util/json_null.hpp"
 
 namespace hrimpact {
 namespace {
-
-nlohmann::json OrNull(const std::optional<double>& v) {
-  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
-}
-nlohmann::json FiniteOrNull(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-}
 
 void MotionKeys(const RobotMotion& r, nlohmann::json& j) {
   j["motion"] = std::string(MotionKindName(r.kind));
@@ -68,7 +62,7 @@ std::string MetricsJson(ModelKind kind, const Scenario& sc, const SimResult& res
   MotionKeys(sc.robot, j);
   j["t_end"] = sc.t_end;
   j["v_init"] = m.v_init;
-  j["t_imp"] = FiniteOrNull(m.t_imp);
+  j["t_imp"] = util::FiniteOrNull(m.t_imp);
   j["peak_force"] = m.peak_force;
   j["t_peak_force"] = m.t_peak_force;
   j["peak_vel"] = m.peak_vel;
@@ -78,9 +72,9 @@ std::string MetricsJson(ModelKind kind, const Scenario& sc, const SimResult& res
   j["final_force"] = m.final_force;
   j["final_disp"] = m.final_disp;
   j["max_rotation"] = m.max_rotation;
-  j["t_detect"] = OrNull(m.t_detect);
-  j["t_react"] = OrNull(m.t_react);
-  j["t_stop"] = OrNull(m.t_stop);
+  j["t_detect"] = m.t_detect;
+  j["t_react"] = m.t_react;
+  j["t_stop"] = m.t_stop;
   j["stop_depth"] = m.stop_depth;
   j["switches"] = m.switches;
   j["steps"] = m.steps;

@@ -9,16 +9,8 @@
 #include <nlohmann/json.hpp>
 
 #include "hrimpact/core/error.hpp"
+#include "util/json_null.hpp"
 #include "util/name_table.hpp"
-
-// A missing figure is null in JSON (nlohmann 3.11 has no std::optional support).
-template <class T>
-struct nlohmann::adl_serializer<std::optional<T>> {
-  static void to_json(json& j, const std::optional<T>& v) { j = v ? json(*v) : json(nullptr); }
-  static void from_json(const json& j, std::optional<T>& v) {
-    v = j.is_null() ? std::nullopt : std::optional<T>(j.get<T>());
-  }
-};
 
 namespace hrimpact {
 
