@@ -330,10 +330,11 @@ pid_t Start(const std::string& args, const fs::path& err) {
   return pid;
 }
 
-// Waits until the run writes in `dir` (a temp entry, or an unnamed file open), at most 60 s.
+// Waits until the run writes in `dir` (a temp entry, or an unnamed file of its own open),
+// at most 60 s.
 bool WaitForTemp(const fs::path& dir, pid_t pid) {
   for (int i = 0; i < 6000; ++i) {
-    if (!Temps(dir).empty() || SomeoneWritesIn(dir)) return true;
+    if (!Temps(dir).empty() || SomeoneWritesIn(dir, pid)) return true;
     int st = 0;
     if (waitpid(pid, &st, WNOHANG) == pid) return false;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -378,6 +379,10 @@ TEST(HardeningSignal, ReportAndSynthInterruptedAreOldOrNew) {
                     dir / "err");
   ASSERT_TRUE(WaitForTemp(dir, pid)) << Slurp(dir / "err");
   EXPECT_EQ(KillAndWait(pid, SIGINT), 130);
+  // A gnuplot the report had started may still be finishing its figure: let it end, so
+  // that its writing does not pass for the next run's.
+  for (int i = 0; i < 1000 && (SomeoneWritesIn(dir) || !Temps(dir).empty()); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   EXPECT_EQ(Slurp(dir / "out" / "report.html"), "old report");
   EXPECT_EQ(Slurp(dir / "out" / "figures" / "heatmap1.svg"), "old figure");
   EXPECT_TRUE(Temps(dir).empty()) << Temps(dir)[0];

@@ -44,13 +44,16 @@ inline CliResult RunCli(const std::string& args) {
 /// Whether some process writes an unnamed file in `dir`: an output in progress, which has
 /// no name until it is complete (an O_TMPFILE shows in /proc/PID/fd as
 /// "DIR/#INODE (deleted)"). Files open under a name (a redirected stderr) do not count.
-inline bool SomeoneWritesIn(const std::filesystem::path& dir) {
+/// `only` > 0: that process alone (a child another run left behind, e.g. a gnuplot of a
+/// killed report, must not pass for the run being watched).
+inline bool SomeoneWritesIn(const std::filesystem::path& dir, pid_t only = 0) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const std::string prefix = fs::canonical(dir, ec).string() + "/";
   for (const auto& proc : fs::directory_iterator("/proc", ec)) {
     const std::string pid = proc.path().filename().string();
     if (pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    if (only > 0 && pid != std::to_string(only)) continue;
     std::error_code ec_fd;
     for (const auto& fd : fs::directory_iterator(proc.path() / "fd", ec_fd)) {
       std::error_code ec_link;
