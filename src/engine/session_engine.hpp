@@ -155,10 +155,11 @@ class SessionEngineT final : public SessionEngine {
   void Shift(double dt) override {
     auto& c = run_.core();
     c.t -= dt;
-    for (ExtremumTracker* e : {&c.f_max, &c.d_max, &c.v_max, &c.v_min}) e->time -= dt;
+    for (ExtremumTracker& e : c.max) e.time -= dt;
+    for (ExtremumTracker& e : c.neg_max) e.time -= dt;
     c.o_last_valid = false;
     run_.DropCarry();
-    sys_.m.track.ShiftTime(dt);
+    sys_.track().ShiftTime(dt);
   }
   std::size_t SnapshotSize() const override { return sizeof(Snapshot); }
   void Save(unsigned char* out) const override {
