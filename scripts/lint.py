@@ -2,7 +2,8 @@
 """Source-shape rules the build keeps (docs/architecture.md): every C++ file is
 clang-format clean, no source file is over 600 lines and no function body over 120, and
 every repository path a file names (such as docs/model.md or hrimpact/core/simulate.hpp)
-exists (a generated header: its .in template).
+exists (a generated header: its .in template), and no include points up the layer order
+of docs/architecture.md (LAYERS below).
 
 Usage: scripts/lint.py [--clang-format PATH]   (run from anywhere; exit 1 on a violation)
 
@@ -33,6 +34,69 @@ REFERENCE = re.compile(
     r"/[\w./-]+\.(?:md|cpp|hpp|h|py|pyi|toml|js|svg|sh|ipynb|html)"
     r"|hrimpact/(?:core|data|estimation|sweep|safety|report|fmu|util)/\w+\.hpp)(?![\w<{*])")
 TEXT = re.compile(r"\.(cpp|hpp|h|cc|py|pyi|md|js|txt|cmake|sh|toml)$|(^|/)(Makefile|CMakeLists\.txt)$")
+
+
+# The layer order of docs/architecture.md, lowest first: a file may include headers of its
+# own layer and of the layers below it. Each folder (src/<folder>/ private headers,
+# include/hrimpact/<folder>/ public ones) belongs to one layer.
+LAYERS = {
+    "util": 0,
+    "core": 1, "engine": 1, "models": 1,
+    "data": 2,
+    "estimation": 3, "sweep": 3, "safety": 3,
+    "robot": 4,
+    "report": 5,
+    "fmu": 6, "fmi": 6,
+    "apps": 7, "python": 7, "viewer": 7,
+}
+# Inside core: the engine knows nothing of the models (docs/architecture.md), and the
+# private headers of both are core's own, never a front-end's or another layer's.
+CORE_INNER = {"engine": 0, "models": 1, "core": 2}
+INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"')
+
+
+def folder_of(path):
+    """The layer folder of a repository file, or None (tests, benchmarks, fuzzers)."""
+    parts = path.split("/")
+    if parts[0] in ("src", "include") and len(parts) > 2:
+        return parts[2] if parts[0] == "include" else parts[1]
+    if parts[0] in ("apps", "python", "viewer"):
+        return parts[0]
+    return None
+
+
+def included_folder(path, inc):
+    """(folder, private) of the header `inc` that `path` includes, or None if unknown."""
+    head = inc.split("/")[0]
+    if head == "hrimpact" and inc.count("/") >= 2:
+        return inc.split("/")[1], False
+    if (ROOT / "src" / head).is_dir() and "/" in inc:
+        return head, True
+    return None
+
+
+def layer_violations(path):
+    """(line, message) of each include in `path` that points up the layer order."""
+    own = folder_of(path)
+    if own not in LAYERS:
+        return []
+    found = []
+    for n, line in enumerate((ROOT / path).read_text(errors="replace").splitlines(), 1):
+        m = INCLUDE.match(line)
+        target = included_folder(path, m.group(1)) if m else None
+        if target is None:
+            continue
+        folder, private = target
+        if folder not in LAYERS:
+            continue
+        if LAYERS[folder] > LAYERS[own]:
+            found.append((n, f"{own} includes {m.group(1)} of the higher layer {folder}"))
+        elif private and folder in CORE_INNER and own not in CORE_INNER:
+            found.append((n, f"{own} includes core's private header {m.group(1)}"))
+        elif own in CORE_INNER and folder in CORE_INNER and private and \
+                CORE_INNER[folder] > CORE_INNER[own]:
+            found.append((n, f"{own} includes {m.group(1)}: {folder} is above {own} in core"))
+    return found
 
 
 def tracked(pattern):
@@ -116,6 +180,8 @@ def main():
         for start, length in long_functions(f):
             problems.append(f"{f}:{start}: function body of {length} lines "
                             f"(at most {MAX_FUNCTION_LINES}: split it into named steps)")
+        for n, why in layer_violations(f):
+            problems.append(f"{f}:{n}: {why} (docs/architecture.md's layer order)")
     for f in tracked(TEXT):
         for n, ref in missing_references(f):
             problems.append(f"{f}:{n}: names {ref}, which does not exist")

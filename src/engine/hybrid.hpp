@@ -183,8 +183,22 @@ class HybridRun {
     };
     return RootIllinois(gk, a, ga, b, gb, opt_.event_tol);
   }
-  void Offer(double tt, const Obs& o) {
+  // Rows read at another row's maximum (kAtMaxOf) take this point's value when it is a new
+  // maximum of that row (of every row, or only of row `only`); called before the row's own
+  // tracker is offered the point.
+  static void CaptureAtMax(double tt, const Obs& o, std::array<ExtremumTracker, M>& tr,
+                           std::size_t only = M) {
     for (std::size_t j = 0; j < M; ++j) {
+      if (System::kMonitors[j].track != Track::kAtMaxOf) continue;
+      const std::size_t of = System::kMonitors[j].of;
+      if ((only == M || of == only) && o[of].value > tr[of].value) tr[j] = {o[j].value, tt};
+    }
+  }
+  void Offer(double tt, const Obs& o) {
+    CaptureAtMax(tt, o, c_.max);
+    CaptureAtMax(tt, o, tick_max_);
+    for (std::size_t j = 0; j < M; ++j) {
+      if (System::kMonitors[j].track == Track::kAtMaxOf) continue;
       c_.max[j].Offer(tt, o[j].value);
       tick_max_[j].Offer(tt, o[j].value);
       if (System::kMonitors[j].track == Track::kMaxMin) c_.neg_max[j].Offer(tt, -o[j].value);
@@ -470,20 +484,26 @@ bool HybridRun<System, Sink, StepperT>::LocateEvent(const StepEnd& e, int& k_ev,
 template <HybridSystem System, class Sink, template <std::size_t> class StepperT>
 void HybridRun<System, Sink, StepperT>::InteriorExtrema(double ta, double t_stop, const Obs& o1) {
   // Extrema of the monitors inside (ta, t_stop): roots of their rates.
-  auto interior_max = [&](std::size_t j, double sign, ExtremumTracker& tr, ExtremumTracker* tick) {
+  auto interior_max = [&](std::size_t j, double sign, ExtremumTracker& tr,
+                          std::array<ExtremumTracker, M>* tick) {
     const double da = sign * p_.o0[j].rate, db = sign * o1[j].rate;
     if (da > 0 && db < 0) {
       const double tm = ExtremumTime(j, sign, ta, da, t_stop, db);
       p_.stepper.CalcState(sys_, tm, xi_);
-      const double q = sign * Observe(tm, xi_)[j].value;
+      const Obs om = Observe(tm, xi_);
+      if (sign > 0) {
+        CaptureAtMax(tm, om, c_.max, j);
+        if (tick) CaptureAtMax(tm, om, *tick, j);
+      }
+      const double q = sign * om[j].value;
       tr.Offer(tm, q);
-      if (tick) tick->Offer(tm, q);
+      if (tick) (*tick)[j].Offer(tm, q);
     }
   };
   for (std::size_t j = 0; j < M; ++j) {
     const Track track = System::kMonitors[j].track;
-    if (track == Track::kMaxAtPoints) continue;
-    interior_max(j, 1.0, c_.max[j], &tick_max_[j]);
+    if (track == Track::kMaxAtPoints || track == Track::kAtMaxOf) continue;
+    interior_max(j, 1.0, c_.max[j], &tick_max_);
     if (track == Track::kMaxMin) interior_max(j, -1.0, c_.neg_max[j], nullptr);
   }
 }
@@ -543,7 +563,9 @@ void RunHybridWith(System& sys, const Scenario& sc, const SimOptions& opt, SimRe
   HybridRun<System, std::vector<Event>, StepperT> run(sys, opt);
   SampleGrid grid(opt, sc.t_end, res.samples);
   SimStatus st = SimStatus::kOk;
-  if (!run.Start(0.0, typename System::State{}, res.events)) st = SimStatus::kTooManySwitches;
+  typename System::State x0{};  // at rest; a model may start part of its state moving
+  if constexpr (requires { sys.InitialState(x0); }) sys.InitialState(x0);
+  if (!run.Start(0.0, x0, res.events)) st = SimStatus::kTooManySwitches;
   if (st == SimStatus::kOk) st = run.AdvanceTo(sc.t_end, opt.max_steps, res.events, &grid);
   if (st != SimStatus::kOk) {
     res.status = st;

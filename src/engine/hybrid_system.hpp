@@ -42,12 +42,17 @@ namespace hrimpact::detail {
 /// largest value, or its largest and smallest, over the continuous solution (at every
 /// step end and event, and inside a step at a root of the monitor's rate located on the
 /// dense output). kMaxAtPoints: a monitor without a rate, at step ends and events only.
-enum class Track : std::uint8_t { kMax, kMaxMin, kMaxAtPoints };
+/// kAtMaxOf: not an extremum of its own but the row's value where row `of` attains its
+/// maximum (e.g. the robot's speed at the peak force); its summary's max holds that value
+/// and time.
+enum class Track : std::uint8_t { kMax, kMaxMin, kMaxAtPoints, kAtMaxOf };
 
-/// One monitor row of a system's table: its name (messages, tests) and how it is tracked.
+/// One monitor row of a system's table: its name (messages, tests), how it is tracked and,
+/// for kAtMaxOf, the row whose maximum it is read at.
 struct MonitorSpec {
   std::string_view name;
   Track track;
+  std::size_t of = 0;
 };
 
 /// A monitor's value and its time derivative at a point (rate 0 for kMaxAtPoints).
@@ -92,6 +97,9 @@ constexpr bool CheckMonitorTable(const std::array<MonitorSpec, M>& table) {
     if (table[k].name.empty()) return false;
     for (std::size_t j = 0; j < k; ++j)
       if (table[j].name == table[k].name) return false;
+    if (table[k].track == Track::kAtMaxOf &&
+        (table[k].of >= M || table[table[k].of].track == Track::kAtMaxOf))
+      return false;
   }
   return true;
 }

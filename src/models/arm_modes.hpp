@@ -109,12 +109,15 @@ int SettleMotion(MotionTrack& tr, double t, Sink& events, Force force) {
 
 /// The monitors of both arm models, in this order: the contact force F (its maximum: the
 /// peak force), the displacement of the impact point (maximum), its velocity (the largest
-/// magnitude, either sign) and the largest |joint angle| (at step ends and events).
-enum ArmMonitor : std::size_t { kForce, kDisp, kVel, kRotation };
-inline constexpr std::array<MonitorSpec, 4> kArmMonitors{{{"force", Track::kMax},
-                                                          {"disp", Track::kMax},
-                                                          {"vel", Track::kMaxMin},
-                                                          {"rotation", Track::kMaxAtPoints}}};
+/// magnitude, either sign), the largest |joint angle| (at step ends and events) and the
+/// robot's speed s' where the force peaks.
+enum ArmMonitor : std::size_t { kForce, kDisp, kVel, kRotation, kRobotSpeed };
+inline constexpr std::array<MonitorSpec, 5> kArmMonitors{
+    {{"force", Track::kMax},
+     {"disp", Track::kMax},
+     {"vel", Track::kMaxMin},
+     {"rotation", Track::kMaxAtPoints},
+     {"robot_speed", Track::kAtMaxOf, kForce}}};
 using ArmMonitors = MonitorValues<kArmMonitors.size()>;
 
 /// The metrics of the arm's monitors over a run (docs/model.md §7).
@@ -130,6 +133,8 @@ inline void ArmMetrics(const MonitorSummary<kArmMonitors.size()>& s, Metrics& m)
   m.peak_vel = positive ? s.max[kVel].value : s.neg_max[kVel].value;
   m.t_peak_vel = positive ? s.max[kVel].time : s.neg_max[kVel].time;
   m.max_rotation = std::max(0.0, s.max[kRotation].value);
+  const double sd = s.max[kRobotSpeed].value;
+  m.robot_speed_at_peak = std::isfinite(sd) ? sd : 0.0;
 }
 
 /// A session's tick at a point from the arm's sample there; the peak force over the tick
