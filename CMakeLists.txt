@@ -56,14 +56,15 @@ find_library(HRIMPACT_KDL orocos-kdl REQUIRED)
 # The library, by layer (docs/architecture.md). Sources are listed, not globbed, so that
 # adding or removing a unit is a visible change to the build.
 add_library(hrimpact
-  src/core/metrics_json.cpp
   src/core/request.cpp
+  src/core/simulate.cpp
+  src/core/units.cpp
   src/data/campaign.cpp
   src/data/csv.cpp
   src/data/params_io.cpp
+  src/data/profile_csv.cpp
   src/data/synth.cpp
-  src/engine/realtime.cpp
-  src/engine/simulate.cpp
+  src/core/realtime.cpp
   src/estimation/criterion.cpp
   src/estimation/fit.cpp
   src/estimation/fminsearch.cpp
@@ -96,13 +97,13 @@ add_library(hrimpact
   src/safety/iso_data.cpp
   src/safety/iso_formulas.cpp
   src/safety/limit_search.cpp
+  src/safety/metrics_json.cpp
   src/safety/run_checks.cpp
   src/sweep/sweep.cpp
   src/sweep/sweep_axes.cpp
   src/sweep/sweep_result.cpp
   src/util/file_io.cpp
   src/util/toml_read.cpp
-  src/util/units.cpp
   src/util/zip_store.cpp)
 add_library(hrimpact::hrimpact ALIAS hrimpact)
 # The version header is generated from project(VERSION ...), the one place it is set.

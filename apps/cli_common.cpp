@@ -15,10 +15,9 @@
 #include <type_traits>
 
 #include "commands.hpp"
-#include "engine/tolerances.hpp"
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/core/units.hpp"
 #include "hrimpact/safety/assessment.hpp"
+#include "hrimpact/util/error.hpp"
 
 namespace hrimpact::cli {
 
@@ -158,9 +157,9 @@ double RequireNonNegative(double v, const std::string& flag) {
 
 double CheckRtol(double v, const std::string& flag) {
   if (!(v > 0 && v < 1)) throw InputError(fmt::format("{}: must be in (0, 1) (got {})", flag, v));
-  if (v < detail::kMinMeetableRtol)
+  if (v < kMinMeetableRtol)
     throw InputError(fmt::format("{}: {} is below what double precision can meet (>= {:g})", flag,
-                                 v, detail::kMinMeetableRtol));
+                                 v, kMinMeetableRtol));
   return v;
 }
 

@@ -14,11 +14,11 @@
 #include <variant>
 #include <vector>
 
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/core/params.hpp"
 #include "hrimpact/core/simulate.hpp"
 #include "hrimpact/data/campaign.hpp"
 #include "hrimpact/data/params_io.hpp"
+#include "hrimpact/util/error.hpp"
 #include "hrimpact/util/file_io.hpp"
 
 namespace CLI {
@@ -126,7 +126,7 @@ std::optional<double> ParseArea(const std::string& text, const std::string& flag
 /// A value that must be finite and >= 0 (noise levels, filter frequencies).
 double RequireNonNegative(double v, const std::string& flag);
 
-/// --rtol: in (0, 1) and at least detail::kMinMeetableRtol (what double precision can meet).
+/// --rtol: in (0, 1) and at least kMinMeetableRtol (what double precision can meet).
 double CheckRtol(double v, const std::string& flag = "--rtol");
 
 /// --method: the stepper, dopri5 | dop853 (empty: the library's default); the one

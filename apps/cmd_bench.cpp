@@ -13,9 +13,9 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "engine/rhs_probe.hpp"
-#include "hrimpact/core/error.hpp"
+#include "hrimpact/core/probes.hpp"
 #include "hrimpact/core/simulate.hpp"
+#include "hrimpact/util/error.hpp"
 #include "rt_timing.hpp"
 
 namespace hrimpact::cli {
@@ -84,16 +84,16 @@ ModelFigures MeasureModel(ModelKind kind, Method method, int reps) {
   const long n = 20000;
   volatile double sink = 0;
   Timing t = Measure(reps, 1, [&] {
-    sink = sink + (kind == ModelKind::kPmla ? detail::PmlaRhsProbe(params.pmla(), sc, n)
-                                            : detail::HumanRhsProbe(params.human(), sc, n));
+    sink = sink + (kind == ModelKind::kPmla ? PmlaRhsProbe(params.pmla(), sc, n)
+                                            : HumanRhsProbe(params.human(), sc, n));
   });
   f.rhs_ns = {t.wall_us * 1e3 / n, t.cpu_us * 1e3 / n, t.best_cpu_us * 1e3 / n};
   // The integrator's floor: as many bare steps of the same stepper as the simulation takes.
   const int steps = static_cast<int>(f.steps);
   auto bare = [&](long& evals) {
     return kind == ModelKind::kPmla
-               ? detail::PmlaStepperProbe(params.pmla(), sc, steps, opt.rtol, opt.method, evals)
-               : detail::HumanStepperProbe(params.human(), sc, steps, opt.rtol, opt.method, evals);
+               ? PmlaStepperProbe(params.pmla(), sc, steps, opt.rtol, opt.method, evals)
+               : HumanStepperProbe(params.human(), sc, steps, opt.rtol, opt.method, evals);
   };
   f.floor_rhs_evals = 0;
   sink = sink + bare(f.floor_rhs_evals);

@@ -9,8 +9,8 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "fit_json.hpp"
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/estimation/fit.hpp"
+#include "hrimpact/util/error.hpp"
 
 namespace hrimpact::cli {
 

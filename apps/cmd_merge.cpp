@@ -11,8 +11,8 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/sweep/sweep.hpp"
+#include "hrimpact/util/error.hpp"
 #include "hrimpact/util/file_io.hpp"
 #include "sweep_parts.hpp"
 

@@ -15,13 +15,13 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/core/units.hpp"
 #include "hrimpact/report/plot.hpp"
 #include "hrimpact/report/report.hpp"
 #include "hrimpact/robot/map.hpp"
 #include "hrimpact/robot/robot.hpp"
 #include "hrimpact/safety/assessment.hpp"
+#include "hrimpact/util/error.hpp"
 
 namespace hrimpact::cli {
 namespace {

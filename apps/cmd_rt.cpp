@@ -20,9 +20,9 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/core/realtime.hpp"
 #include "hrimpact/core/units.hpp"
+#include "hrimpact/util/error.hpp"
 #include "rt_timing.hpp"
 #include "util/message_text.hpp"
 

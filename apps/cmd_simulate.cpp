@@ -6,10 +6,10 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
-#include "hrimpact/core/error.hpp"
-#include "hrimpact/core/metrics_json.hpp"
 #include "hrimpact/core/units.hpp"
 #include "hrimpact/safety/iso.hpp"
+#include "hrimpact/safety/metrics_json.hpp"
+#include "hrimpact/util/error.hpp"
 #include "motion_flags.hpp"
 
 namespace hrimpact::cli {

@@ -17,11 +17,11 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/core/version.hpp"
 #include "hrimpact/safety/assessment.hpp"
 #include "hrimpact/safety/iso.hpp"
 #include "hrimpact/sweep/sweep.hpp"
+#include "hrimpact/util/error.hpp"
 #include "motion_flags.hpp"
 #include "sweep_dist.hpp"
 #include "sweep_parts.hpp"

@@ -7,8 +7,8 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/estimation/validate.hpp"
+#include "hrimpact/util/error.hpp"
 #include "util/json_null.hpp"
 
 namespace hrimpact::cli {

@@ -8,7 +8,7 @@
 #include <cmath>
 #include <limits>
 
-#include "hrimpact/core/error.hpp"
+#include "hrimpact/util/error.hpp"
 #include "hrimpact/util/file_io.hpp"
 
 namespace hrimpact::cli {

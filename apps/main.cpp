@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/core/version.hpp"
+#include "hrimpact/util/error.hpp"
 #include "signals.hpp"
 #include "sweep_dist.hpp"
 #include "sweep_parts.hpp"

@@ -6,9 +6,10 @@
 #include <string_view>
 
 #include "cli_common.hpp"
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/core/request.hpp"
 #include "hrimpact/core/units.hpp"
+#include "hrimpact/data/profile_csv.hpp"
+#include "hrimpact/util/error.hpp"
 
 namespace hrimpact::cli {
 

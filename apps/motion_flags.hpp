@@ -11,6 +11,7 @@
 #include "hrimpact/core/motion.hpp"
 #include "hrimpact/core/params.hpp"
 #include "hrimpact/core/request.hpp"
+#include "hrimpact/data/profile_csv.hpp"
 #include "hrimpact/safety/assessment.hpp"
 #include "hrimpact/sweep/sweep.hpp"
 

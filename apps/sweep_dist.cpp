@@ -25,7 +25,7 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "hrimpact/core/error.hpp"
+#include "hrimpact/util/error.hpp"
 #include "sweep_parts.hpp"
 #include "util/message_text.hpp"
 

@@ -9,9 +9,9 @@
 #include <cstdio>
 #include <cstring>
 
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/core/params.hpp"
 #include "hrimpact/core/simulate.hpp"
+#include "hrimpact/util/error.hpp"
 #include "util/message_text.hpp"
 
 namespace hrimpact::cli {

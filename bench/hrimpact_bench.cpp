@@ -7,9 +7,10 @@
 #include <time.h>
 
 #include <algorithm>
+#include <string>
 #include <vector>
 
-#include "engine/rhs_probe.hpp"
+#include "hrimpact/core/probes.hpp"
 #include "hrimpact/core/simulate.hpp"
 #include "hrimpact/sweep/sweep.hpp"
 
@@ -30,8 +31,8 @@ double NsPerRhs(ModelKind kind) {
     const long n = 20000;
     timespec a, b;
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &a);
-    const double chk = kind == ModelKind::kPmla ? detail::PmlaRhsProbe(p.pmla(), sc, n)
-                                                : detail::HumanRhsProbe(p.human(), sc, n);
+    const double chk =
+        kind == ModelKind::kPmla ? PmlaRhsProbe(p.pmla(), sc, n) : HumanRhsProbe(p.human(), sc, n);
     benchmark::DoNotOptimize(chk);
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &b);
     ts.push_back(((b.tv_sec - a.tv_sec) * 1e9 + static_cast<double>(b.tv_nsec - a.tv_nsec)) / n);
@@ -77,8 +78,8 @@ void BM_Rhs(benchmark::State& state, ModelKind kind) {
   const Scenario sc = DefaultScenario();
   const long n = 1000;
   for (auto _ : state) {
-    const double chk = kind == ModelKind::kPmla ? detail::PmlaRhsProbe(p.pmla(), sc, n)
-                                                : detail::HumanRhsProbe(p.human(), sc, n);
+    const double chk =
+        kind == ModelKind::kPmla ? PmlaRhsProbe(p.pmla(), sc, n) : HumanRhsProbe(p.human(), sc, n);
     benchmark::DoNotOptimize(chk);
   }
   state.SetItemsProcessed(state.iterations() * n);
@@ -102,10 +103,9 @@ void BM_StepperFloor(benchmark::State& state, ModelKind kind) {
   long evals = 0;
   for (auto _ : state) {
     evals = 0;
-    const double chk =
-        kind == ModelKind::kPmla
-            ? detail::PmlaStepperProbe(p.pmla(), sc, steps, opt.rtol, opt.method, evals)
-            : detail::HumanStepperProbe(p.human(), sc, steps, opt.rtol, opt.method, evals);
+    const double chk = kind == ModelKind::kPmla
+                           ? PmlaStepperProbe(p.pmla(), sc, steps, opt.rtol, opt.method, evals)
+                           : HumanStepperProbe(p.human(), sc, steps, opt.rtol, opt.method, evals);
     benchmark::DoNotOptimize(chk);
   }
   state.counters["steps"] = steps;
@@ -150,6 +150,33 @@ void BM_SweepMotion(benchmark::State& state) {
   state.counters["scenarios"] = static_cast<double>(plan.size());
 }
 BENCHMARK(BM_SweepMotion)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The sweep's row path as `hrimpact sweep --threads 1` runs it, per scenario: the
+// paper's decel plane (h 10-30 mm x a 1-5 m/s^2, 441 scenarios), each row simulated
+// (metrics only) and formatted as its CSV line into one reused buffer. Reports s per
+// row; the scipy comparison (tools/reference/speed_vs_scipy.py) times the whole CLI.
+void BM_SweepRowCsv(benchmark::State& state, ModelKind kind) {
+  SweepPlan plan;
+  plan.base = ModelParams(kind);
+  plan.axes = {{"depth", 0.010, 0.030, 0.001}, {"decel", 1, 5, 0.2}};
+  SimData ws;
+  std::vector<SweepRow> rows;
+  rows.reserve(plan.size());
+  std::string csv;
+  for (auto _ : state) {
+    rows.clear();
+    csv.clear();
+    RunChunk(plan, {0, plan.size()}, ws, rows);
+    AppendSweepCsv(plan, rows, csv);
+    benchmark::DoNotOptimize(csv.data());
+  }
+  state.SetItemsProcessed(static_cast<long>(state.iterations() * plan.size()));
+  state.counters["s_per_row"] = benchmark::Counter(
+      static_cast<double>(plan.size()),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK_CAPTURE(BM_SweepRowCsv, pmla, ModelKind::kPmla)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SweepRowCsv, human, ModelKind::kHuman)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace hrimpact

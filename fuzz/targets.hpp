@@ -20,15 +20,16 @@
 #include <string>
 #include <string_view>
 
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/core/motion.hpp"
 #include "hrimpact/core/realtime.hpp"
 #include "hrimpact/core/units.hpp"
 #include "hrimpact/data/campaign.hpp"
 #include "hrimpact/data/csv.hpp"
 #include "hrimpact/data/params_io.hpp"
+#include "hrimpact/data/profile_csv.hpp"
 #include "hrimpact/report/plot.hpp"
 #include "hrimpact/safety/iso.hpp"
+#include "hrimpact/util/error.hpp"
 #include "sweep_parts.hpp"
 #include "util/message_text.hpp"
 

@@ -29,11 +29,11 @@ EM_CXXFLAGS := -std=c++20 -O3 -DNDEBUG -DFMT_HEADER_ONLY -Iinclude -Isrc \
 # SINGLE_FILE: the .wasm is embedded in the JavaScript (the page opens from file://).
 EM_LDFLAGS  := -O3 --bind $(EM_EXCEPTIONS_ALL) -sSINGLE_FILE=1 -sMODULARIZE=1 \
   -sEXPORT_NAME=createHrimpactModule -sALLOW_MEMORY_GROWTH=1 -sENVIRONMENT=web,node
-VIEWER_ENGINE_SRCS := $(addprefix src/,engine/simulate.cpp engine/realtime.cpp models/model.cpp \
+VIEWER_ENGINE_SRCS := $(addprefix src/,core/simulate.cpp core/realtime.cpp models/model.cpp \
   models/pmla.cpp models/human.cpp models/motion.cpp models/profile.cpp)
 VIEWER_EH_SRCS := $(addprefix src/,core/request.cpp models/params.cpp data/params_io.cpp \
-  data/campaign.cpp data/csv.cpp util/units.cpp util/file_io.cpp util/toml_read.cpp \
-  core/metrics_json.cpp \
+  data/campaign.cpp data/csv.cpp core/units.cpp util/file_io.cpp util/toml_read.cpp \
+  safety/metrics_json.cpp \
   safety/iso_data.cpp safety/iso_formulas.cpp safety/assessment.cpp safety/run_checks.cpp)
 VIEWER_LIB_SRCS := $(VIEWER_ENGINE_SRCS) $(VIEWER_EH_SRCS)
 VIEWER_WASM_SRCS := $(wildcard viewer/wasm/*.cpp)

@@ -8,8 +8,6 @@
 //   fmu, util   FMI 2.0 export; files written atomically
 #pragma once
 
-#include "hrimpact/core/error.hpp"
-#include "hrimpact/core/metrics_json.hpp"
 #include "hrimpact/core/model.hpp"
 #include "hrimpact/core/motion.hpp"
 #include "hrimpact/core/params.hpp"
@@ -23,6 +21,7 @@
 #include "hrimpact/data/campaign.hpp"
 #include "hrimpact/data/csv.hpp"
 #include "hrimpact/data/params_io.hpp"
+#include "hrimpact/data/profile_csv.hpp"
 #include "hrimpact/data/synth.hpp"
 #include "hrimpact/estimation/criterion.hpp"
 #include "hrimpact/estimation/fit.hpp"
@@ -34,5 +33,7 @@
 #include "hrimpact/report/report.hpp"
 #include "hrimpact/safety/assessment.hpp"
 #include "hrimpact/safety/iso.hpp"
+#include "hrimpact/safety/metrics_json.hpp"
 #include "hrimpact/sweep/sweep.hpp"
+#include "hrimpact/util/error.hpp"
 #include "hrimpact/util/file_io.hpp"

@@ -4,7 +4,7 @@
 
 #include <cstring>
 
-#include "hrimpact/core/error.hpp"
+#include "hrimpact/util/error.hpp"
 #include "util/message_text.hpp"
 
 namespace hrimpact::py {

@@ -7,9 +7,9 @@
 #include <string>
 
 #include "bind.hpp"
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/safety/assessment.hpp"
 #include "hrimpact/safety/iso.hpp"
+#include "hrimpact/util/error.hpp"
 
 namespace hrimpact::py {
 

@@ -8,8 +8,8 @@
 
 #include "args.hpp"
 #include "common.hpp"
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/core/request.hpp"
+#include "hrimpact/util/error.hpp"
 
 namespace hrimpact::py {
 

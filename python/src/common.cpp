@@ -3,10 +3,10 @@
 #include <fmt/format.h>
 
 #include "args.hpp"
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/core/units.hpp"
 #include "hrimpact/data/params_io.hpp"
 #include "hrimpact/safety/iso.hpp"
+#include "hrimpact/util/error.hpp"
 
 namespace hrimpact::py {
 

@@ -5,9 +5,9 @@
 #include <pybind11/stl.h>
 
 #include "bind.hpp"
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/data/params_io.hpp"
 #include "hrimpact/estimation/validate.hpp"
+#include "hrimpact/util/error.hpp"
 
 namespace hrimpact::py {
 

@@ -9,8 +9,9 @@
 #include <vector>
 
 #include "bind.hpp"
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/core/simulate.hpp"
+#include "hrimpact/data/profile_csv.hpp"
+#include "hrimpact/util/error.hpp"
 
 namespace hrimpact::py {
 

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "bind.hpp"
-#include "hrimpact/core/error.hpp"
+#include "hrimpact/util/error.hpp"
 
 namespace hrimpact::py {
 

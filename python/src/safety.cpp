@@ -3,8 +3,8 @@
 #include <pybind11/stl.h>
 
 #include "bind.hpp"
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/safety/iso.hpp"
+#include "hrimpact/util/error.hpp"
 
 namespace hrimpact::py {
 

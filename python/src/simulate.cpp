@@ -7,10 +7,10 @@
 
 #include "bind.hpp"
 #include "common.hpp"
-#include "hrimpact/core/error.hpp"
-#include "hrimpact/core/metrics_json.hpp"
 #include "hrimpact/core/sample_columns.hpp"
 #include "hrimpact/safety/assessment.hpp"
+#include "hrimpact/safety/metrics_json.hpp"
+#include "hrimpact/util/error.hpp"
 
 namespace hrimpact::py {
 

@@ -3,7 +3,7 @@
 #include <pybind11/stl.h>
 
 #include "bind.hpp"
-#include "hrimpact/core/error.hpp"
+#include "hrimpact/util/error.hpp"
 
 namespace hrimpact::py {
 

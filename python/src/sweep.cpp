@@ -15,10 +15,9 @@
 #include <thread>
 
 #include "bind.hpp"
-#include "engine/tolerances.hpp"
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/data/params_io.hpp"
 #include "hrimpact/safety/assessment.hpp"
+#include "hrimpact/util/error.hpp"
 
 namespace hrimpact::py {
 
@@ -281,7 +280,7 @@ SweepKwargs ParseSweepKwargs(const std::string& model, const pb::kwargs& kw) {
   }
   if (plan.t_end == 0 && kw.contains("t_end") && !kw["t_end"].is_none())
     throw InputError("t_end: must be a time > 0 s (got 0); None: each row its settled window");
-  if (std::string why = detail::ValidateTolerances(plan.options, 0); !why.empty())
+  if (std::string why = ValidateTolerances(plan.options, 0); !why.empty())
     throw InputError(why.rfind("rtol", 0) == 0 ? "rtol: " + why.substr(5) : why);
   const bool random = plan.random > 0;
   // The motion's axes, typed, through the library's rules (what each motion requires and

@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "hrimpact/core/error.hpp"
+#include "hrimpact/util/error.hpp"
 
 namespace hrimpact {
 

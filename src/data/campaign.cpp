@@ -11,9 +11,9 @@
 #include <numbers>
 #include <optional>
 
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/core/units.hpp"
 #include "hrimpact/data/csv.hpp"
+#include "hrimpact/util/error.hpp"
 #include "hrimpact/util/file_io.hpp"
 #include "util/message_text.hpp"
 #include "util/toml_read.hpp"

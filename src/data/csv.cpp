@@ -7,7 +7,7 @@
 #include <charconv>
 #include <cmath>
 
-#include "hrimpact/core/error.hpp"
+#include "hrimpact/util/error.hpp"
 #include "hrimpact/util/file_io.hpp"
 #include "util/from_chars.hpp"
 #include "util/message_text.hpp"

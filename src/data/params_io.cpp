@@ -18,8 +18,8 @@
 #include <mutex>
 #include <sstream>
 
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/core/units.hpp"
+#include "hrimpact/util/error.hpp"
 #include "util/message_text.hpp"
 #include "util/toml_read.hpp"
 

@@ -8,8 +8,8 @@
 #include <numbers>
 #include <random>
 
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/data/params_io.hpp"
+#include "hrimpact/util/error.hpp"
 
 namespace hrimpact {
 namespace {

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <span>
 
-#include "hrimpact/core/error.hpp"
+#include "hrimpact/util/error.hpp"
 
 namespace hrimpact {
 namespace {

@@ -12,8 +12,8 @@
 #include <thread>
 #include <utility>
 
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/estimation/optimize.hpp"
+#include "hrimpact/util/error.hpp"
 
 namespace hrimpact {
 namespace {

@@ -4,8 +4,8 @@
 #include <limits>
 #include <nlopt.hpp>
 
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/estimation/optimize.hpp"
+#include "hrimpact/util/error.hpp"
 
 namespace hrimpact {
 namespace {

@@ -10,7 +10,7 @@
 
 #include "fmi2_instance.hpp"
 #include "fmu/fmu_vr.hpp"
-#include "hrimpact/core/error.hpp"
+#include "hrimpact/util/error.hpp"
 
 namespace hrimpact::fmu {
 namespace {

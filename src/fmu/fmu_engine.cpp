@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "fmu/fmu_state.hpp"
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/core/realtime.hpp"
+#include "hrimpact/util/error.hpp"
 
 namespace hrimpact::fmu {
 namespace {

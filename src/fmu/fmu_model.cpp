@@ -7,11 +7,10 @@
 #include <cmath>
 #include <iterator>
 
-#include "engine/tolerances.hpp"
 #include "fmu/fmu_vr.hpp"
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/data/params_io.hpp"
 #include "hrimpact/fmu/fmu.hpp"
+#include "hrimpact/util/error.hpp"
 #include "util/message_text.hpp"
 #include "util/name_table.hpp"
 
@@ -257,7 +256,7 @@ std::vector<FmuVariable> FmuVariables(const FmuConfig& c) {
       0, std::nullopt));
   v.push_back(
       Bounded(Parameter(fmu::kRtol, "rtol", "1", "relative tolerance of the integration", c.rtol),
-              detail::kMinMeetableRtol, 1));
+              kMinMeetableRtol, 1));
   v.push_back(Flag(fmu::kContact, "contact", "contact law: 0 bilateral, 1 unilateral",
                    c.contact == Contact::kUnilateral ? 1 : 0));
   return v;

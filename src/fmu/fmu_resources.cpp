@@ -8,10 +8,10 @@
 #include <sstream>
 
 #include "fmu/fmu_vr.hpp"
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/data/params_io.hpp"
 #include "hrimpact/fmu/fmu.hpp"
 #include "hrimpact/safety/assessment.hpp"
+#include "hrimpact/util/error.hpp"
 #include "hrimpact/util/file_io.hpp"
 #include "util/toml_read.hpp"
 #include "util/zip_store.hpp"

@@ -9,7 +9,7 @@
 #include <cstring>
 #include <exception>
 
-#include "hrimpact/core/error.hpp"
+#include "hrimpact/util/error.hpp"
 #include "util/zip_store.hpp"
 
 namespace hrimpact::fmu {

@@ -8,9 +8,9 @@
 #include <cmath>
 
 #include "engine/hybrid.hpp"
-#include "engine/rhs_probe.hpp"
 #include "engine/session_engine.hpp"
 #include "engine/sincos.hpp"
+#include "hrimpact/core/probes.hpp"
 #include "models/arm_modes.hpp"
 #include "models/contact_law.hpp"
 #include "models/models.hpp"
@@ -301,6 +301,21 @@ void SimulateHuman(const HumanParams& p, const HumanConstants& k, const Scenario
     RunHuman<false, false>(p, k, sc, opt, res);
 }
 
+std::unique_ptr<SessionEngine> MakeHumanEngine(const HumanParams& p, ContactLaw law,
+                                               Contact contact, const SimOptions& opt,
+                                               bool detect) {
+  if (detect)
+    return MakeSessionEngine(HumanSystem<true>(p, DeriveHuman(p, law), contact, MotionTrack{}),
+                             opt);
+  return MakeSessionEngine(HumanSystem<false>(p, DeriveHuman(p, law), contact, MotionTrack{}), opt);
+}
+
+}  // namespace hrimpact::detail
+
+// The benchmark probes (hrimpact/core/probes.hpp) on the system types above.
+namespace hrimpact {
+using namespace detail;
+
 double HumanRhsProbe(const HumanParams& p, const Scenario& sc, long n) {
   HumanSystem<false> sys(p, DeriveHuman(p), sc.contact, MotionTrack(sc.robot));
   sys.m.joint = {1, 1};  // both joints slipping: the full right-hand side
@@ -327,13 +342,4 @@ double HumanStepperProbe(const HumanParams& p, const Scenario& sc, int steps, do
   return chk;
 }
 
-std::unique_ptr<SessionEngine> MakeHumanEngine(const HumanParams& p, ContactLaw law,
-                                               Contact contact, const SimOptions& opt,
-                                               bool detect) {
-  if (detect)
-    return MakeSessionEngine(HumanSystem<true>(p, DeriveHuman(p, law), contact, MotionTrack{}),
-                             opt);
-  return MakeSessionEngine(HumanSystem<false>(p, DeriveHuman(p, law), contact, MotionTrack{}), opt);
-}
-
-}  // namespace hrimpact::detail
+}  // namespace hrimpact

@@ -1,7 +1,7 @@
 // Model: validated parameters and the engine's derived constants (docs/model.md §3, §4).
 #include "hrimpact/core/model.hpp"
 
-#include "hrimpact/core/error.hpp"
+#include "hrimpact/util/error.hpp"
 
 namespace hrimpact {
 

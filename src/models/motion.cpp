@@ -5,8 +5,8 @@
 
 #include <cmath>
 
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/core/simulate.hpp"
+#include "hrimpact/util/error.hpp"
 #include "util/name_table.hpp"
 
 namespace hrimpact {

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "hrimpact/core/error.hpp"
+#include "hrimpact/util/error.hpp"
 #include "util/name_table.hpp"
 
 namespace hrimpact {

@@ -3,9 +3,9 @@
 #include <cmath>
 
 #include "engine/hybrid.hpp"
-#include "engine/rhs_probe.hpp"
 #include "engine/session_engine.hpp"
 #include "engine/sincos.hpp"
+#include "hrimpact/core/probes.hpp"
 #include "models/arm_modes.hpp"
 #include "models/contact_law.hpp"
 #include "models/models.hpp"
@@ -286,6 +286,21 @@ void SimulatePmla(const PmlaParams& p, const PmlaConstants& k, const Scenario& s
            : RunPmla<false, false, false>(p, k, sc, opt, res);
 }
 
+std::unique_ptr<SessionEngine> MakePmlaEngine(const PmlaParams& p, ContactLaw law, Contact contact,
+                                              const SimOptions& opt, bool detect) {
+  if (detect)
+    return MakeSessionEngine(PmlaSystem<false, true>(p, DerivePmla(p, law), contact, MotionTrack{}),
+                             opt);
+  return MakeSessionEngine(PmlaSystem<false, false>(p, DerivePmla(p, law), contact, MotionTrack{}),
+                           opt);
+}
+
+}  // namespace hrimpact::detail
+
+// The benchmark probes (hrimpact/core/probes.hpp) on the system types above.
+namespace hrimpact {
+using namespace detail;
+
 double PmlaRhsProbe(const PmlaParams& p, const Scenario& sc, long n) {
   PmlaSystem<false, false> sys(p, DerivePmla(p), sc.contact, MotionTrack(sc.robot));
   sys.SetElbow(1);  // slipping: the full right-hand side (contact, Stribeck friction)
@@ -318,13 +333,4 @@ double PmlaStepperProbe(const PmlaParams& p, const Scenario& sc, int steps, doub
   return chk;
 }
 
-std::unique_ptr<SessionEngine> MakePmlaEngine(const PmlaParams& p, ContactLaw law, Contact contact,
-                                              const SimOptions& opt, bool detect) {
-  if (detect)
-    return MakeSessionEngine(PmlaSystem<false, true>(p, DerivePmla(p, law), contact, MotionTrack{}),
-                             opt);
-  return MakeSessionEngine(PmlaSystem<false, false>(p, DerivePmla(p, law), contact, MotionTrack{}),
-                           opt);
-}
-
-}  // namespace hrimpact::detail
+}  // namespace hrimpact

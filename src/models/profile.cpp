@@ -1,11 +1,11 @@
-// Profile motions (docs/model.md §9.3): knots from vectors or a CSV, validated.
+// Profile motions (docs/model.md §9.3): knots from vectors, validated (a log read from a
+// CSV: src/data/profile_csv.cpp).
 #include <fmt/format.h>
 
 #include <cmath>
 
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/core/motion.hpp"
-#include "hrimpact/data/csv.hpp"
+#include "hrimpact/util/error.hpp"
 
 namespace hrimpact {
 namespace {
@@ -22,15 +22,10 @@ std::vector<double> FiniteDifferenceSpeeds(const std::vector<double>& t,
   return v;
 }
 
-// The first problem of the knots, as (row index, column name, reason); row -1: none.
-struct KnotProblem {
-  long row = -1;
-  const char* column = "t";
-  std::string why;
-};
+}  // namespace
 
-KnotProblem CheckKnots(const std::vector<double>& t, const std::vector<double>& s,
-                       const std::vector<double>& v) {
+KnotProblem CheckProfileKnots(const std::vector<double>& t, const std::vector<double>& s,
+                              const std::vector<double>& v) {
   KnotProblem p;
   for (std::size_t i = 0; i < t.size(); ++i) {
     const long r = static_cast<long>(i);
@@ -72,14 +67,12 @@ KnotProblem CheckKnots(const std::vector<double>& t, const std::vector<double>& 
   return p;
 }
 
-}  // namespace
-
 ProfileKnots MakeProfileKnots(std::vector<double> t, std::vector<double> s, std::vector<double> v,
                               std::string_view what) {
   if (s.size() != t.size() || (!v.empty() && v.size() != t.size()))
     throw InputError(fmt::format("{}: t, s and v must have the same length ({}, {}, {})", what,
                                  t.size(), s.size(), v.size()));
-  const KnotProblem p = CheckKnots(t, s, v);
+  const KnotProblem p = CheckProfileKnots(t, s, v);
   if (p.row >= 0 || !p.why.empty())
     throw InputError(fmt::format("{}: row {}: {}", what, std::max(p.row, 0L) + 1, p.why));
   ProfileKnots k;
@@ -94,49 +87,9 @@ std::string ProfileKnotsProblem(const ProfileKnots& k) {
   if (k.s.size() != k.t.size() || k.v.size() != k.t.size())
     return fmt::format("t, s and v must have the same length ({}, {}, {})", k.t.size(), k.s.size(),
                        k.v.size());
-  const KnotProblem p = CheckKnots(k.t, k.s, k.v);
+  const KnotProblem p = CheckProfileKnots(k.t, k.s, k.v);
   if (p.row < 0 && p.why.empty()) return {};
   return fmt::format("row {}: {}", std::max(p.row, 0L) + 1, p.why);
-}
-
-namespace {
-ProfileKnots ProfileFromTable(const CsvTable& csv, const ProfileColumns& columns) {
-  const std::string v_name = columns.v_column.empty() ? "v" : columns.v_column;
-  const bool has_v = !columns.v_column.empty() || csv.Find("v") >= 0;
-  // Column() reports a missing column or the first non-numeric cell as FILE:LINE:COL.
-  std::vector<double> t = csv.Column(columns.t_column);
-  std::vector<double> s = csv.Column(columns.s_column);
-  std::vector<double> v;
-  if (has_v) v = csv.Column(v_name);
-  // A speed scale with no speed column to apply it to is a mistake, not a no-op.
-  if (!has_v && columns.v_scale != 1.0)
-    throw InputError(fmt::format(
-        "{}: v_scale: the profile has no v column to scale (its knot speeds come from t and s)",
-        csv.source));
-  for (double& x : t) x *= columns.t_scale;
-  for (double& x : s) x *= columns.s_scale;
-  for (double& x : v) x *= columns.v_scale;
-  const KnotProblem p = CheckKnots(t, s, v);
-  if (!p.why.empty()) {
-    if (csv.rows() == 0) throw InputError(fmt::format("{}:1:1: {}", csv.source, p.why));
-    const std::string_view col = p.column == std::string_view("t")   ? columns.t_column
-                                 : p.column == std::string_view("s") ? columns.s_column
-                                                                     : v_name;
-    const std::size_t row = static_cast<std::size_t>(std::max(p.row, 0L));
-    const CsvTable::Place at = csv.CellPlace(row, static_cast<std::size_t>(csv.Find(col)));
-    throw InputError(fmt::format("{}:{}:{}: {}", csv.source, at.line, at.column, p.why));
-  }
-  return MakeProfileKnots(std::move(t), std::move(s), std::move(v), csv.source);
-}
-}  // namespace
-
-ProfileKnots ParseProfileCsv(std::string_view text, std::string_view source_name,
-                             const ProfileColumns& columns) {
-  return ProfileFromTable(ParseCsv(text, source_name), columns);
-}
-
-ProfileKnots LoadProfileCsv(const std::string& path, const ProfileColumns& columns) {
-  return ProfileFromTable(LoadCsv(path), columns);
 }
 
 }  // namespace hrimpact

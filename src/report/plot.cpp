@@ -21,7 +21,7 @@
 #include <sstream>
 #include <utility>
 
-#include "hrimpact/core/error.hpp"
+#include "hrimpact/util/error.hpp"
 #include "hrimpact/util/file_io.hpp"
 #include "util/message_text.hpp"
 

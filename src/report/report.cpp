@@ -10,7 +10,6 @@
 #include <set>
 #include <sstream>
 
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/core/simulate.hpp"
 #include "hrimpact/core/version.hpp"
 #include "hrimpact/data/campaign.hpp"
@@ -19,6 +18,7 @@
 #include "hrimpact/estimation/validate.hpp"
 #include "hrimpact/report/citation.hpp"
 #include "hrimpact/safety/iso.hpp"
+#include "hrimpact/util/error.hpp"
 #include "hrimpact/util/file_io.hpp"
 #include "report/report_internal.hpp"
 #include "util/message_text.hpp"

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <set>
 
-#include "hrimpact/core/error.hpp"
+#include "hrimpact/util/error.hpp"
 #include "report/report_internal.hpp"
 
 namespace hrimpact::report::detail {

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <limits>
 
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/report/report.hpp"
+#include "hrimpact/util/error.hpp"
 #include "report/report_internal.hpp"
 
 namespace hrimpact::report {

@@ -12,8 +12,8 @@
 #include <kdl/treeidsolver_recursive_newton_euler.hpp>
 #include <numbers>
 
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/robot/robot.hpp"
+#include "hrimpact/util/error.hpp"
 #include "robot/urdf_tree.hpp"
 
 namespace hrimpact {

@@ -10,10 +10,10 @@
 #include <mutex>
 #include <thread>
 
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/core/units.hpp"
 #include "hrimpact/data/csv.hpp"
 #include "hrimpact/robot/map.hpp"
+#include "hrimpact/util/error.hpp"
 
 namespace hrimpact {
 

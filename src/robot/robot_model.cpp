@@ -10,8 +10,8 @@
 #include <mutex>
 #include <set>
 
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/robot/robot.hpp"
+#include "hrimpact/util/error.hpp"
 #include "hrimpact/util/file_io.hpp"
 #include "robot/urdf_tree.hpp"
 

@@ -9,7 +9,7 @@
 #include <functional>
 #include <set>
 
-#include "hrimpact/core/error.hpp"
+#include "hrimpact/util/error.hpp"
 
 namespace hrimpact {
 

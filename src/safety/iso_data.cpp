@@ -9,8 +9,8 @@
 #include <filesystem>
 #include <numbers>
 
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/safety/iso.hpp"
+#include "hrimpact/util/error.hpp"
 #include "hrimpact/util/file_io.hpp"
 #include "util/message_text.hpp"
 #include "util/toml_read.hpp"

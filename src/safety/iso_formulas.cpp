@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/safety/iso.hpp"
+#include "hrimpact/util/error.hpp"
 
 namespace hrimpact {
 

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <optional>
 
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/safety/assessment.hpp"
+#include "hrimpact/util/error.hpp"
 
 namespace hrimpact {
 

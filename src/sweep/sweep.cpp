@@ -13,9 +13,9 @@
 #include <optional>
 #include <thread>
 
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/core/request.hpp"
 #include "hrimpact/core/units.hpp"
+#include "hrimpact/util/error.hpp"
 
 namespace hrimpact {
 namespace {

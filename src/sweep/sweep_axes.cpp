@@ -4,8 +4,8 @@
 
 #include <string>
 
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/sweep/sweep.hpp"
+#include "hrimpact/util/error.hpp"
 
 namespace hrimpact {
 

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <limits>
 
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/sweep/sweep.hpp"
+#include "hrimpact/util/error.hpp"
 
 namespace hrimpact {
 namespace {

@@ -16,7 +16,7 @@
 #include <random>
 #include <set>
 
-#include "hrimpact/core/error.hpp"
+#include "hrimpact/util/error.hpp"
 #include "util/message_text.hpp"
 
 namespace hrimpact {

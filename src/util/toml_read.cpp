@@ -5,7 +5,7 @@
 
 #include <algorithm>
 
-#include "hrimpact/core/error.hpp"
+#include "hrimpact/util/error.hpp"
 #include "util/message_text.hpp"
 
 namespace hrimpact::detail {

@@ -5,7 +5,7 @@
 #include <array>
 #include <limits>
 
-#include "hrimpact/core/error.hpp"
+#include "hrimpact/util/error.hpp"
 
 namespace hrimpact {
 namespace {

@@ -6,9 +6,9 @@
 #include <set>
 
 #include "cli_support.hpp"
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/data/params_io.hpp"
 #include "hrimpact/fmu/fmu.hpp"
+#include "hrimpact/util/error.hpp"
 #include "util/zip_store.hpp"
 
 namespace hrimpact {

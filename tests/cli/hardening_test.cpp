@@ -22,8 +22,8 @@
 #include <vector>
 
 #include "cli_support.hpp"
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/report/plot.hpp"
+#include "hrimpact/util/error.hpp"
 #include "hrimpact/util/file_io.hpp"
 
 extern char** environ;

@@ -7,7 +7,7 @@
 #include <random>
 #include <string>
 
-#include "hrimpact/core/error.hpp"
+#include "hrimpact/util/error.hpp"
 
 namespace hrimpact::cli {
 namespace {

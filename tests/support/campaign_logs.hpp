@@ -3,8 +3,8 @@
 
 #include <string>
 
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/data/campaign.hpp"
+#include "hrimpact/util/error.hpp"
 
 namespace hrimpact::testing {
 

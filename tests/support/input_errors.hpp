@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "hrimpact/core/error.hpp"
+#include "hrimpact/util/error.hpp"
 
 namespace hrimpact::testing {
 

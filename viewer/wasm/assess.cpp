@@ -4,9 +4,9 @@
 #include "assess.hpp"
 
 #include "catalog.hpp"
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/core/units.hpp"
 #include "hrimpact/safety/assessment.hpp"
+#include "hrimpact/util/error.hpp"
 #include "request.hpp"
 
 namespace hrimpact::wasm {

@@ -11,10 +11,10 @@
 #include <cstdint>
 #include <nlohmann/json.hpp>
 
-#include "hrimpact/core/error.hpp"
-#include "hrimpact/core/metrics_json.hpp"
 #include "hrimpact/core/motion.hpp"
 #include "hrimpact/core/params.hpp"
+#include "hrimpact/safety/metrics_json.hpp"
+#include "hrimpact/util/error.hpp"
 
 namespace hrimpact::wasm {
 namespace {

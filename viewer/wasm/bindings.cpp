@@ -32,10 +32,10 @@
 #include "assess.hpp"
 #include "binary.hpp"
 #include "catalog.hpp"
-#include "hrimpact/core/error.hpp"
-#include "hrimpact/core/metrics_json.hpp"
 #include "hrimpact/core/params.hpp"
 #include "hrimpact/core/simulate.hpp"
+#include "hrimpact/safety/metrics_json.hpp"
+#include "hrimpact/util/error.hpp"
 #include "request.hpp"
 #include "session.hpp"
 

@@ -8,10 +8,10 @@
 
 #include <map>
 
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/data/campaign.hpp"
 #include "hrimpact/data/params_io.hpp"
 #include "hrimpact/safety/iso.hpp"
+#include "hrimpact/util/error.hpp"
 #include "request.hpp"
 
 namespace hrimpact::wasm {

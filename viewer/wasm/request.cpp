@@ -8,9 +8,8 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "engine/tolerances.hpp"
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/data/params_io.hpp"
+#include "hrimpact/util/error.hpp"
 #include "util/message_text.hpp"
 
 namespace hrimpact::wasm {
@@ -181,7 +180,7 @@ Request BuildRequest(const RequestSpec& spec) {
   out.rtol = spec.rtol;
   SimOptions o;
   o.rtol = out.rtol;
-  if (std::string why = detail::ValidateTolerances(o, detail::kMinMeetableRtol); !why.empty())
+  if (std::string why = ValidateTolerances(o, kMinMeetableRtol); !why.empty())
     throw InputError(why.rfind("rtol ", 0) == 0 ? "rtol: " + why.substr(5) : why);
   out.params = ModelParams(kind);
   for (const auto& [name, value] : spec.params) ApplyParam(out.params, name, value, "params");

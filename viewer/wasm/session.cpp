@@ -10,8 +10,8 @@
 #include <optional>
 #include <vector>
 
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/core/realtime.hpp"
+#include "hrimpact/util/error.hpp"
 #include "request.hpp"
 
 namespace hrimpact::wasm {

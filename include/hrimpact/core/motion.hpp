@@ -8,6 +8,7 @@
 //   sc.robot = hrimpact::RobotMotion::Reactive({.speed = 0.25, .detect_force = 50,
 //                                               .latency = 0.01, .brake = 5.0});
 //   sc.robot = hrimpact::RobotMotion::Profile(hrimpact::LoadProfileCsv("log.csv"));
+//   (LoadProfileCsv: hrimpact/data/profile_csv.hpp)
 //
 // A decel or reactive motion may carry a finite robot effective mass (docs/model.md §11):
 // then s and s' are states, the arm slows the robot and the track gives the controller's
@@ -80,22 +81,17 @@ ProfileKnots MakeProfileKnots(std::vector<double> t, std::vector<double> s,
 /// reason" (the same checks); empty when none.
 std::string ProfileKnotsProblem(const ProfileKnots& knots);
 
-/// How a profile CSV's columns map onto t, s, v (like a campaign's channels): the column
-/// names and the factors to SI (e.g. s in mm: s_scale = 1e-3). v_column empty: look for
-/// a column "v" and use it when present.
-struct ProfileColumns {
-  std::string t_column = "t", s_column = "s", v_column;
-  double t_scale = 1.0, s_scale = 1.0, v_scale = 1.0;
+/// The first problem of a profile's knots (MakeProfileKnots' checks): the row (0-based;
+/// -1 for a problem of the whole table), the column (t, s or v) and the reason; why is
+/// empty when there is none. Readers of a log (the data layer's profile CSV) use it to
+/// name the cell.
+struct KnotProblem {
+  long row = -1;
+  const char* column = "t";
+  std::string why;
 };
-
-/// Reads a profile CSV (header row naming the columns). Throws InputError
-/// "FILE:LINE:COL: reason" on a missing column, a malformed or non-finite number,
-/// non-increasing t, t_0 != 0, s_0 != 0, a knot beyond kMaxEndTime or fewer than 2 rows;
-/// "FILE: v_scale: ..." for a v_scale other than 1 without a v column.
-ProfileKnots LoadProfileCsv(const std::string& path, const ProfileColumns& columns = {});
-/// Same, from text; `source_name` is used as FILE in the messages.
-ProfileKnots ParseProfileCsv(std::string_view text, std::string_view source_name,
-                             const ProfileColumns& columns = {});
+KnotProblem CheckProfileKnots(const std::vector<double>& t, const std::vector<double>& s,
+                              const std::vector<double>& v);
 
 /// One cubic piece of a motion, s(t) = c0 + c1 τ + c2 τ² + c3 τ³ with τ = t - t0.
 struct MotionSegment {

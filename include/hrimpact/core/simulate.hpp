@@ -83,6 +83,15 @@ struct SimOptions {
   bool track_energy = false;
 };
 
+/// The smallest rtol double precision can meet: a session, which must not fail mid-run,
+/// refuses a smaller one up front.
+inline constexpr double kMinMeetableRtol = 1e-13;
+
+/// The one check of SimOptions' tolerances, for the batch and the real-time paths: empty
+/// when rtol is in [rtol_min, 1) (in (0, 1) for rtol_min = 0) and atol_scale, max_step and
+/// event_tol are > 0; otherwise a one-line reason naming the option.
+std::string ValidateTolerances(const SimOptions& o, double rtol_min = 0);
+
 /// Outcome of a simulation; anything but kOk means the metrics are incomplete.
 enum class SimStatus {
   kOk,

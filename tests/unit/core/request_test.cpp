@@ -8,7 +8,7 @@
 #include <limits>
 #include <string>
 
-#include "hrimpact/core/error.hpp"
+#include "hrimpact/util/error.hpp"
 
 namespace hrimpact {
 namespace {

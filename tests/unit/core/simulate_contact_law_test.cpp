@@ -7,9 +7,9 @@
 #include <cmath>
 #include <string>
 
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/core/model.hpp"
 #include "hrimpact/core/simulate.hpp"
+#include "hrimpact/util/error.hpp"
 
 namespace hrimpact {
 namespace {

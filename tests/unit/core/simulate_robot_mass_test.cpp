@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/core/realtime.hpp"
 #include "hrimpact/core/simulate.hpp"
+#include "hrimpact/util/error.hpp"
 
 namespace hrimpact {
 namespace {

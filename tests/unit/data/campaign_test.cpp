@@ -9,8 +9,8 @@
 #include <sstream>
 
 #include "campaign_logs.hpp"
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/data/synth.hpp"
+#include "hrimpact/util/error.hpp"
 #include "test_files.hpp"
 
 namespace hrimpact {

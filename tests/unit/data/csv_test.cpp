@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "hrimpact/core/error.hpp"
+#include "hrimpact/util/error.hpp"
 
 namespace hrimpact {
 namespace {

@@ -8,7 +8,7 @@
 #include <cmath>
 #include <string>
 
-#include "hrimpact/core/error.hpp"
+#include "hrimpact/util/error.hpp"
 #include "input_errors.hpp"
 #include "test_files.hpp"
 

@@ -9,7 +9,7 @@
 #include <limits>
 #include <vector>
 
-#include "hrimpact/core/error.hpp"
+#include "hrimpact/util/error.hpp"
 
 namespace hrimpact {
 namespace {

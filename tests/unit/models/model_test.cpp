@@ -7,8 +7,8 @@
 #include <string>
 #include <thread>
 
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/core/simulate.hpp"
+#include "hrimpact/util/error.hpp"
 
 namespace hrimpact {
 namespace {

@@ -6,8 +6,9 @@
 
 #include <cmath>
 
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/core/simulate.hpp"
+#include "hrimpact/data/profile_csv.hpp"
+#include "hrimpact/util/error.hpp"
 
 namespace hrimpact {
 namespace {

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <string>
 
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/core/units.hpp"
+#include "hrimpact/util/error.hpp"
 #include "input_errors.hpp"
 
 namespace hrimpact {

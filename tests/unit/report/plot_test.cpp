@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "hrimpact/core/error.hpp"
+#include "hrimpact/util/error.hpp"
 #include "test_files.hpp"
 
 namespace hrimpact {

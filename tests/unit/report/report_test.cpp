@@ -14,12 +14,12 @@
 #include <string>
 #include <vector>
 
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/core/simulate.hpp"
 #include "hrimpact/data/params_io.hpp"
 #include "hrimpact/estimation/fit.hpp"
 #include "hrimpact/report/plot.hpp"
 #include "hrimpact/sweep/sweep.hpp"
+#include "hrimpact/util/error.hpp"
 #include "report_fixture.hpp"
 
 namespace hrimpact {

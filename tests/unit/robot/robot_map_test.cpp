@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/robot/map.hpp"
+#include "hrimpact/util/error.hpp"
 #include "robot_urdfs.hpp"
 
 namespace hrimpact {

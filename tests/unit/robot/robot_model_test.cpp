@@ -4,8 +4,8 @@
 
 #include <filesystem>
 
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/robot/robot.hpp"
+#include "hrimpact/util/error.hpp"
 #include "robot/urdf_tree.hpp"
 #include "robot_urdfs.hpp"
 #include "test_files.hpp"

@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "hrimpact/core/error.hpp"
-#include "hrimpact/core/metrics_json.hpp"
+#include "hrimpact/safety/metrics_json.hpp"
+#include "hrimpact/util/error.hpp"
 #include "param_name.hpp"
 
 namespace hrimpact {

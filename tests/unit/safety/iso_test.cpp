@@ -7,7 +7,7 @@
 #include <cmath>
 #include <string>
 
-#include "hrimpact/core/error.hpp"
+#include "hrimpact/util/error.hpp"
 
 namespace hrimpact {
 namespace {

@@ -9,8 +9,8 @@
 #include <sstream>
 #include <string>
 
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/safety/assessment.hpp"
+#include "hrimpact/util/error.hpp"
 #include "param_name.hpp"
 
 namespace hrimpact {

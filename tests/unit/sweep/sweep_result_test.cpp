@@ -5,8 +5,8 @@
 #include <cmath>
 #include <vector>
 
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/sweep/sweep.hpp"
+#include "hrimpact/util/error.hpp"
 
 namespace hrimpact {
 namespace {

@@ -14,7 +14,7 @@
 #include <sstream>
 #include <string>
 
-#include "hrimpact/core/error.hpp"
+#include "hrimpact/util/error.hpp"
 
 namespace hrimpact {
 namespace {

@@ -9,7 +9,7 @@
 #include <functional>
 #include <string>
 
-#include "hrimpact/core/error.hpp"
+#include "hrimpact/util/error.hpp"
 #include "test_files.hpp"
 
 namespace hrimpact {

@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "hrimpact/core/error.hpp"
+#include "hrimpact/util/error.hpp"
 #include "input_errors.hpp"
 
 namespace hrimpact::detail {

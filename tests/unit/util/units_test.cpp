@@ -7,9 +7,9 @@
 #include <functional>
 #include <numbers>
 
-#include "hrimpact/core/error.hpp"
 #include "hrimpact/core/params.hpp"
 #include "hrimpact/data/params_io.hpp"
+#include "hrimpact/util/error.hpp"
 #include "test_files.hpp"
 
 namespace hrimpact {

@@ -9,7 +9,7 @@
 #include <numbers>
 #include <string>
 
-#include "hrimpact/core/error.hpp"
+#include "hrimpact/util/error.hpp"
 #include "util/from_chars.hpp"
 #include "util/message_text.hpp"
 #include "util/name_table.hpp"

@@ -1,11 +1,11 @@
 // Raw right-hand-side evaluation loops, for measuring ns per RHS evaluation (benchmarks,
-// `hrimpact bench`). Private header.
+// `hrimpact bench` and bench/): not part of a simulation's API.
 #pragma once
 
 #include "hrimpact/core/params.hpp"
 #include "hrimpact/core/simulate.hpp"
 
-namespace hrimpact::detail {
+namespace hrimpact {
 
 /// Evaluates the PMLA's right-hand side (elbow slipping) `n` times along a chained
 /// state, each evaluation depending on the previous one as the stages of a step
@@ -23,4 +23,4 @@ double PmlaStepperProbe(const PmlaParams& p, const Scenario& sc, int steps, doub
 double HumanStepperProbe(const HumanParams& p, const Scenario& sc, int steps, double rtol,
                          Method method, long& rhs_evals);
 
-}  // namespace hrimpact::detail
+}  // namespace hrimpact

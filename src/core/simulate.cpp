@@ -7,8 +7,7 @@
 #include <cmath>
 #include <limits>
 
-#include "engine/tolerances.hpp"
-#include "hrimpact/core/error.hpp"
+#include "hrimpact/util/error.hpp"
 #include "models/models.hpp"
 #include "util/name_table.hpp"
 
@@ -70,7 +69,7 @@ std::string ValidateScenario(const Scenario& sc) {
   return {};
 }
 
-std::string detail::ValidateTolerances(const SimOptions& o, double rtol_min) {
+std::string ValidateTolerances(const SimOptions& o, double rtol_min) {
   if (!(std::isfinite(o.rtol) && o.rtol >= rtol_min && o.rtol > 0 && o.rtol < 1))
     return rtol_min > 0 ? fmt::format("rtol must be in [{}, 1) (got {})", rtol_min, o.rtol)
                         : fmt::format("rtol must be in (0, 1) (got {})", o.rtol);
@@ -112,7 +111,7 @@ std::string ValidateSampling(const Sampling& s, double t_end) {
 std::string ValidateOptions(const SimOptions& o, double t_end) {
   // A batch run takes any rtol > 0: one too small for double precision is a numerical
   // failure (a status), not bad input.
-  if (std::string why = detail::ValidateTolerances(o, 0); !why.empty()) return why;
+  if (std::string why = ValidateTolerances(o, 0); !why.empty()) return why;
   return ValidateSampling(o.sampling, t_end);
 }
 

@@ -1,5 +1,5 @@
 // The metrics JSON of `simulate --metrics-json`, shared by every front end.
-#include "hrimpact/core/metrics_json.hpp"
+#include "hrimpact/safety/metrics_json.hpp"
 
 #include <fmt/format.h>
 

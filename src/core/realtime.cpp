@@ -10,8 +10,7 @@
 #include <optional>
 
 #include "engine/session_engine.hpp"
-#include "engine/tolerances.hpp"
-#include "hrimpact/core/error.hpp"
+#include "hrimpact/util/error.hpp"
 #include "util/from_chars.hpp"
 #include "util/message_text.hpp"
 #include "util/name_table.hpp"
@@ -117,9 +116,7 @@ std::uint64_t ConfigTag(const RealtimeConfig& c) {
 
 std::string ValidateConfig(const RealtimeConfig& c) {
   if (std::string why = c.params.Validate(); !why.empty()) return why;
-  if (std::string why = detail::ValidateTolerances(c.options, detail::kMinMeetableRtol);
-      !why.empty())
-    return why;
+  if (std::string why = ValidateTolerances(c.options, kMinMeetableRtol); !why.empty()) return why;
   if (!(c.haptic_scale > 0 && c.haptic_scale <= 1))
     return fmt::format("haptic scale must be in (0, 1] (got {})", c.haptic_scale);
   if (!(c.force_max > 0)) return fmt::format("force max must be > 0 N (got {})", c.force_max);
