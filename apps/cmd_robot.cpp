@@ -22,6 +22,7 @@
 #include "hrimpact/robot/map.hpp"
 #include "hrimpact/robot/robot.hpp"
 #include "hrimpact/safety/assessment.hpp"
+#include "motion_flags.hpp"
 
 namespace hrimpact::cli {
 namespace {
@@ -179,8 +180,11 @@ void RunMass(const MassArgs& a) {
 }
 
 // ------------------------------------------------------------------------------ robot map
-struct MapArgs : RobotArgs {
+struct MapArgs : RobotArgs, ModelFlags {
   std::string seed, box, steps, orientation = "keep", output = "-", figure;
+  std::string decel, max_depth, max_speed, t_end;
+  MotionArgs motion;
+  const CLI::Option* t_end_flag = nullptr;
   int threads = 0;
   bool quiet = false;
 };
@@ -219,6 +223,13 @@ void RunMap(const MapArgs& a) {
   if (a.threads < 0) throw InputError(fmt::format("--threads: must be >= 1 (got {})", a.threads));
   o.threads = a.threads > 0 ? a.threads
                             : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (!a.model.empty()) {
+    MapModel m;
+    m.params = a.Params();
+    LimitSetup(a.motion, a.decel, a.max_depth, a.max_speed, a.contact,
+               a.t_end_flag->count() > 0 ? &a.t_end : nullptr, m.scenario, m.limit);
+    o.model = std::move(m);
+  }
   const RobotModel robot = a.Robot();
   o.seed = ParseJointPositions(a.seed, robot, "--seed");
   const ContactPoint contact = a.Contact();
@@ -227,6 +238,11 @@ void RunMap(const MapArgs& a) {
   if (!a.quiet)
     o.progress = ProgressPrinter(std::chrono::steady_clock::now(), "robot map", "points");
   const RobotMap map = BuildRobotMap(robot, contact, iso, o);
+  std::size_t failed = 0;
+  for (const auto& p : map.points) failed += p.reachable && p.model_status != SimStatus::kOk;
+  if (failed > 0)
+    throw CliExit(3, fmt::format("robot map: the limit search failed at {} point{}", failed,
+                                 failed == 1 ? "" : "s"));
   if (map.reachable == 0)
     throw CliExit(
         3, fmt::format("robot map: no point of the grid is reachable from --seed {}", a.seed));
@@ -283,6 +299,17 @@ void RegisterRobot(CLI::App& app) {
     cmd->get_option("--seed")->required();
     cmd->get_option("--box")->required();
     cmd->get_option("--steps")->required();
+    // The model-based limit: limit's flags.
+    AddModelFlags(cmd, *a);
+    cmd->get_option("--model")->required(false)->description(
+        "pmla | human: add the model's largest passing contact speed with m_R = m_u");
+    cmd->add_option("--decel", a->decel, "decel: deceleration a after contact [m/s^2]");
+    AddMotionFlags(cmd, a->motion);
+    cmd->add_option("--max-depth", a->max_depth, "decel: upper end of the search (default 50mm)");
+    cmd->add_option("--max-speed", a->max_speed,
+                    "upper end of the searched contact speed [m/s] (reactive: default 1)");
+    a->t_end_flag = cmd->add_option("--t-end", a->t_end,
+                                    "end time [s] (default: each candidate's settled window)");
     cmd->callback([a] { WithFlags([&] { RunMap(*a); }, kRobotFields); });
   }
 }

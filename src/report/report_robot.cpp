@@ -41,14 +41,17 @@ plot::Figure RobotMapFigure(const RobotMap& map, const std::string& name,
   const char* names[] = {"x", "y", "z"};
   h.xlabel = fmt::format("{} [m]", names[ax]);
   h.ylabel = fmt::format("{} [m]", names[ay]);
-  h.zlabel = "ISO speed, m_R = m_u [m/s]";
+  const bool model = !map.model_motion.empty();
+  h.zlabel = model ? "model's limit, m_R = m_u [m/s]" : "ISO speed, m_R = m_u [m/s]";
   for (int i = 0; i < g.steps[ax]; ++i) h.x.push_back(g.Point(i * stride[ax])[ax]);
   for (int j = 0; j < g.steps[ay]; ++j) h.y.push_back(g.Point(j * stride[ay])[ay]);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   for (int j = 0; j < g.steps[ay]; ++j)
     for (int i = 0; i < g.steps[ax]; ++i) {
       const RobotMapPoint& p = map.points[i * stride[ax] + j * stride[ay]];
-      h.z.push_back(p.reachable ? p.iso_speed : nan);  // unreachable: no colour
+      double v = nan;  // unreachable (or no passing speed found): no colour
+      if (p.reachable) v = model ? p.model_speed.value_or(nan) : p.iso_speed;
+      h.z.push_back(v);
     }
   h.isolines = 5;
   h.contours.push_back({.level = map.iso_speed,
@@ -67,12 +70,19 @@ FigureJob RobotMapJob(const RobotMapInput& in, std::size_t index) {
   const RobotMap& m = in.map;
   const std::string title = in.title.empty() ? RobotMapTitle(m) : in.title;
   FigureJob job{RobotMapFigure(m, fmt::format("robot_map_{}", index + 1), title), ""};
+  const std::string what =
+      m.model_motion.empty()
+          ? std::string("ISO/TS 15066 A.3 permissible transient speed")
+          : fmt::format(
+                "the impact model's largest contact speed whose verdict is PASS ({} "
+                "motion, finite robot mass)",
+                m.model_motion);
   job.caption = fmt::format(
-      "{}: ISO/TS 15066 A.3 permissible transient speed against the {} (site {}) with the "
-      "robot's effective mass m_u in the direction ({:.3g}, {:.3g}, {:.3g}) at each contact "
+      "{}: {} against the {} (site {}) with the robot's effective mass m_u in the direction "
+      "({:.3g}, {:.3g}, {:.3g}) at each contact "
       "point, {} of {} grid points reachable (blank: not reached within the joint limits). "
       "The red line is ISO's own figure, with m_R = M/2 + m_L = {:.4g} kg: {:.4g} m/s.",
-      title, m.region, m.site, m.direction[0], m.direction[1], m.direction[2], m.reachable,
+      title, what, m.region, m.site, m.direction[0], m.direction[1], m.direction[2], m.reachable,
       m.points.size(), m.iso_mass, m.iso_speed);
   return job;
 }

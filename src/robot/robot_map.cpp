@@ -58,6 +58,7 @@ namespace {
 // Everything one worker needs: its own solvers.
 struct Worker {
   RobotContact contact;
+  SimData ws;
 };
 
 struct MapJob {
@@ -68,6 +69,19 @@ struct MapJob {
   Vec3 u;
   RobotMap& map;
 };
+
+// The model's largest passing contact speed with the robot's effective mass m_u.
+void ModelLimit(const MapJob& job, Worker& w, RobotMapPoint& p) {
+  const MapModel& m = *job.o.model;
+  Scenario sc = m.scenario;
+  sc.robot.robot_mass = p.effective_mass;
+  const LimitResult lr = sc.robot.kind == MotionKind::kReactive
+                             ? LimitSpeed(m.params, sc, job.iso, job.o.iso, m.limit, m.sim, w.ws)
+                             : LimitDepth(m.params, sc, job.iso, job.o.iso, m.limit, m.sim, w.ws);
+  p.model_status = lr.status;
+  p.model_bound = lr.bound;
+  if (lr.status == SimStatus::kOk && lr.speed) p.model_speed = lr.speed;
+}
 
 // One point: reach it from `from` (then from the seed), then its masses and speeds.
 // Returns the configuration to continue the line from (empty: start again from the seed).
@@ -93,6 +107,7 @@ std::vector<double> DoPoint(const MapJob& job, Worker& w, std::size_t index,
   p.iso_speed = IsoSpeedForMass(job.region, job.o.iso.site, ContactType::kTransient,
                                 m.effective_mass, job.o.iso.area)
                     .speed;
+  if (job.o.model) ModelLimit(job, w, p);
   return r.q;
 }
 
@@ -109,7 +124,8 @@ RobotMap BuildRobotMap(const RobotModel& robot, const ContactPoint& contact, con
   // ISO's speeds hold for every body region.
   AssessOptions resolve = o.iso;
   if (resolve.region.empty()) resolve.region = kModelRegion;
-  resolve.allow_other_region = true;
+  // ISO's speed holds for any region; the impact models are of a lower arm.
+  if (!o.model) resolve.allow_other_region = true;
   const BodyRegion& region = ResolveRegion(iso, resolve);
   RobotMap map;
   map.robot = robot.name();
@@ -128,6 +144,7 @@ RobotMap BuildRobotMap(const RobotModel& robot, const ContactPoint& contact, con
   map.iso_speed = v_iso.speed;
   map.region = region.id;
   map.site = v_iso.site;
+  if (o.model) map.model_motion = std::string(MotionKindName(o.model->scenario.robot.kind));
   const MapJob job{robot, iso, region, o, u, map};
 
   // The grid's first column, one after the other (each from the one before), then every
@@ -174,9 +191,12 @@ std::string RobotMapCsv(const RobotMap& map) {
   const Vec3& u = map.direction;
   std::string out = fmt::format(
       "# robot map: robot={} tip={} direction={},{},{} region={} site={} "
-      "iso_mass={} iso_speed={}\n",
-      map.robot, map.tip, u[0], u[1], u[2], map.region, map.site, map.iso_mass, map.iso_speed);
+      "iso_mass={} iso_speed={}{}\n",
+      map.robot, map.tip, u[0], u[1], u[2], map.region, map.site, map.iso_mass, map.iso_speed,
+      map.model_motion.empty() ? "" : " model=" + map.model_motion);
+  const bool model = !map.model_motion.empty();
   out += "x,y,z,reachable,effective_mass,iso_speed";
+  if (model) out += ",model_speed,model_bound";
   for (const auto& j : map.joints) out += "," + j;
   out += "\n";
   for (const auto& p : map.points) {
@@ -184,9 +204,12 @@ std::string RobotMapCsv(const RobotMap& map) {
                        p.reachable);
     if (p.reachable) {
       out += fmt::format(",{:.9g},{:.9g}", p.effective_mass, p.iso_speed);
+      if (model)
+        out += fmt::format(",{},{}", p.model_speed ? fmt::format("{:.9g}", *p.model_speed) : "",
+                           p.model_bound);
       for (double q : p.q) out += fmt::format(",{:.12g}", q);
     } else {
-      out += ",,";
+      out += model ? ",,,," : ",,";
       for (std::size_t j = 0; j < map.joints.size(); ++j) out += ",";
     }
     out += "\n";
@@ -273,7 +296,16 @@ RobotMap ParseRobotMapCsv(std::string_view text, std::string_view source) {
   if (reach < 0 || mu < 0 || v < 0)
     throw InputError(fmt::format(
         "{}: a robot map has the columns reachable, effective_mass and iso_speed", source));
-  const std::size_t first_joint = static_cast<std::size_t>(v) + 1;
+  const auto model = keys.find("model");
+  if (model != keys.end()) map.model_motion = model->second;
+  const int ms = t.Find("model_speed");
+  if (model != keys.end() && (ms != v + 1 || t.Find("model_bound") != ms + 1))
+    throw InputError(
+        fmt::format("{}: a map with model= has the columns model_speed and "
+                    "model_bound after iso_speed",
+                    source));
+  // (model_bound is the search's word, kept in the file for the reader, not read back.)
+  const std::size_t first_joint = static_cast<std::size_t>(ms >= 0 ? ms + 2 : v + 1);
   for (std::size_t c = first_joint; c < t.header.size(); ++c) map.joints.push_back(t.header[c]);
   map.points.resize(t.rows());
   for (std::size_t r = 0; r < t.rows(); ++r) {
@@ -283,6 +315,7 @@ RobotMap ParseRobotMapCsv(std::string_view text, std::string_view source) {
     if (!p.reachable) continue;
     p.effective_mass = t.columns[mu][r];
     p.iso_speed = t.columns[v][r];
+    if (ms >= 0 && std::isfinite(t.columns[ms][r])) p.model_speed = t.columns[ms][r];
     if (!std::isfinite(p.effective_mass) || !std::isfinite(p.iso_speed))
       throw InputError(
           fmt::format("{}:{}: a reachable point needs its effective_mass and "

@@ -1,7 +1,8 @@
 // Permissible-speed maps over a robot's workspace (docs/robot.md): for each contact point of a
 // grid in a plane or box, the configuration that reaches it (inverse kinematics from a
-// seed), the effective mass m_u in the impact direction and ISO/TS 15066 A.3's permissible
-// speed with m_R = m_u.
+// seed), the effective mass m_u in the impact direction, ISO/TS 15066 A.3's permissible
+// speed with m_R = m_u, and the impact model's largest passing contact speed with the
+// finite robot mass m_u (the limit search of safety/assessment.hpp, docs/model.md §11).
 //
 //   hrimpact::RobotMapOptions o;
 //   o.grid = {.lower = {0.3, -0.4, 0.2}, .upper = {0.7, 0.4, 0.2}, .steps = {41, 81, 1}};
@@ -17,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include "hrimpact/core/params.hpp"
+#include "hrimpact/core/simulate.hpp"
 #include "hrimpact/robot/robot.hpp"
 #include "hrimpact/safety/assessment.hpp"
 
@@ -35,6 +38,16 @@ struct MapGrid {
   void Validate() const;
 };
 
+/// The model-based limit of a map: the impact model with m_R = m_u at every point.
+struct MapModel {
+  ModelParams params;
+  /// The motion searched: decel (its deceleration; LimitDepth) or reactive (its detection,
+  /// latency and braking; LimitSpeed); its robot mass is set to m_u at each point.
+  Scenario scenario;
+  LimitOptions limit;
+  SimOptions sim;
+};
+
 /// What a map is made of.
 struct RobotMapOptions {
   MapGrid grid;
@@ -42,8 +55,9 @@ struct RobotMapOptions {
   std::vector<double> seed;  ///< the configuration the first point's IK starts from
   /// Keep the contact link's orientation at the seed (false: position only).
   bool keep_orientation = true;
-  AssessOptions iso;  ///< region (empty: lower-arm), site, area of the ISO speed
-  int threads = 1;    ///< worker threads (>= 1)
+  AssessOptions iso;  ///< region (empty: lower-arm), site, area of the ISO speed and the model
+  std::optional<MapModel> model;  ///< the model-based limit (none: m_u and ISO only)
+  int threads = 1;                ///< worker threads (>= 1)
   /// Called as points are done (from the workers, one call at a time).
   std::function<void(std::size_t done, std::size_t total)> progress;
 };
@@ -56,6 +70,11 @@ struct RobotMapPoint {
   std::vector<double> q;      ///< the configuration (reachable points)
   double effective_mass = 0;  ///< m_u [kg]
   double iso_speed = 0;       ///< ISO/TS 15066 A.3 speed with m_R = m_u [m/s]
+  /// The model's largest passing contact speed [m/s] with m_R = m_u (nullopt: no model, or
+  /// none found: see model_bound).
+  std::optional<double> model_speed;
+  std::string model_bound;  ///< the search's LimitResult::bound ("fail", "range", ...)
+  SimStatus model_status = SimStatus::kOk;
 };
 
 /// A map: its points in grid order and what is the same at every point.
@@ -68,6 +87,7 @@ struct RobotMap {
   double iso_mass = 0;   ///< ISO's M/2 + m_L [kg]
   double iso_speed = 0;  ///< ISO/TS 15066 A.3 speed with M/2 + m_L [m/s]
   std::string region, site;
+  std::string model_motion;  ///< "decel" / "reactive" with a model; empty: none
   std::size_t reachable = 0;
   double seconds = 0;  ///< wall time of BuildRobotMap
 };
@@ -78,9 +98,10 @@ RobotMap BuildRobotMap(const RobotModel& robot, const ContactPoint& contact, con
                        const RobotMapOptions& options);
 
 /// The map as CSV: a first line "# robot map: robot=NAME tip=LINK direction=UX,UY,UZ
-/// region=ID site=ID iso_mass=KG iso_speed=M/S" (what is the same at every point), then the
-/// columns x, y, z [m], reachable (0/1), effective_mass [kg], iso_speed [m/s] and one
-/// column per joint; empty cells where a value does not exist (an unreachable point).
+/// region=ID site=ID iso_mass=KG iso_speed=M/S [model=MOTION]" (what is the same at every
+/// point), then the columns x, y, z [m], reachable (0/1), effective_mass [kg], iso_speed
+/// [m/s], with a model model_speed [m/s] and model_bound, and one column per joint; empty cells
+/// where a value does not exist (an unreachable point).
 std::string RobotMapCsv(const RobotMap& map);
 /// Reads RobotMapCsv's text back (`report --robot-map`). Throws InputError "SOURCE:LINE:
 /// ..." for a missing first line or key, a missing column, or rows that are not a grid.
