@@ -39,7 +39,7 @@ struct SweepArgs : IsoFlags {
   int threads = 0;
   std::uint64_t random = 0;
   std::string seed = "1";
-  std::string t_end = "0.5";
+  std::string t_end;
   double rtol = 1e-6;
   bool quiet = false;
   std::string part;         // --part K/N: this part of the scenarios only (a job array)
@@ -76,7 +76,7 @@ SweepPlan BuildPlan(const SweepArgs& a) {
   }
   plan.base = LoadModelParams(kind, a.params, fixed);
   plan.contact = ParseContactFlag(a.contact);
-  plan.t_end = ParseEndTime(a.t_end, "--t-end");
+  plan.t_end = a.t_end.empty() ? 0.0 : ParseEndTime(a.t_end, "--t-end");
   plan.options.rtol = CheckRtol(a.rtol);
   plan.random = a.random;
   plan.seed = ParseSeedFlag(a.seed);
@@ -121,6 +121,13 @@ void AddMotionColumns(SweepSetup& s) {
 // left) gets nan.
 void AddRegionColumns(const SweepArgs& a, SweepSetup& s) {
   const ModelKind kind = s.plan.base.kind();
+  // valid: the run can carry a verdict (not truncated, geometry kept), as assess says.
+  s.extra.push_back({"valid", [kind](const SweepPlan& p, const SweepRow& row, std::string& o) {
+                       o += row.status != SimStatus::kOk ? "nan"
+                            : (RunFlags(kind, RowScenario(p, row), row.metrics) & kRunInvalidMask)
+                                ? "0"
+                                : "1";
+                     }});
   s.extra.push_back({"in_domain", [kind](const SweepPlan& p, const SweepRow& row, std::string& o) {
                        o += row.status != SimStatus::kOk ? "nan"
                             : (RunFlags(kind, RowScenario(p, row), row.metrics) & kRunDomainMask)
@@ -196,14 +203,14 @@ void Setup(const SweepArgs& a, const MpiJob& job, SweepSetup& s) {
     if (n > total)
       throw InputError(fmt::format("--part {}: more parts than the {} scenarios", a.part, total));
     s.range = PartRange(total, k, n);
-    s.part = PartInfo{k, n, s.range.begin, s.range.end, total, s.fingerprint};
+    s.part = PartInfo{k, n, s.range.begin, s.range.end, total, PartFingerprint(s.fingerprint, n)};
   }
 }
 
 // Runs the rows on this process's threads or over the MPI job; rank 0 writes them.
 // Returns the number of failed simulations (on rank 0).
 std::uint64_t RunRows(const SweepSetup& s, const MpiJob& job, const SweepRunOptions& ro,
-                      OutputStream* out) {
+                      const std::function<void(std::string_view)>& write) {
   // One formatting for every driver, so the text does not depend on which one runs.
   auto format_rows = [&](std::span<const SweepRow> rows, std::string& text) {
     AppendSweepCsv(s.plan, rows, text, s.extra);
@@ -213,7 +220,7 @@ std::uint64_t RunRows(const SweepSetup& s, const MpiJob& job, const SweepRunOpti
     RunSweepFormatted(s.plan, ro, format_rows,
                       [&](std::span<const SweepRow> rows, std::string_view text) {
                         for (const auto& r : rows) failed += r.status != SimStatus::kOk;
-                        out->Write(text);
+                        write(text);
                       });
     return failed;
   }
@@ -235,11 +242,11 @@ std::uint64_t RunRows(const SweepSetup& s, const MpiJob& job, const SweepRunOpti
         format_rows(sc.rows, chunk.text);
         for (const auto& row : sc.rows) chunk.failed += row.status != SimStatus::kOk;
       },
-      [&](std::string_view text) { out->Write(text); });
+      write);
 }
 
 void RunSweepCommand(const SweepArgs& a) {
-  MpiJob job;
+  const MpiJob& job = MpiJob::Current();
   const auto s = std::make_unique<SweepSetup>();
   std::optional<OutputStream> out;
   std::exception_ptr error;
@@ -260,9 +267,16 @@ void RunSweepCommand(const SweepArgs& a) {
   if (!a.quiet && job.rank() == 0) ro.progress = ProgressPrinter(t0, "sweep", "scenarios");
   std::uint64_t failed = 0;
   try {
+    // A part's header and rows go through its checksum, which its end line states.
+    PartChecksum sum;
+    auto write = [&](std::string_view text) {
+      if (s->part) sum.Add(text);
+      out->Write(text);
+    };
     if (out && s->part) out->Write(PartLine(*s->part));
-    if (out) out->Write(SweepCsvHeader(s->plan, s->extra));
-    failed = RunRows(*s, job, ro, out ? &*out : nullptr);
+    if (out) write(SweepCsvHeader(s->plan, s->extra));
+    failed = RunRows(*s, job, ro, write);
+    if (out && s->part) out->Write(PartEndLine(*s->part, sum.Value()));
     if (out) out->Commit();
   } catch (...) {
     if (job.size() == 1) throw;
@@ -308,7 +322,9 @@ void RegisterSweep(CLI::App& app) {
                   "Monte Carlo: N samples, each input uniform in its range A:B (no step)");
   cmd->add_option("--seed", a->seed,
                   "seed of --random (default 1); sample i depends on (seed, i) only");
-  cmd->add_option("--t-end", a->t_end, "end time (500ms, 0.5s or 0.5 [s]; default 0.5)");
+  cmd->add_option("--t-end", a->t_end,
+                  "end time (500ms, 0.5s or 0.5 [s]); default: each row's settled window (the "
+                  "robot's stop + 0.5 s), as simulate and assess");
   cmd->add_option("--rtol", a->rtol, "relative tolerance (default 1e-6)");
   cmd->add_option("--output", a->output,
                   "CSV file (written atomically), or - for stdout (default)");

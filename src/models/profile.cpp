@@ -38,6 +38,11 @@ KnotProblem CheckKnots(const std::vector<double>& t, const std::vector<double>& 
     if (!std::isfinite(s[i])) return {r, "s", fmt::format("s is not finite ({})", s[i])};
     if (!v.empty() && !std::isfinite(v[i]))
       return {r, "v", fmt::format("v is not finite ({})", v[i])};
+    // No simulation window reaches beyond kMaxEndTime: refused at the knot, not later
+    // as a window the engine cannot run.
+    if (t[i] > kMaxEndTime)
+      return {r, "t",
+              fmt::format("t = {:g} s is beyond the longest profile, {:g} s", t[i], kMaxEndTime)};
     if (i == 0 && t[0] != 0)
       return {0, "t", fmt::format("the profile must start at t = 0 (got {})", t[0])};
     if (i == 0 && s[0] != 0)
@@ -45,6 +50,21 @@ KnotProblem CheckKnots(const std::vector<double>& t, const std::vector<double>& 
     if (i > 0 && !(t[i] > t[i - 1]))
       return {r, "t",
               fmt::format("times must be strictly increasing (t = {} after {})", t[i], t[i - 1])};
+    // Physical plausibility: beyond these a log is a unit slip or corrupt, not a robot.
+    if (std::abs(s[i]) > kMaxStopDepth)
+      return {r, "s",
+              fmt::format("s = {:g} m is implausible (|s| at most {:g} m)", s[i], kMaxStopDepth)};
+    if (!v.empty() && std::abs(v[i]) > kMaxSpeed)
+      return {r, "v",
+              fmt::format("v = {:g} m/s is implausible (|v| at most {:g} m/s)", v[i], kMaxSpeed)};
+    if (i > 0 && t[i] - t[i - 1] < kMinKnotSpacing)
+      return {r, "t",
+              fmt::format("knot spacing {:g} s is below {:g} s", t[i] - t[i - 1], kMinKnotSpacing)};
+    if (i > 0 && std::abs(s[i] - s[i - 1]) > kMaxSpeed * (t[i] - t[i - 1]))
+      return {r, "s",
+              fmt::format("the robot would move at {:.4g} m/s from the row before (at most {:g} "
+                          "m/s)",
+                          (s[i] - s[i - 1]) / (t[i] - t[i - 1]), kMaxSpeed)};
   }
   if (t.size() < 2)
     return {static_cast<long>(t.size()) - 1, "t",
@@ -70,6 +90,15 @@ ProfileKnots MakeProfileKnots(std::vector<double> t, std::vector<double> s, std:
   return k;
 }
 
+std::string ProfileKnotsProblem(const ProfileKnots& k) {
+  if (k.s.size() != k.t.size() || k.v.size() != k.t.size())
+    return fmt::format("t, s and v must have the same length ({}, {}, {})", k.t.size(), k.s.size(),
+                       k.v.size());
+  const KnotProblem p = CheckKnots(k.t, k.s, k.v);
+  if (p.row < 0 && p.why.empty()) return {};
+  return fmt::format("row {}: {}", std::max(p.row, 0L) + 1, p.why);
+}
+
 namespace {
 ProfileKnots ProfileFromTable(const CsvTable& csv, const ProfileColumns& columns) {
   const std::string v_name = columns.v_column.empty() ? "v" : columns.v_column;
@@ -79,6 +108,11 @@ ProfileKnots ProfileFromTable(const CsvTable& csv, const ProfileColumns& columns
   std::vector<double> s = csv.Column(columns.s_column);
   std::vector<double> v;
   if (has_v) v = csv.Column(v_name);
+  // A speed scale with no speed column to apply it to is a mistake, not a no-op.
+  if (!has_v && columns.v_scale != 1.0)
+    throw InputError(fmt::format(
+        "{}: v_scale: the profile has no v column to scale (its knot speeds come from t and s)",
+        csv.source));
   for (double& x : t) x *= columns.t_scale;
   for (double& x : s) x *= columns.s_scale;
   for (double& x : v) x *= columns.v_scale;

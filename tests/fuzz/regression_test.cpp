@@ -65,7 +65,8 @@ constexpr Seeds kSeeds[] = {{"units", fuzz::Units, 10},
                             {"gnuplot", fuzz::GnuplotLabel, 4},
                             {"profile", fuzz::Profile, 6},
                             {"fmu_state", fuzz::FmuState, 8},
-                            {"tick", fuzz::Tick, 10}};
+                            {"tick", fuzz::Tick, 10},
+                            {"merge_part", fuzz::MergePart, 4}};
 
 void PrintTo(const Seeds& s, std::ostream* os) { *os << s.folder; }
 
