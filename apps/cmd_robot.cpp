@@ -182,11 +182,12 @@ void RunMass(const MassArgs& a) {
 // ------------------------------------------------------------------------------ robot map
 struct MapArgs : RobotArgs, ModelFlags {
   std::string seed, box, steps, orientation = "keep", output = "-", figure;
-  std::string decel, max_depth, max_speed, t_end;
+  std::string decel, max_depth, min_speed, max_speed, t_end;
   MotionArgs motion;
   const CLI::Option* t_end_flag = nullptr;
+  std::vector<const CLI::Option*> model_only;  ///< the flags of the model-based limit
   int threads = 0;
-  bool quiet = false;
+  bool quiet = false, allow_other_region = false;
 };
 
 MapGrid ParseGrid(const std::string& box, const std::string& steps) {
@@ -220,13 +221,18 @@ void RunMap(const MapArgs& a) {
   o.iso.region = a.Region();
   o.iso.site = a.site;
   o.iso.area = ParseArea(a.area);
+  o.iso.allow_other_region = a.allow_other_region;
   if (a.threads < 0) throw InputError(fmt::format("--threads: must be >= 1 (got {})", a.threads));
   o.threads = a.threads > 0 ? a.threads
                             : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  for (const CLI::Option* f : a.model_only)
+    if (a.model.empty() && f->count() > 0)
+      throw InputError(
+          fmt::format("{}: only with --model (the flags of the model-based limit)", f->get_name()));
   if (!a.model.empty()) {
     MapModel m;
     m.params = a.Params();
-    LimitSetup(a.motion, a.decel, a.max_depth, a.max_speed, a.contact,
+    LimitSetup(a.motion, a.decel, a.max_depth, a.min_speed, a.max_speed, a.contact,
                a.t_end_flag->count() > 0 ? &a.t_end : nullptr, m.scenario, m.limit);
     o.model = std::move(m);
   }
@@ -299,17 +305,27 @@ void RegisterRobot(CLI::App& app) {
     cmd->get_option("--seed")->required();
     cmd->get_option("--box")->required();
     cmd->get_option("--steps")->required();
-    // The model-based limit: limit's flags.
+    // The model-based limit: limit's flags. Every option added from here on needs --model.
+    const std::size_t before = cmd->get_options().size();
     AddModelFlags(cmd, *a);
     cmd->get_option("--model")->required(false)->description(
         "pmla | human: add the model's largest passing contact speed with m_R = m_u");
     cmd->add_option("--decel", a->decel, "decel: deceleration a after contact [m/s^2]");
     AddMotionFlags(cmd, a->motion);
-    cmd->add_option("--max-depth", a->max_depth, "decel: upper end of the search (default 50mm)");
+    cmd->add_option("--max-depth", a->max_depth,
+                    "decel: upper end of the search (default: the validated 30 mm)");
+    cmd->add_option("--min-speed", a->min_speed,
+                    "reactive: lower end of the speed search (default: the validated domain's)");
     cmd->add_option("--max-speed", a->max_speed,
-                    "upper end of the searched contact speed [m/s] (reactive: default 1)");
+                    "decel: upper end as a contact speed V [m/s] instead, h = V^2/(2a); "
+                    "reactive: upper end of the speed search (default: the validated 0.55 m/s)");
     a->t_end_flag = cmd->add_option("--t-end", a->t_end,
                                     "end time [s] (default: each candidate's settled window)");
+    cmd->add_flag("--allow-other-region", a->allow_other_region,
+                  "judge a region other than lower-arm with the forearm models");
+    const std::vector<CLI::Option*> all = cmd->get_options();
+    for (std::size_t i = before; i < all.size(); ++i)
+      if (all[i]->get_name() != "--model") a->model_only.push_back(all[i]);
     cmd->callback([a] { WithFlags([&] { RunMap(*a); }, kRobotFields); });
   }
 }

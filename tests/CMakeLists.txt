@@ -59,6 +59,7 @@ add_executable(hrimpact_tests
   unit/report/plot_test.cpp
   unit/report/report_test.cpp
   unit/robot/robot_contact_test.cpp
+  unit/robot/robot_map_model_test.cpp
   unit/robot/robot_map_test.cpp
   unit/robot/robot_model_test.cpp
   unit/safety/assessment_test.cpp

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <map>
 #include <mutex>
 #include <thread>
@@ -58,7 +59,6 @@ namespace {
 // Everything one worker needs: its own solvers.
 struct Worker {
   RobotContact contact;
-  SimData ws;
 };
 
 struct MapJob {
@@ -70,17 +70,43 @@ struct MapJob {
   RobotMap& map;
 };
 
-// The model's largest passing contact speed with the robot's effective mass m_u.
-void ModelLimit(const MapJob& job, Worker& w, RobotMapPoint& p) {
-  const MapModel& m = *job.o.model;
+// The model's largest passing contact speed with the robot's effective mass m_u: the limit
+// search as `hrimpact limit` runs it with that robot mass. When the search's whole range
+// passes, LimitResult::speed is the range's upper end and bound "range" says so.
+void ModelLimit(const MapModel& m, const IsoData& iso, const AssessOptions& o, SimData& ws,
+                RobotMapPoint& p) {
   Scenario sc = m.scenario;
   sc.robot.robot_mass = p.effective_mass;
   const LimitResult lr = sc.robot.kind == MotionKind::kReactive
-                             ? LimitSpeed(m.params, sc, job.iso, job.o.iso, m.limit, m.sim, w.ws)
-                             : LimitDepth(m.params, sc, job.iso, job.o.iso, m.limit, m.sim, w.ws);
+                             ? LimitSpeed(m.params, sc, iso, o, m.limit, m.sim, ws)
+                             : LimitDepth(m.params, sc, iso, o, m.limit, m.sim, ws);
   p.model_status = lr.status;
-  p.model_bound = lr.bound;
+  p.model_bound = lr.status == SimStatus::kOk ? lr.bound : std::string(SimStatusName(lr.status));
   if (lr.status == SimStatus::kOk && lr.speed) p.model_speed = lr.speed;
+}
+
+// Runs body(i) for i in [0, n) on `threads` threads, each with its own state from make();
+// the first exception stops the others and is rethrown here.
+template <class Make, class Body>
+void ParallelFor(std::size_t n, int threads, Make make, Body body) {
+  std::atomic<std::size_t> next{0};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  auto run = [&] {
+    try {
+      auto state = make();
+      for (std::size_t i = next++; i < n; i = next++) body(state, i);
+    } catch (...) {
+      const std::lock_guard<std::mutex> lock(error_mutex);
+      if (!error) error = std::current_exception();
+      next = n;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads && static_cast<std::size_t>(t) < n; ++t) pool.emplace_back(run);
+  run();
+  for (auto& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
 }
 
 // One point: reach it from `from` (then from the seed), then its masses and speeds.
@@ -107,7 +133,6 @@ std::vector<double> DoPoint(const MapJob& job, Worker& w, std::size_t index,
   p.iso_speed = IsoSpeedForMass(job.region, job.o.iso.site, ContactType::kTransient,
                                 m.effective_mass, job.o.iso.area)
                     .speed;
-  if (job.o.model) ModelLimit(job, w, p);
   return r.q;
 }
 
@@ -159,6 +184,8 @@ RobotMap BuildRobotMap(const RobotModel& robot, const ContactPoint& contact, con
     const std::lock_guard<std::mutex> lock(progress_mutex);
     o.progress(now, map.points.size());
   };
+  // With a model, the geometry is quick beside the limit searches: progress counts those.
+  const bool model = o.model.has_value();
   {
     Worker w{RobotContact(robot, contact)};
     std::vector<double> from = o.seed;
@@ -166,23 +193,31 @@ RobotMap BuildRobotMap(const RobotModel& robot, const ContactPoint& contact, con
       std::vector<double> got = DoPoint(job, w, l * nx, from);
       if (!got.empty()) from = got;
       starts[l] = std::move(got);
-      report(1);
+      if (!model) report(1);
     }
   }
-  std::atomic<std::size_t> next{0};
-  auto run = [&] {
-    Worker w{RobotContact(robot, contact)};
-    for (std::size_t l = next++; l < lines; l = next++) {
-      std::vector<double> from = starts[l];
-      for (std::size_t i = 1; i < nx; ++i) from = DoPoint(job, w, l * nx + i, from);
-      report(nx - 1);
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < o.threads; ++t) pool.emplace_back(run);
-  run();
-  for (auto& t : pool) t.join();
+  ParallelFor(
+      lines, o.threads, [&] { return Worker{RobotContact(robot, contact)}; },
+      [&](Worker& w, std::size_t l) {
+        std::vector<double> from = starts[l];
+        for (std::size_t i = 1; i < nx; ++i) from = DoPoint(job, w, l * nx + i, from);
+        if (!model) report(nx - 1);
+      });
   for (const auto& p : map.points) map.reachable += p.reachable;
+  if (model) {
+    // Every reachable point is its own work unit: the searches' costs differ from point to
+    // point, and each depends on m_u alone, so the answer does not depend on the threads.
+    std::vector<std::size_t> todo;
+    for (std::size_t i = 0; i < map.points.size(); ++i)
+      if (map.points[i].reachable) todo.push_back(i);
+    report(map.points.size() - todo.size());
+    ParallelFor(
+        todo.size(), o.threads, [] { return SimData(); },
+        [&](SimData& ws, std::size_t k) {
+          ModelLimit(*o.model, iso, resolve, ws, map.points[todo[k]]);
+          report(1);
+        });
+  }
   map.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return map;
 }

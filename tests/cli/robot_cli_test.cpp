@@ -12,6 +12,7 @@
 #include "../unit/robot/robot_urdfs.hpp"
 #include "cli_support.hpp"
 #include "hrimpact/robot/map.hpp"
+#include "hrimpact/safety/assessment.hpp"
 
 namespace hrimpact {
 namespace {
@@ -241,6 +242,63 @@ TEST(RobotCli, MapWritesTheCsvAndTheHeatMapAndTheReportReadsIt) {
                args + " --output " + bad);
     EXPECT_EQ(b.code, 2) << args << b.err;
     EXPECT_NE(b.err.find(expected), std::string::npos) << b.err;
+    EXPECT_EQ(std::count(b.err.begin(), b.err.end(), '\n'), 1) << b.err;
+    EXPECT_FALSE(fs::exists(bad));
+  }
+}
+
+// robot map --model: each reachable point's model_speed is the library's limit search with the
+// finite robot mass m_R = m_u of its row (limit's own search, rel_tol 1e-3).
+TEST(RobotCli, MapWithAModelIsTheLimitSearchWithEachPointsEffectiveMass) {
+  const std::string csv = (Dir() / "model_map.csv").string();
+  const std::string urdf = fs::path(HRIMPACT_SOURCE_DIR) / "data" / "robots" / "ur5e.urdf";
+  const std::string base = "robot map --urdf " + urdf +
+                           " --tip tool0 --offset 0,0,0.05 --payload 1 --seed "
+                           "0,-90deg,90deg,-90deg,-90deg,0 --box -0.9,-0.1333,-0.1:-0.1,-0.1333,"
+                           "0.8 --steps 3,1,3 --direction 0,0,-1 ";
+  const testing::CliResult r =
+      RunCli(base +
+             "--model pmla --motion reactive --detect-force 10 --brake 5 --max-speed 5 "
+             "--threads 2 --output " +
+             csv);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("points (100.0 %)"), std::string::npos) << r.err;
+  const std::string text = testing::Slurp(csv);
+  EXPECT_NE(text.find(" model=reactive\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("iso_speed,model_speed,model_bound,shoulder_pan_joint"), std::string::npos);
+  const RobotMap map = ParseRobotMapCsv(text, csv);
+  ASSERT_GT(map.reachable, 4u);
+  const IsoData iso = LoadIsoData(DefaultIsoDataPath());
+  for (const RobotMapPoint& p : map.points) {
+    if (!p.reachable) continue;
+    Scenario sc;
+    sc.robot = RobotMotion::Reactive({.speed = 1, .detect_force = 10, .brake = 5});
+    sc.robot.robot_mass = p.effective_mass;
+    LimitOptions lim;
+    lim.settled_window = true;
+    lim.max_speed = 5;
+    AssessOptions o;
+    o.region = "lower-arm";
+    SimData ws;
+    const LimitResult lr = LimitSpeed(ModelParams(ModelKind::kPmla), sc, iso, o, lim, {}, ws);
+    ASSERT_TRUE(lr.speed && p.model_speed);
+    EXPECT_NEAR(*p.model_speed, *lr.speed, 1e-3 * *lr.speed) << p.effective_mass;
+    // ISO's spring-mass speed with the same mass is another number: the column is the model's.
+    EXPECT_GT(std::abs(*p.model_speed - p.iso_speed), 0.1);
+  }
+  // The model's flags need --model; the limit's refusals name the flag: exit 2, one line.
+  for (const auto& [args, expected] : std::vector<std::pair<std::string, std::string>>{
+           {"--motion reactive", "--motion: only with --model"},
+           {"--max-speed 1", "--max-speed: only with --model"},
+           {"--model pmla --motion profile", "--motion profile: limit has nothing to search"},
+           {"--model pmla --motion reactive --detect-force 10 --brake 5 --max-depth 3mm",
+            "--max-depth: not used by --motion reactive"},
+           {"--model pmla --decel 3 --region hand", "needs --allow-other-region"},
+           {"--model pmla", "--decel is required"}}) {
+    const std::string bad = (Dir() / "bad_model.csv").string();
+    const testing::CliResult b = RunCli(base + args + " --output " + bad);
+    EXPECT_EQ(b.code, 2) << args << b.err;
+    EXPECT_NE(b.err.find(expected), std::string::npos) << args << ": " << b.err;
     EXPECT_EQ(std::count(b.err.begin(), b.err.end(), '\n'), 1) << b.err;
     EXPECT_FALSE(fs::exists(bad));
   }

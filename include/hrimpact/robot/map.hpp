@@ -58,7 +58,8 @@ struct RobotMapOptions {
   AssessOptions iso;  ///< region (empty: lower-arm), site, area of the ISO speed and the model
   std::optional<MapModel> model;  ///< the model-based limit (none: m_u and ISO only)
   int threads = 1;                ///< worker threads (>= 1)
-  /// Called as points are done (from the workers, one call at a time).
+  /// Called as points are done (from the workers, one call at a time). With a model it
+  /// counts the limit searches (the inverse kinematics before them is quick).
   std::function<void(std::size_t done, std::size_t total)> progress;
 };
 
@@ -73,8 +74,11 @@ struct RobotMapPoint {
   /// The model's largest passing contact speed [m/s] with m_R = m_u (nullopt: no model, or
   /// none found: see model_bound).
   std::optional<double> model_speed;
-  std::string model_bound;  ///< the search's LimitResult::bound ("fail", "range", ...)
-  SimStatus model_status = SimStatus::kOk;
+  /// The search's LimitResult::bound: "fail"/"invalid" (what lies beyond the limit),
+  /// "range" (the whole range passes: model_speed is its upper end), "none" (its lower end
+  /// does not pass); a failed search: the status's name.
+  std::string model_bound;
+  SimStatus model_status = SimStatus::kOk;  ///< the search's simulations' status
 };
 
 /// A map: its points in grid order and what is the same at every point.
@@ -94,6 +98,8 @@ struct RobotMap {
 
 /// The map. Throws InputError naming the field (grid, direction, seed as "q", region, site,
 /// area, threads) before any point is computed; a point's numerical failure is its status.
+/// With a model, the limit searches run after the inverse kinematics, each reachable point
+/// on its own (over the threads); a search's InputError (its options) is thrown here.
 RobotMap BuildRobotMap(const RobotModel& robot, const ContactPoint& contact, const IsoData& iso,
                        const RobotMapOptions& options);
 

@@ -113,42 +113,6 @@ TEST(RobotMap, CsvHasEmptyCellsForUnreachablePointsAndNoNaN) {
   }
 }
 
-// The model's limit at each point is LimitSpeed's with the robot's effective mass there, and
-// a heavier robot (a payload) passes a lower speed.
-TEST(RobotMap, ModelLimitIsTheLimitSearchWithTheEffectiveMass) {
-  const RobotModel robot = RobotModel::Parse(test::SliderUrdf(3.0), "slider.urdf");
-  RobotMapOptions o;
-  o.grid = {.lower = {-0.5, 0.2, 0.3}, .upper = {0.5, 0.2, 0.3}, .steps = {2, 1, 1}};
-  o.direction = {1, 0, 0};
-  o.seed = {0.0};
-  MapModel m;
-  m.params = ModelParams(ModelKind::kPmla);
-  m.scenario.robot = RobotMotion::Reactive({.speed = 1.0, .detect_force = 50, .brake = 5});
-  m.limit.settled_window = true;
-  o.model = m;
-  const RobotMap light = BuildRobotMap(robot, {.link = "carriage"}, Iso(), o);
-  const RobotMap heavy = BuildRobotMap(robot, {.link = "carriage", .payload = 5.0}, Iso(), o);
-  EXPECT_EQ(light.model_motion, "reactive");
-  for (std::size_t i = 0; i < 2; ++i) {
-    const RobotMapPoint& p = light.points[i];
-    ASSERT_TRUE(p.reachable);
-    ASSERT_TRUE(p.model_speed) << p.model_bound;
-    Scenario sc = m.scenario;
-    sc.robot.robot_mass = p.effective_mass;
-    SimData ws;
-    const LimitResult lr = LimitSpeed(m.params, sc, Iso(), o.iso, m.limit, m.sim, ws);
-    ASSERT_TRUE(lr.speed);
-    EXPECT_DOUBLE_EQ(*p.model_speed, *lr.speed);
-    ASSERT_TRUE(heavy.points[i].model_speed);
-    EXPECT_LT(*heavy.points[i].model_speed, *p.model_speed);
-  }
-  // Its CSV carries the columns and reads back.
-  const std::string csv = RobotMapCsv(light);
-  EXPECT_NE(csv.find(" model=reactive\n"), std::string::npos);
-  EXPECT_NE(csv.find("iso_speed,model_speed,model_bound,slide\n"), std::string::npos);
-  EXPECT_EQ(RobotMapCsv(ParseRobotMapCsv(csv, "m.csv")).substr(0, 200), csv.substr(0, 200));
-}
-
 TEST(RobotMap, RefusesBadGridsAndSeeds) {
   const RobotModel robot = RobotModel::Parse(test::SliderUrdf(2.0), "slider.urdf");
   RobotMapOptions o;
