@@ -254,7 +254,10 @@ void RunMap(const MapArgs& a) {
         3, fmt::format("robot map: no point of the grid is reachable from --seed {}", a.seed));
   if (!a.figure.empty()) {
     std::filesystem::create_directories(a.figure);
-    plot::Render(report::RobotMapFigure(map, "robot_map", report::RobotMapTitle(map)), a.figure);
+    const std::string title = report::RobotMapTitle(map);
+    plot::Render(report::RobotMapFigure(map, "robot_map", title), a.figure);
+    if (!map.model.empty())  // ISO's speed with m_u beside the model's limit
+      plot::Render(report::RobotMapFigure(map, "robot_map_iso", title, true), a.figure);
   }
   csv.Write(RobotMapCsv(map));
   csv.Commit();
@@ -300,7 +303,8 @@ void RegisterRobot(CLI::App& app) {
          {"--threads", &a->threads, "worker threads (default: all cores)"},
          {"--output", &a->output, "CSV file (written atomically), or - for stdout (default)"},
          {"--figure", &a->figure,
-          "folder for the heat map robot_map.{svg,png,dat,gp} (created if missing)"},
+          "folder for the heat map robot_map.{svg,png,dat,gp} (created if missing; with "
+          "--model: the model's limit, and ISO's speed as robot_map_iso)"},
          {"--quiet", &a->quiet, "no progress on stderr"}});
     cmd->get_option("--seed")->required();
     cmd->get_option("--box")->required();

@@ -2,15 +2,17 @@
 // a = 3 m/s^2, t_end 0.5 s, rtol 1e-6), with 1 kHz samples and metrics only; the raw
 // right-hand side (ns per evaluation); the bare stepper's floor; the sweep driver.
 // Counters: steps, rhs_evals, ns_per_rhs and ratio = time / (rhs_evals x ns_per_rhs)
-// (1 = nothing but the RHS).
+// (1 = nothing but the RHS). The robot map with the model-based limit (docs/performance.md).
 #include <benchmark/benchmark.h>
 #include <time.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <vector>
 
 #include "engine/rhs_probe.hpp"
 #include "hrimpact/core/simulate.hpp"
+#include "hrimpact/robot/map.hpp"
 #include "hrimpact/sweep/sweep.hpp"
 
 namespace hrimpact {
@@ -149,6 +151,31 @@ void BM_SweepMotion(benchmark::State& state) {
   state.counters["scenarios"] = static_cast<double>(plan.size());
 }
 BENCHMARK(BM_SweepMotion)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The bundled UR5e's 50 x 50 map of docs/robot.md's plane with the model-based limit
+// (PMLA, reactive: F_det = 10 N, a_b = 5 m/s^2, searched up to 5 m/s), arg = threads.
+void BM_RobotMapModel(benchmark::State& state) {
+  const std::filesystem::path data = std::filesystem::path(DefaultIsoDataPath()).parent_path();
+  const RobotModel robot = RobotModel::Load((data / "robots" / "ur5e.urdf").string());
+  const IsoData iso = LoadIsoData(DefaultIsoDataPath());
+  const ContactPoint tip{.link = "tool0", .offset = {0, 0, 0.05}, .payload = 1.0};
+  RobotMapOptions o;
+  o.grid = {.lower = {-0.9, -0.1333, -0.1}, .upper = {-0.1, -0.1333, 0.8}, .steps = {50, 1, 50}};
+  o.direction = {0, 0, -1};
+  o.seed = {0, -M_PI / 2, M_PI / 2, -M_PI / 2, -M_PI / 2, 0};
+  o.threads = static_cast<int>(state.range(0));
+  MapModel m;
+  m.params = ModelParams(ModelKind::kPmla);
+  m.scenario.robot = RobotMotion::Reactive({.speed = 1.0, .detect_force = 10, .brake = 5});
+  m.limit.settled_window = true;
+  m.limit.max_speed = 5;
+  o.model = m;
+  std::size_t reachable = 0;
+  for (auto _ : state) reachable = BuildRobotMap(robot, tip, iso, o).reachable;
+  state.counters["points"] = static_cast<double>(o.grid.size());
+  state.counters["reachable"] = static_cast<double>(reachable);
+}
+BENCHMARK(BM_RobotMapModel)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 
 }  // namespace
 }  // namespace hrimpact

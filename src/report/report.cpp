@@ -288,10 +288,11 @@ ReportOutput BuildReport(const ReportInput& input) {
     }
   }
 
-  std::vector<std::size_t> robot_maps;
+  std::vector<std::vector<std::size_t>> robot_maps;
   for (std::size_t i = 0; i < input.robot_maps.size(); ++i) {
-    FigureJob job = RobotMapJob(input.robot_maps[i], i);
-    robot_maps.push_back(render(job));
+    robot_maps.emplace_back();
+    for (FigureJob& job : RobotMapJobs(input.robot_maps[i], i))
+      robot_maps.back().push_back(render(job));
   }
 
   // ---- the page ----
@@ -310,7 +311,10 @@ ReportOutput BuildReport(const ReportInput& input) {
   WriteHeatmapsIntro(h, input, iso, region, lim);
   for (std::size_t i : heat) h << FigureHtml(out.figures[i], svgs[i], out_dir);
   if (!input.robot_maps.empty()) h << RobotMapsIntro();
-  for (std::size_t i : robot_maps) h << FigureHtml(out.figures[i], svgs[i], out_dir);
+  for (std::size_t m = 0; m < robot_maps.size(); ++m) {
+    h << RobotMapNumbersHtml(input.robot_maps[m]);
+    for (std::size_t i : robot_maps[m]) h << FigureHtml(out.figures[i], svgs[i], out_dir);
+  }
   h << "<h2 id=reproduce>Reproduce</h2>\n<p>The commands that made this report (from the "
        "repository root):</p>\n<pre>";
   for (const std::string& c : input.commands) h << HtmlEscape(c) << "\n";

@@ -102,9 +102,11 @@ std::string MotionHtml(const ReportInput& input, const std::vector<Loaded>& secs
 /// A figure's <figure> block: `svg_text` (Render()'s SVG) inlined, the files linked.
 std::string FigureHtml(const FigureOut& f, const std::string& svg_text, const fs::path& out_dir);
 
-/// A robot map's heat map (RobotMapFigure) and caption; the heading and text above them
+/// A robot map's heat maps (RobotMapFigure: with a model its limit, then ISO's speed) and
+/// captions; the numbers beside them (an HTML table); the heading and text above them
 /// (report_robot.cpp).
-FigureJob RobotMapJob(const RobotMapInput& in, std::size_t index);
+std::vector<FigureJob> RobotMapJobs(const RobotMapInput& in, std::size_t index);
+std::string RobotMapNumbersHtml(const RobotMapInput& in);
 std::string RobotMapsIntro();
 
 }  // namespace hrimpact::report::detail

@@ -73,8 +73,8 @@ struct MapJob {
 // The model's largest passing contact speed with the robot's effective mass m_u: the limit
 // search as `hrimpact limit` runs it with that robot mass. When the search's whole range
 // passes, LimitResult::speed is the range's upper end and bound "range" says so.
-void ModelLimit(const MapModel& m, const IsoData& iso, const AssessOptions& o, SimData& ws,
-                RobotMapPoint& p) {
+LimitResult ModelLimit(const MapModel& m, const IsoData& iso, const AssessOptions& o, SimData& ws,
+                       RobotMapPoint& p) {
   Scenario sc = m.scenario;
   sc.robot.robot_mass = p.effective_mass;
   const LimitResult lr = sc.robot.kind == MotionKind::kReactive
@@ -83,6 +83,7 @@ void ModelLimit(const MapModel& m, const IsoData& iso, const AssessOptions& o, S
   p.model_status = lr.status;
   p.model_bound = lr.status == SimStatus::kOk ? lr.bound : std::string(SimStatusName(lr.status));
   if (lr.status == SimStatus::kOk && lr.speed) p.model_speed = lr.speed;
+  return lr;
 }
 
 // Runs body(i) for i in [0, n) on `threads` threads, each with its own state from make();
@@ -169,7 +170,10 @@ RobotMap BuildRobotMap(const RobotModel& robot, const ContactPoint& contact, con
   map.iso_speed = v_iso.speed;
   map.region = region.id;
   map.site = v_iso.site;
-  if (o.model) map.model_motion = std::string(MotionKindName(o.model->scenario.robot.kind));
+  if (o.model) {
+    map.model = std::string(ModelName(o.model->params.kind()));
+    map.model_motion = std::string(MotionKindName(o.model->scenario.robot.kind));
+  }
   const MapJob job{robot, iso, region, o, u, map};
 
   // The grid's first column, one after the other (each from the one before), then every
@@ -211,12 +215,17 @@ RobotMap BuildRobotMap(const RobotModel& robot, const ContactPoint& contact, con
     for (std::size_t i = 0; i < map.points.size(); ++i)
       if (map.points[i].reachable) todo.push_back(i);
     report(map.points.size() - todo.size());
+    LimitResult first;  // the search's range, the same at every point
     ParallelFor(
         todo.size(), o.threads, [] { return SimData(); },
         [&](SimData& ws, std::size_t k) {
-          ModelLimit(*o.model, iso, resolve, ws, map.points[todo[k]]);
+          LimitResult lr = ModelLimit(*o.model, iso, resolve, ws, map.points[todo[k]]);
+          if (k == 0) first = std::move(lr);
           report(1);
         });
+    map.model_min_speed = first.min_speed;
+    map.model_max_speed = first.max_speed;
+    map.model_extrapolated = first.extrapolated;
   }
   map.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return map;
@@ -226,10 +235,14 @@ std::string RobotMapCsv(const RobotMap& map) {
   const Vec3& u = map.direction;
   std::string out = fmt::format(
       "# robot map: robot={} tip={} direction={},{},{} region={} site={} "
-      "iso_mass={} iso_speed={}{}\n",
-      map.robot, map.tip, u[0], u[1], u[2], map.region, map.site, map.iso_mass, map.iso_speed,
-      map.model_motion.empty() ? "" : " model=" + map.model_motion);
-  const bool model = !map.model_motion.empty();
+      "iso_mass={} iso_speed={}",
+      map.robot, map.tip, u[0], u[1], u[2], map.region, map.site, map.iso_mass, map.iso_speed);
+  const bool model = !map.model.empty();
+  if (model)
+    out +=
+        fmt::format(" model={} motion={} search={}:{} extrapolated={}", map.model, map.model_motion,
+                    map.model_min_speed, map.model_max_speed, map.model_extrapolated ? 1 : 0);
+  out += "\n";
   out += "x,y,z,reachable,effective_mass,iso_speed";
   if (model) out += ",model_speed,model_bound";
   for (const auto& j : map.joints) out += "," + j;
@@ -331,15 +344,40 @@ RobotMap ParseRobotMapCsv(std::string_view text, std::string_view source) {
   if (reach < 0 || mu < 0 || v < 0)
     throw InputError(fmt::format(
         "{}: a robot map has the columns reachable, effective_mass and iso_speed", source));
-  const auto model = keys.find("model");
-  if (model != keys.end()) map.model_motion = model->second;
+  const bool model = keys.count("model") > 0;
+  if (model) {
+    map.model = key("model");
+    map.model_motion = key("motion");
+    const std::string& range = key("search");
+    const std::size_t colon = range.find(':');
+    if (colon == std::string::npos)
+      throw InputError(fmt::format("{}:1: search= needs LO:HI (got '{}')", source, range));
+    map.model_min_speed = ParseNumber(range.substr(0, colon), fmt::format("{}:1: search", source));
+    map.model_max_speed = ParseNumber(range.substr(colon + 1), fmt::format("{}:1: search", source));
+    map.model_extrapolated = key("extrapolated") == "1";
+  }
   const int ms = t.Find("model_speed");
-  if (model != keys.end() && (ms != v + 1 || t.Find("model_bound") != ms + 1))
+  if (model && (ms != v + 1 || t.Find("model_bound") != ms + 1))
     throw InputError(
         fmt::format("{}: a map with model= has the columns model_speed and "
                     "model_bound after iso_speed",
                     source));
-  // (model_bound is the search's word, kept in the file for the reader, not read back.)
+  // model_bound is a word: the CSV table holds numbers, so it is cut from the row's line.
+  std::vector<std::string_view> lines;
+  if (model)
+    for (std::size_t p = 0; p <= text.size();) {
+      const std::size_t nl = std::min(text.find('\n', p), text.size());
+      lines.push_back(text.substr(p, nl - p));
+      p = nl + 1;
+    }
+  auto bound_of = [&](std::size_t r) {
+    std::string_view line = lines.at(static_cast<std::size_t>(t.row_line[r]) - 1);
+    for (int c = 0; c <= ms && !line.empty(); ++c)
+      line.remove_prefix(std::min(line.find(','), line.size() - 1) + 1);
+    std::string b(line.substr(0, line.find(',')));
+    while (!b.empty() && (b.back() == '\r' || b.back() == ' ')) b.pop_back();
+    return b;
+  };
   const std::size_t first_joint = static_cast<std::size_t>(ms >= 0 ? ms + 2 : v + 1);
   for (std::size_t c = first_joint; c < t.header.size(); ++c) map.joints.push_back(t.header[c]);
   map.points.resize(t.rows());
@@ -350,7 +388,10 @@ RobotMap ParseRobotMapCsv(std::string_view text, std::string_view source) {
     if (!p.reachable) continue;
     p.effective_mass = t.columns[mu][r];
     p.iso_speed = t.columns[v][r];
-    if (ms >= 0 && std::isfinite(t.columns[ms][r])) p.model_speed = t.columns[ms][r];
+    if (model) {
+      if (std::isfinite(t.columns[ms][r])) p.model_speed = t.columns[ms][r];
+      p.model_bound = bound_of(r);
+    }
     if (!std::isfinite(p.effective_mass) || !std::isfinite(p.iso_speed))
       throw InputError(
           fmt::format("{}:{}: a reachable point needs its effective_mass and "

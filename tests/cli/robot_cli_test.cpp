@@ -264,7 +264,9 @@ TEST(RobotCli, MapWithAModelIsTheLimitSearchWithEachPointsEffectiveMass) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("points (100.0 %)"), std::string::npos) << r.err;
   const std::string text = testing::Slurp(csv);
-  EXPECT_NE(text.find(" model=reactive\n"), std::string::npos) << text;
+  EXPECT_NE(text.find(" model=pmla motion=reactive search=0.1:5 extrapolated=1\n"),
+            std::string::npos)
+      << text;
   EXPECT_NE(text.find("iso_speed,model_speed,model_bound,shoulder_pan_joint"), std::string::npos);
   const RobotMap map = ParseRobotMapCsv(text, csv);
   ASSERT_GT(map.reachable, 4u);

@@ -143,10 +143,12 @@ struct ReportOutput {
 ReportOutput BuildReport(const ReportInput& input);
 
 /// A robot's permissible-speed map as a heat map over the grid's two axes with more than
-/// one step: the model's largest passing contact speed when the map has the model, else
-/// ISO/TS 15066's speed with m_R = m_u; unreachable points uncoloured; ISO's speed with
-/// M/2 + m_L as a contour. Throws InputError when fewer than two axes have 2 steps.
-plot::Figure RobotMapFigure(const RobotMap& map, const std::string& name, const std::string& title);
+/// one step: the model's largest passing contact speed when the map has the model (and
+/// `iso` is false), else ISO/TS 15066's speed with m_R = m_u; unreachable points (and
+/// points where no speed passes) uncoloured; ISO's speed with M/2 + m_L as a contour.
+/// Throws InputError when fewer than two axes have 2 steps.
+plot::Figure RobotMapFigure(const RobotMap& map, const std::string& name, const std::string& title,
+                            bool iso = false);
 /// "ROBOT at 'TIP', u = (UX, UY, UZ)".
 std::string RobotMapTitle(const RobotMap& map);
 

@@ -91,7 +91,11 @@ struct RobotMap {
   double iso_mass = 0;   ///< ISO's M/2 + m_L [kg]
   double iso_speed = 0;  ///< ISO/TS 15066 A.3 speed with M/2 + m_L [m/s]
   std::string region, site;
-  std::string model_motion;  ///< "decel" / "reactive" with a model; empty: none
+  std::string model;         ///< the impact model ("pmla" / "human"); empty: none
+  std::string model_motion;  ///< "decel" / "reactive" with a model
+  /// The search's range as contact speeds [m/s] (decel: 0 to sqrt(2 a max_depth)).
+  double model_min_speed = 0, model_max_speed = 0;
+  bool model_extrapolated = false;  ///< the range reaches beyond the validated domain
   std::size_t reachable = 0;
   double seconds = 0;  ///< wall time of BuildRobotMap
 };
@@ -104,10 +108,11 @@ RobotMap BuildRobotMap(const RobotModel& robot, const ContactPoint& contact, con
                        const RobotMapOptions& options);
 
 /// The map as CSV: a first line "# robot map: robot=NAME tip=LINK direction=UX,UY,UZ
-/// region=ID site=ID iso_mass=KG iso_speed=M/S [model=MOTION]" (what is the same at every
-/// point), then the columns x, y, z [m], reachable (0/1), effective_mass [kg], iso_speed
-/// [m/s], with a model model_speed [m/s] and model_bound, and one column per joint; empty cells
-/// where a value does not exist (an unreachable point).
+/// region=ID site=ID iso_mass=KG iso_speed=M/S" (what is the same at every point; with a
+/// model also "model=pmla|human motion=decel|reactive search=LO:HI extrapolated=0|1", the
+/// search's range in m/s), then the columns x, y, z [m], reachable (0/1), effective_mass
+/// [kg], iso_speed [m/s], with a model model_speed [m/s] and model_bound, and one column per
+/// joint; empty cells where a value does not exist (an unreachable point, no passing speed).
 std::string RobotMapCsv(const RobotMap& map);
 /// Reads RobotMapCsv's text back (`report --robot-map`). Throws InputError "SOURCE:LINE:
 /// ..." for a missing first line or key, a missing column, or rows that are not a grid.

@@ -129,10 +129,20 @@ TEST(RobotMapModel, AWholeRangeThatPassesRecordsItsUpperEnd) {
   const std::string csv = RobotMapCsv(map);
   EXPECT_NE(csv.find(",0.3,range,"), std::string::npos) << csv;
   EXPECT_EQ(csv.find("nan"), std::string::npos);
+  // The search's range is in the first line, 0.1 m/s the PMLA's validated lowest speed.
+  EXPECT_NE(csv.find(" model=pmla motion=reactive search=0.1:0.3 extrapolated=0\n"),
+            std::string::npos)
+      << csv;
   const RobotMap back = ParseRobotMapCsv(csv, "m.csv");
+  EXPECT_EQ(back.model, "pmla");
   EXPECT_EQ(back.model_motion, "reactive");
-  for (std::size_t i = 0; i < map.points.size(); ++i)
+  EXPECT_EQ(back.model_max_speed, 0.3);
+  EXPECT_FALSE(back.model_extrapolated);
+  for (std::size_t i = 0; i < map.points.size(); ++i) {
     EXPECT_EQ(back.points[i].model_speed, map.points[i].model_speed);
+    EXPECT_EQ(back.points[i].model_bound, map.points[i].model_bound);
+  }
+  EXPECT_EQ(RobotMapCsv(back), csv);
 }
 
 TEST(RobotMapModel, NoPassingSpeedIsAnEmptyCellAndBoundNone) {
@@ -153,6 +163,7 @@ TEST(RobotMapModel, NoPassingSpeedIsAnEmptyCellAndBoundNone) {
   const std::string csv = RobotMapCsv(map);
   EXPECT_NE(csv.find(",,none,"), std::string::npos) << csv;
   EXPECT_EQ(csv.find("nan"), std::string::npos);
+  EXPECT_EQ(RobotMapCsv(ParseRobotMapCsv(csv, "m.csv")), csv);
 }
 
 TEST(RobotMapModel, DecelSearchesTheStopDepthWithTheEffectiveMass) {
