@@ -62,11 +62,13 @@ run - "$h" sweep --model pmla --params $out/fits/pmla_robust.toml --depth 5mm:30
 run - "$h" sweep --model human --params $out/fits/human_S1.toml --depth 5mm:30mm:0.5mm \
   --decel 1:5:0.1 --quiet --output $out/sweeps/human_S1.csv
 
-# ---- 3b. The bundled robot (data/robots/ur5e.urdf): its effective mass and ISO's speed over
-# a vertical plane of its workspace, a 1 kg tool moving down onto a forearm ----
+# ---- 3b. The bundled robot (data/robots/ur5e.urdf): its effective mass, ISO's speed and the
+# human arm model's limit (a reactive robot, m_R = m_u) over a vertical plane of its
+# workspace, a 1 kg tool moving down onto a forearm ----
 run - "$h" robot map --urdf data/robots/ur5e.urdf --tip tool0 --offset 0,0,0.05 --payload 1 \
   --seed 0,-90deg,90deg,-90deg,-90deg,0 --box -0.9,-0.1333,-0.1:-0.1,-0.1333,0.8 \
-  --steps 41,1,46 --direction 0,0,-1 --quiet --output $out/robot_map.csv
+  --steps 41,1,46 --direction 0,0,-1 --model human --motion reactive --detect-force 10 \
+  --brake 5 --max-speed 5 --quiet --output $out/robot_map.csv
 
 # ---- 4. The report ----
 args=(--title "hrimpact demo: the paper's study on synthetic campaigns"
@@ -157,8 +159,16 @@ iso_head() {  # ISO's own M/2 + m_L and its speed, from the map's first line
   sed -n '1s/.*iso_mass=\([^ ]*\) iso_speed=\([^ ]*\).*/\1 \2/p' "$1" |
     awk '{printf "%.4g kg: %.3f m/s", $1, $2}'
 }
+model_range() {  # the reachable rows' model_speed (column 7) min..max and their bounds (8)
+  awk -F, 'NR > 2 && $4 == 1 && $7 != "" {if (n++ == 0) a = b = $7
+    if ($7 < a) a = $7; if ($7 > b) b = $7; k[$8]++}
+    END {printf "%.3f..%.3f m/s (", a, b; s = ""; for (w in k) {printf "%s%d %s", s, k[w], w; s = ", "}
+    printf ")"}' "$1"
+}
 echo "UR5e workspace map (1 kg tool moving down, vertical plane): $(mu_range $out/robot_map.csv);"
-echo "  ISO/TS 15066 A.3 with M/2 + m_L = $(iso_head $out/robot_map.csv) everywhere."
+echo "  ISO/TS 15066 A.3 with M/2 + m_L = $(iso_head $out/robot_map.csv) everywhere;"
+echo "  human arm model, reactive robot (10 N, 5 m/s^2), m_R = m_u: $(model_range $out/robot_map.csv),"
+echo "  an extrapolation beyond the validated 0.55 m/s."
 echo
 echo "Report:  $out/report.html   (open it in a browser; self-contained)"
 echo "Figures: $out/figures/ ($(ls $out/figures/*.svg | wc -l) SVG + $(ls $out/figures/*.png | wc -l) PNG, with their data and gnuplot scripts)"

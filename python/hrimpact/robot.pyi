@@ -11,6 +11,8 @@ def map(urdf: str, *, tip: str, seed: Sequence[float], lower: Sequence[float],
         upper: Sequence[float], steps: Sequence[int], direction: Sequence[float],
         offset: Sequence[float] = (0.0, 0.0, 0.0), payload: float = 0.0,
         keep_orientation: bool = True, region: str = "lower-arm", site: str = "",
-        area: Optional[float] = None, threads: int = 0) -> Any:
-    """x, y, z [m], reachable, effective_mass [kg], iso_speed [m/s] per grid point: a
+        area: Optional[float] = None, threads: int = 0, model: Optional[str] = None,
+        **limit_args: Any) -> Any:
+    """x, y, z [m], reachable, effective_mass [kg], iso_speed [m/s] per grid point (with
+    model and limit()'s motion arguments also model_speed [m/s] and model_bound): a
     pandas DataFrame (a dict of numpy arrays without pandas)."""

@@ -10,22 +10,9 @@
 #include "hrimpact/core/error.hpp"
 #include "hrimpact/safety/assessment.hpp"
 #include "hrimpact/safety/iso.hpp"
+#include "limit_args.hpp"
 
 namespace hrimpact::py {
-
-namespace {
-
-// The keyword arguments of assess() / limit() as typed values: the motion ones as
-// simulate() takes them, the region and its data, the window.
-struct SafetyKwargs {
-  ModelKind kind = ModelKind::kPmla;
-  MotionKwargs motion;  // the motion, contact and t_end (None: the settled window)
-  ModelParams params;
-  AssessOptions options;
-  bool has_region = false;
-  std::string iso_data;                                   // empty: the bundled copy
-  std::optional<double> max_depth, max_speed, min_speed;  // limit
-};
 
 SafetyKwargs ParseSafetyKwargs(std::string_view fn, const std::string& model,
                                const pb::kwargs& kw) {
@@ -86,6 +73,8 @@ IsoData IsoArgs(const SafetyKwargs& s) {
   return iso;
 }
 
+namespace {
+
 // An InputError of the motion's `from` field said as the argument `to` ("depth: ..." ->
 // "max_depth: ...": the limit's search range given as a motion's depth).
 template <class F>
@@ -99,6 +88,8 @@ auto Renamed(std::string_view from, std::string_view to, F&& f) {
     throw;
   }
 }
+
+}  // namespace
 
 // limit's scenario and search options: decel searches the stop depth up to max_depth (or
 // max_speed as its upper end, h = v^2/(2a)), reactive the contact speed up to max_speed;
@@ -143,6 +134,8 @@ MotionKind LimitArgs(const SafetyKwargs& s, Scenario& sc, LimitOptions& lim) {
     lim.max_depth = s.max_depth || s.max_speed ? sc.robot.depth : 0.0;
   return m.kind;
 }
+
+namespace {
 
 // Runs `run(ws)` (an Assessment or LimitResult) without the GIL and returns its --json
 // object (`json`); a failed simulation raises SimulationError naming its status.

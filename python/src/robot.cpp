@@ -11,6 +11,7 @@
 
 #include "bind.hpp"
 #include "hrimpact/robot/map.hpp"
+#include "limit_args.hpp"
 
 namespace hrimpact::py {
 
@@ -37,6 +38,33 @@ pb::dict MassDict(const RobotModel& robot, const EffectiveMass& m, const Permiss
   d["speed_limit"] = v.speed;
   d["iso_speed_limit"] = v_iso.speed;
   return d;
+}
+
+// map()'s model-based limit: limit()'s keyword arguments with the map's region, site and
+// area (none without model=); returns the ISO data, checked against the region.
+IsoData MapModelArgs(const std::optional<std::string>& model, const pb::kwargs& kw,
+                     const std::string& region, const std::string& site, std::optional<double> area,
+                     RobotMapOptions& o) {
+  if (!model) {
+    for (const auto& [k, v] : kw)
+      throw pb::type_error(
+          fmt::format("map() got an unexpected keyword argument '{}' (limit()'s arguments need "
+                      "model='pmla' or 'human')",
+                      KeyName(k)));
+    return LoadIsoData(DefaultIsoData());
+  }
+  pb::dict limit_kw;
+  for (const auto& [k, v] : kw) limit_kw[k] = v;
+  limit_kw["region"] = region;
+  limit_kw["site"] = site;
+  limit_kw["area"] = area ? pb::cast(*area) : pb::none();
+  const SafetyKwargs s = ParseSafetyKwargs("limit", *model, limit_kw);
+  MapModel mm;
+  mm.params = s.params;
+  LimitArgs(s, mm.scenario, mm.limit);
+  o.model = std::move(mm);
+  o.iso.allow_other_region = s.options.allow_other_region;
+  return IsoArgs(s);
 }
 
 }  // namespace
@@ -77,9 +105,10 @@ iso_speed_limit (with M/2 + m_L) [m/s] for `region`.)");
          const std::vector<int>& steps, const std::vector<double>& direction,
          const std::vector<double>& offset, double payload, bool keep_orientation,
          const std::string& region, const std::string& site, std::optional<double> area,
-         int threads) {
-        const RobotModel robot = RobotModel::Load(urdf);
+         int threads, const std::optional<std::string>& model, const pb::kwargs& kw) {
         RobotMapOptions o;
+        const IsoData iso = MapModelArgs(model, kw, region, site, area, o);
+        const RobotModel robot = RobotModel::Load(urdf);
         if (steps.size() != 3)
           throw InputError(fmt::format("steps: expected 3 counts (got {})", steps.size()));
         o.grid = {.lower = Vec(lower, "lower"),
@@ -88,11 +117,12 @@ iso_speed_limit (with M/2 + m_L) [m/s] for `region`.)");
         o.direction = Vec(direction, "direction");
         o.seed = seed;
         o.keep_orientation = keep_orientation;
-        o.iso = {.region = region, .site = site, .area = area};
+        o.iso.region = region;
+        o.iso.site = site;
+        o.iso.area = area;
         o.threads = threads > 0
                         ? threads
                         : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-        const IsoData iso = LoadIsoData(DefaultIsoData());
         RobotMap map;
         {
           pb::gil_scoped_release nogil;
@@ -100,7 +130,8 @@ iso_speed_limit (with M/2 + m_L) [m/s] for `region`.)");
               robot, {.link = tip, .offset = Vec(offset, "offset"), .payload = payload}, iso, o);
         }
         const std::size_t n = map.points.size();
-        pb::array_t<double> x(n), y(n), z(n), mu(n), v(n);
+        pb::array_t<double> x(n), y(n), z(n), mu(n), v(n), vm(n);
+        pb::list bound;
         pb::array_t<bool> reach(n);
         for (std::size_t i = 0; i < n; ++i) {
           const RobotMapPoint& p = map.points[i];
@@ -111,22 +142,33 @@ iso_speed_limit (with M/2 + m_L) [m/s] for `region`.)");
           const double nan = std::numeric_limits<double>::quiet_NaN();
           mu.mutable_at(i) = p.reachable ? p.effective_mass : nan;
           v.mutable_at(i) = p.reachable ? p.iso_speed : nan;
+          vm.mutable_at(i) = p.model_speed.value_or(nan);
+          if (p.reachable && p.model_status != SimStatus::kOk)
+            RaiseSimulationError(p.model_status, "the limit search failed at a map point");
+          bound.append(p.reachable ? pb::cast(p.model_bound) : pb::none());
         }
         pb::dict d;
         d["x"] = x, d["y"] = y, d["z"] = z, d["reachable"] = reach, d["effective_mass"] = mu;
         d["iso_speed"] = v;
+        if (model) d["model_speed"] = vm, d["model_bound"] = bound;
         return d;
       },
       pb::arg("urdf"), pb::kw_only(), pb::arg("tip"), pb::arg("seed"), pb::arg("lower"),
       pb::arg("upper"), pb::arg("steps"), pb::arg("direction"),
       pb::arg("offset") = std::vector<double>{0, 0, 0}, pb::arg("payload") = 0.0,
       pb::arg("keep_orientation") = true, pb::arg("region") = "lower-arm", pb::arg("site") = "",
-      pb::arg("area") = pb::none(), pb::arg("threads") = 0,
+      pb::arg("area") = pb::none(), pb::arg("threads") = 0, pb::arg("model") = pb::none(),
       R"(A permissible-speed map over a grid of contact points (`hrimpact robot map`): steps
 (nx, ny, nz) points from `lower` to `upper` [m] (1 step: a plane, equal bounds), reached
 by inverse kinematics from `seed`. Returns a dict column -> numpy array, one entry per
 point in grid order (x fastest): x, y, z [m], reachable (bool), effective_mass [kg] and
-iso_speed [m/s] (NaN where unreachable); the GIL is released while it runs.)");
+iso_speed [m/s] (NaN where unreachable); the GIL is released while it runs.
+With model ('pmla' or 'human') and limit()'s motion arguments (motion, decel, detect_force,
+latency, brake, after, retract_speed, contact, params, t_end, max_depth, min_speed,
+max_speed, allow_other_region), also model_speed [m/s]: the model's largest passing
+contact speed with the finite robot mass m_R = m_u at each point (NaN where none passes
+or unreachable), and model_bound (limit()'s bound: 'fail', 'invalid', 'range', 'none';
+None where unreachable).)");
 }
 
 }  // namespace hrimpact::py

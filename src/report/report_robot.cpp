@@ -45,7 +45,7 @@ plot::Figure RobotMapFigure(const RobotMap& map, const std::string& name, const 
   h.xlabel = fmt::format("{} [m]", names[ax]);
   h.ylabel = fmt::format("{} [m]", names[ay]);
   const bool model = !map.model.empty() && !iso;
-  h.zlabel = model ? "model's limit, m_R = m_u [m/s]" : "ISO speed, m_R = m_u [m/s]";
+  h.zlabel = model ? "model's limit [m/s]" : "ISO speed, m_R = m_u [m/s]";
   for (int i = 0; i < g.steps[ax]; ++i) h.x.push_back(g.Point(i * stride[ax])[ax]);
   for (int j = 0; j < g.steps[ay]; ++j) h.y.push_back(g.Point(j * stride[ay])[ay]);
   const double nan = std::numeric_limits<double>::quiet_NaN();
