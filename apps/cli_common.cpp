@@ -17,6 +17,7 @@
 #include "commands.hpp"
 #include "engine/tolerances.hpp"
 #include "hrimpact/core/error.hpp"
+#include "hrimpact/core/sample_columns.hpp"
 #include "hrimpact/core/units.hpp"
 #include "hrimpact/safety/assessment.hpp"
 
@@ -56,10 +57,27 @@ ModelParams LoadModelParams(ModelKind kind, const std::string& params_file,
   return p;
 }
 
-std::string SamplesCsv(ModelKind kind, const std::vector<Sample>& samples) {
+std::string SamplesCsv(ModelKind kind, const std::vector<Sample>& samples, bool robot_body) {
   std::string out;
   out.reserve(samples.size() * 120 + 100);
-  if (kind == ModelKind::kPmla) {
+  if (robot_body) {  // the library's table of columns, sdot after s (docs/model.md §11)
+    const auto cols = SampleColumns(kind, true);
+    for (std::size_t c = 0; c < cols.size(); ++c) out += (c ? "," : "") + std::string(cols[c].name);
+    out += '\n';
+    auto it = std::back_inserter(out);
+    for (const auto& s : samples) {
+      for (std::size_t c = 0; c < cols.size(); ++c) {
+        if (c) out += ',';
+        if (!cols[c].value)
+          fmt::format_to(it, "{}", s.*cols[c].mode);
+        else if (c == 0)
+          fmt::format_to(it, "{:.9g}", s.*cols[c].value);
+        else
+          fmt::format_to(it, "{:.12g}", s.*cols[c].value);
+      }
+      out += '\n';
+    }
+  } else if (kind == ModelKind::kPmla) {
     out += "t,s,force,x,phi,omega,disp,vel,mode\n";
     for (const auto& s : samples)
       fmt::format_to(std::back_inserter(out),

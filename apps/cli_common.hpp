@@ -59,8 +59,9 @@ struct ModelFlags {
 /// parameter": synth's, from which the data are simulated).
 void AddModelFlags(CLI::App* cmd, ModelFlags& m, std::string_view role = "parameter");
 
-/// CSV of the samples with the model's columns (header row; mode columns as integers).
-std::string SamplesCsv(ModelKind kind, const std::vector<Sample>& samples);
+/// CSV of the samples with the model's columns (header row; mode columns as integers);
+/// `robot_body` (a robot with finite mass): sdot after s.
+std::string SamplesCsv(ModelKind kind, const std::vector<Sample>& samples, bool robot_body = false);
 
 /// Loads --campaign DIR with the optional zero-phase low-pass --filter-hz (0: none);
 /// prints the campaign's plausibility warnings to stderr.

@@ -155,6 +155,8 @@ std::string ReproduceCommand(const ReportArgs& a) {
       {"--profile", one(m.profile)},
       {"--profile-columns", one(m.profile_columns)},
       {"--profile-scale", one(m.profile_scale)},
+      {"--robot-mass", one(m.robot_mass)},
+      {"--drive-force", one(m.drive_force)},
       {"--contact", one(a.contact, "bilateral")}};
   std::string self = "hrimpact report";
   for (const auto& [flag, values] : flags)
@@ -252,6 +254,11 @@ void RunReport(const ReportArgs& a) {
     in.motion_text = DescribeMotion(*in.motion);
   } else {
     RefuseOtherMotionFlags(a.motion, MotionKind::kDecel);
+    for (const auto& [text, flag] : {std::pair{&a.motion.robot_mass, "--robot-mass"},
+                                     {&a.motion.drive_force, "--drive-force"}})
+      if (!text->empty())
+        throw InputError(fmt::format(
+            "{}: a property of the judged motion: give it with --motion or --depth/--decel", flag));
   }
   in.motion_contact = ParseContactFlag(a.contact);
   in.render.gnuplot = a.gnuplot;

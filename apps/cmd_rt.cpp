@@ -34,7 +34,7 @@ volatile std::sig_atomic_t g_signal = 0;
 extern "C" void OnStopSignal(int sig) { g_signal = sig; }
 
 struct RtArgs : ModelFlags, RenderFlags {
-  std::string udp;
+  std::string udp, robot_mass;
 };
 
 std::string Header(ModelKind kind) {
@@ -256,12 +256,19 @@ void RegisterRt(CLI::App& app) {
   AddModelFlags(cmd, *a);
   AddRenderFlags(cmd, *a, "none");
   cmd->add_option("--udp", a->udp, "HOST:PORT: one datagram per tick, replied to the sender");
+  // Taken to be refused by the session's own check (its robot is driven, prescribed),
+  // rather than as an unknown flag.
+  cmd->add_option("--robot-mass", a->robot_mass, "not available: the driven robot is prescribed");
   cmd->callback([a] {
     const ModelKind kind = a->Kind();
     RealtimeConfig cfg;
     cfg.params = a->Params();
     cfg.contact = a->ContactLaw();
     ApplyRenderFlags(*a, cfg.haptic_scale, cfg.force_max, cfg.options.rtol);
+    if (!a->robot_mass.empty()) {
+      cfg.motion.robot_mass = ParseQuantity(a->robot_mass, Quantity::kMass, "--robot-mass");
+      WithFlags([&] { RealtimeSession{cfg}; });
+    }
     if (!a->udp.empty()) {
       std::string host;
       UdpPort(a->udp, host);  // bad input before anything is written

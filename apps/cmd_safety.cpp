@@ -244,6 +244,45 @@ std::string MotionText(const RobotMotion& robot, const Metrics& m) {
   return out;
 }
 
+// A limit printed with `decimals` decimals, rounded down: the printed number passes.
+double Down(double x, int decimals) {
+  const double f = std::pow(10.0, decimals);
+  return std::floor(x * f * (1 + 1e-12)) / f;
+}
+
+// ISO/TS 15066 Annex A.3's spring model for the simulated robot's effective mass m_R
+// (docs/model.md §11: every finite-mass result is shown beside it): its permissible
+// transient speed, and its peak force F = v sqrt(mu k) at contact speed v, written as
+// F_max v / v_perm with the permissible speed's own F_max and sqrt(mu k).
+struct SpringFigure {
+  PermissibleSpeed perm;
+  double peak_force = 0;  // at the contact speed [N]
+};
+SpringFigure IsoSpring(const BodyRegion& region, const Assessment& as, double robot_mass,
+                       double speed) {
+  SpringFigure f;
+  f.perm = IsoSpeedForMass(region, as.site, ContactType::kTransient, robot_mass, as.area);
+  f.peak_force = f.perm.force_limit * speed / f.perm.speed_force;
+  return f;
+}
+
+std::string SpringText(const SpringFigure& f, double speed, double model_peak) {
+  return fmt::format(
+      "  ISO/TS 15066 A.3 spring model, m_R = {:.4g} kg (mu = {:.4g} kg): permissible speed "
+      "{:.4f} m/s ({}-governed); peak force at {:.4g} m/s {:.5g} N (model {:.5g} N)\n",
+      f.perm.robot_effective_mass, f.perm.reduced_mass, Down(f.perm.speed, 4), f.perm.governing,
+      speed, f.peak_force, model_peak);
+}
+
+json SpringJson(const SpringFigure& f, double speed) {
+  return {{"robot_mass", f.perm.robot_effective_mass},
+          {"reduced_mass", f.perm.reduced_mass},
+          {"permissible_speed", f.perm.speed},
+          {"governing", f.perm.governing},
+          {"contact_speed", speed},
+          {"peak_force", f.peak_force}};
+}
+
 void RunAssess(const AssessArgs& a) {
   const ModelKind kind = a.Kind();
   Scenario sc;
@@ -252,7 +291,7 @@ void RunAssess(const AssessArgs& a) {
   sc.t_end = EndTimeOrSettled(a.t_end_flag->count() > 0, a.t_end, sc.robot);
   const AssessOptions opt = a.Options();
   const IsoData iso = LoadIso(a.iso_data);
-  (void)ResolveRegion(iso, opt);  // bad region/site/area: fail before loading parameters
+  const BodyRegion& region = ResolveRegion(iso, opt);  // bad region/site/area: fail first
   const ModelParams params = a.Params();
 
   SimData ws;
@@ -264,8 +303,17 @@ void RunAssess(const AssessArgs& a) {
     ThrowIfFailed(failed);
   }
   WarnOutsideDomain(as.run.domain);
+  std::optional<SpringFigure> spring;
+  if (sc.robot.finite_mass())
+    spring = IsoSpring(region, as, sc.robot.robot_mass, as.metrics.v_init);
   if (a.json) {
-    std::puts(AssessmentJson(as).c_str());
+    if (!spring) {
+      std::puts(AssessmentJson(as).c_str());
+    } else {
+      json j = json::parse(AssessmentJson(as));
+      j["iso_spring_model"] = SpringJson(*spring, as.metrics.v_init);
+      std::puts(j.dump(2).c_str());
+    }
     ExitOnVerdict(a, as.verdict, as.run.in_domain());
     return;
   }
@@ -288,6 +336,7 @@ void RunAssess(const AssessArgs& a) {
       "({} Table A.3)\n",
       as.model_effective_mass, kind == ModelKind::kPmla ? "J/r^2" : "2-DOF chain at rest posture",
       as.iso_effective_mass, as.standard);
+  if (spring) out += SpringText(*spring, m.v_init, m.peak_force);
   if (as.energy)
     out += fmt::format(
         "  energy transferred (integral F ds/dt dt): {:.4g} J{}\n", *as.energy,
@@ -301,12 +350,6 @@ void RunAssess(const AssessArgs& a) {
 struct LimitArgs : ModelArgs {
   std::string max_depth, min_speed, max_speed;
 };
-
-// A limit printed with `decimals` decimals, rounded down: the printed number passes.
-double Down(double x, int decimals) {
-  const double f = std::pow(10.0, decimals);
-  return std::floor(x * f * (1 + 1e-12)) / f;
-}
 
 // The search range's note: its resolution, and whether it extends the validated domain.
 std::string RangeNote(const LimitResult& lr, const char* unit, double scale) {
@@ -387,7 +430,7 @@ void RunLimit(const LimitArgs& a) {
                  a.t_end_flag->count() > 0 ? &a.t_end : nullptr, sc, lim);
   const AssessOptions opt = a.Options();
   const IsoData iso = LoadIso(a.iso_data);
-  (void)ResolveRegion(iso, opt);
+  const BodyRegion& region = ResolveRegion(iso, opt);
   const ModelParams params = a.Params();
 
   SimData ws;
@@ -398,8 +441,19 @@ void RunLimit(const LimitArgs& a) {
     throw CliExit(
         3, fmt::format("limit search failed ({}): {}", SimStatusName(lr.status), lr.message));
   WarnOutsideDomain(lr.at.run.domain);
+  // A finite robot mass: the spring model's figure for that m_R, at the limit's speed (at
+  // the speed judged when none passes).
+  std::optional<SpringFigure> spring;
+  const double v_at = lr.speed ? *lr.speed : lr.at.metrics.v_init;
+  if (sc.robot.finite_mass()) spring = IsoSpring(region, lr.at, sc.robot.robot_mass, v_at);
   if (a.json) {
-    std::puts(LimitJson(lr).c_str());
+    if (!spring) {
+      std::puts(LimitJson(lr).c_str());
+    } else {
+      json j = json::parse(LimitJson(lr));
+      j["iso_spring_model"] = SpringJson(*spring, v_at);
+      std::puts(j.dump(2).c_str());
+    }
     ExitOnVerdict(a, lr.verdict, lr.at.run.in_domain());
     return;
   }
@@ -420,6 +474,7 @@ void RunLimit(const LimitArgs& a) {
   out += by_speed ? LimitSpeedText(lr) : LimitDepthText(lr, sc.robot.decel);
   out += CriteriaText(at);
   out += by_speed ? RangeNote(lr, "m/s", 1) : RangeNote(lr, "mm", 1e3);
+  if (spring) out += SpringText(*spring, v_at, lr.at.metrics.peak_force);
   out += fmt::format("  (ISO spring-mass speed for an unlimited robot mass: {:.4f} m/s)\n",
                      Down(lr.iso_speed_rigid_robot, 4));
   Print(out);

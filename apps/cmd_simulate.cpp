@@ -84,14 +84,23 @@ void RegisterSimulate(CLI::App& app) {
     const SimResult& res = Simulate(params, sc, opt, ws);
     ThrowIfFailed(res);
     WarnRun(kind, sc, res.metrics);
-    if (!a->output.empty()) WriteOutput(a->output, SamplesCsv(kind, res.samples));
+    if (!a->output.empty())
+      WriteOutput(a->output, SamplesCsv(kind, res.samples, sc.robot.finite_mass()));
     if (a->metrics_json) {
-      std::puts(MetricsJson(kind, sc, res).c_str());
+      std::puts(MetricsJson(params, sc, res).c_str());
     } else if (a->output != "-") {
       const Metrics& m = res.metrics;
+      // A robot with finite mass stops when the arm and its brakes have slowed it (it may
+      // not within the window).
+      const std::string stop =
+          !sc.robot.finite_mass() ? fmt::format("robot stops at {:.4g} ms", m.t_imp * 1e3)
+          : m.t_stop && *m.t_stop <= sc.t_end
+              ? fmt::format("robot of {:g} kg, stops at {:.4g} ms", sc.robot.robot_mass,
+                            *m.t_stop * 1e3)
+              : fmt::format("robot of {:g} kg, not stopped by t_end", sc.robot.robot_mass);
       std::printf(
           "%s impact, %s, %s contact, t_end = %.4g s\n"
-          "  contact speed      %.5g m/s   (robot stops at %.4g ms)\n"
+          "  contact speed      %.5g m/s   (%s)\n"
           "  peak force         %.5g N     at %.4g ms\n"
           "  peak velocity      %.5g m/s\n"
           "  max displacement   %.5g mm    at %.4g ms\n"
@@ -99,18 +108,24 @@ void RegisterSimulate(CLI::App& app) {
           "  disp at t_end      %.5g mm\n"
           "  mode switches      %d   (steps %ld, rhs evaluations %ld)\n",
           a->model.c_str(), DescribeMotion(sc.robot).c_str(),
-          std::string(ContactName(sc.contact)).c_str(), sc.t_end, m.v_init, m.t_imp * 1e3,
+          std::string(ContactName(sc.contact)).c_str(), sc.t_end, m.v_init, stop.c_str(),
           m.peak_force, m.t_peak_force * 1e3, m.peak_vel, m.max_disp * 1e3, m.t_max_disp * 1e3,
           m.final_force, m.final_disp * 1e3, m.switches, m.steps, m.rhs_evals);
+      if (sc.robot.finite_mass())
+        std::printf("  robot speed        %.5g m/s at the peak force (drive force %.4g N)\n",
+                    m.robot_speed_at_peak, sc.robot.drive_force);
       if (sc.robot.kind == MotionKind::kReactive) {
-        if (m.t_detect)
+        if (m.t_detect && m.t_stop)
           std::printf("  detected at        %.5g ms, braking from %.5g ms, stopped at %.5g ms\n",
                       *m.t_detect * 1e3, *m.t_react * 1e3, *m.t_stop * 1e3);
+        else if (m.t_detect)  // a robot with finite mass still braking at t_end
+          std::printf("  detected at        %.5g ms, braking from %.5g ms, not stopped\n",
+                      *m.t_detect * 1e3, *m.t_react * 1e3);
         else
           std::printf("  not detected before t_end\n");
       }
-      if (sc.robot.kind != MotionKind::kDecel)
-        std::printf("  depth reached      %.5g mm\n", m.stop_depth * 1e3);
+      if (sc.robot.kind != MotionKind::kDecel || sc.robot.finite_mass())
+        std::printf("  depth reached      %.5g mm\n", m.reached_depth * 1e3);
     }
   });
 }

@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <limits>
 #include <string_view>
+#include <tuple>
 
 #include "cli_common.hpp"
 #include "hrimpact/core/error.hpp"
@@ -11,6 +13,8 @@
 #include "hrimpact/core/units.hpp"
 
 namespace hrimpact::cli {
+
+void AddBodyFlags(CLI::App* cmd, MotionArgs& a);
 
 void AddMotionFlags(CLI::App* cmd, MotionArgs& a) {
   cmd->add_option("--motion", a.motion, "decel (default, the paper's) | reactive | profile");
@@ -27,6 +31,15 @@ void AddMotionFlags(CLI::App* cmd, MotionArgs& a) {
                   "profile: the CSV columns of t, s, v (t=time_ms,s=pos_mm[,v=vel])");
   cmd->add_option("--profile-scale", a.profile_scale,
                   "profile: factors to SI per column, numbers or units (t=ms,s=mm or t=1e-3)");
+  AddBodyFlags(cmd, a);
+}
+
+void AddBodyFlags(CLI::App* cmd, MotionArgs& a) {
+  cmd->add_option("--robot-mass", a.robot_mass,
+                  "decel, reactive: robot effective mass m_R (10kg or 10 [kg]); the arm slows "
+                  "the robot (default: a prescribed motion)");
+  cmd->add_option("--drive-force", a.drive_force,
+                  "with --robot-mass: the controller's force before the reaction [N] (default 0)");
 }
 
 void AddDepthSpeedFlags(CLI::App* cmd, std::string& depth, MotionArgs& a) {
@@ -46,6 +59,8 @@ std::span<const FieldFlag> MotionFieldFlags() {
                                           {"after", "--after"},
                                           {"retract_speed", "--retract-speed"},
                                           {"profile", "--profile"},
+                                          {"robot_mass", "--robot-mass"},
+                                          {"drive_force", "--drive-force"},
                                           {"min_speed", "--min-speed"},
                                           {"max_speed", "--max-speed"},
                                           {"max_depth", "--max-depth"}};
@@ -54,10 +69,11 @@ std::span<const FieldFlag> MotionFieldFlags() {
 
 std::string MotionFlagsMessage(const std::string& message) {
   std::string out = FieldsToFlags(message, MotionFieldFlags());
-  // The request layer's "required by motion reactive", "only with after retract".
-  for (const char* word : {"motion ", "after "})
-    for (std::size_t p = out.find(std::string(" ") + word); p != std::string::npos;
-         p = out.find(std::string(" ") + word, p + 3))
+  // The request layer's "required by motion reactive", "only with after retract": the
+  // words followed by one of their values (not "a prescribed motion has").
+  for (const char* word :
+       {" motion decel", " motion reactive", " motion profile", " after hold", " after retract"})
+    for (std::size_t p = out.find(word); p != std::string::npos; p = out.find(word, p + 3))
       out.insert(p + 1, "--");
   return out;
 }
@@ -81,6 +97,12 @@ void ReactiveFields(const MotionArgs& a, MotionSpec& m) {
   const auto after = ParseAfterStop(a.after);
   if (!after) throw InputError(fmt::format("--after: '{}' is not hold or retract", a.after));
   m.after = *after;
+}
+
+// The request of the body flags.
+void BodyFields(const MotionArgs& a, MotionSpec& m) {
+  m.robot_mass = Quantity_(a.robot_mass, Quantity::kMass, "--robot-mass");
+  m.drive_force = Quantity_(a.drive_force, Quantity::kForce, "--drive-force");
 }
 
 }  // namespace
@@ -236,6 +258,7 @@ RobotMotion ParseMotionFlags(const MotionArgs& a, const std::string& depth,
           std::make_shared<const ProfileKnots>(knots ? std::move(*knots) : ProfileFromFlags(a));
       break;
   }
+  BodyFields(a, m);
   return ResolveMotionFlags(m);
 }
 
@@ -273,6 +296,7 @@ MotionKind LimitSetup(const MotionArgs& motion, const std::string& decel,
     ReactiveFields(motion, m);
     if (m.speed) throw InputError("--speed: not used by limit (it searches the contact speed)");
     m.speed = lim.max_speed > 0 ? lim.max_speed : 0.25;
+    BodyFields(motion, m);
     sc.robot = ResolveMotionFlags(m);
     return kind;
   }
@@ -281,6 +305,15 @@ MotionKind LimitSetup(const MotionArgs& motion, const std::string& decel,
   if (decel.empty()) throw InputError("--decel is required (by --motion decel)");
   sc.robot.decel = ParseDecel(decel, "--decel");
   lim.max_depth = ParseLimitMaxDepth(max_depth, max_speed, sc.robot.decel, lim.max_depth);
+  MotionSpec body;  // the robot's body on the searched depths (1 mm: any valid start value)
+  BodyFields(motion, body);
+  if (body.robot_mass || body.drive_force)
+    WithFlags(
+        [&] {
+          sc.robot = WithRobotBody(RobotMotion::Decel(1e-3, sc.robot.decel), body.robot_mass,
+                                   body.drive_force);
+        },
+        MotionFieldFlags());
   return kind;
 }
 
@@ -294,8 +327,29 @@ void AddMotionAxisFlags(CLI::App* cmd, std::string& depth, std::string& decel, M
             {"--latency", &m.latency, "reactive: latency range [s], or a value (default 0)"},
             {"--brake", &m.brake, "reactive: braking deceleration range [m/s^2], or a value"},
             {"--after", &m.after, "reactive: hold (default) | retract"},
-            {"--retract-speed", &m.retract_speed, "reactive retract: speed range [m/s]"}});
+            {"--retract-speed", &m.retract_speed, "reactive retract: speed range [m/s]"},
+            {"--robot-mass", &m.robot_mass,
+             "robot effective mass range A:B:STEP (5kg:20kg:5kg), or a value (default: "
+             "prescribed)"},
+            {"--drive-force", &m.drive_force,
+             "with --robot-mass: controller force range [N], or a value (default 0)"}});
 }
+
+namespace {
+// --robot-mass and --drive-force as axes, their ends checked as a request's.
+void BodyAxes(const MotionArgs& m, ModelKind kind, bool random, SweepPlan& plan) {
+  std::optional<SweepAxis> axes[2];
+  for (auto [i, name, text, flag] : {std::tuple{0, "robot_mass", &m.robot_mass, "--robot-mass"},
+                                     {1, "drive_force", &m.drive_force, "--drive-force"}})
+    if (!text->empty()) axes[i] = ParseSweepAxis(name, *text, kind, random, flag);
+  constexpr double kPrescribed = std::numeric_limits<double>::infinity();
+  for (double mass : {axes[0] ? axes[0]->lo : kPrescribed, axes[0] ? axes[0]->hi : kPrescribed})
+    for (double f : {axes[1] ? axes[1]->lo : 0.0, axes[1] ? axes[1]->hi : 0.0})
+      WithFlags([&] { WithRobotBody(plan.motion, mass, f); }, MotionFieldFlags());
+  for (auto& a : axes)
+    if (a) plan.axes.push_back(std::move(*a));
+}
+}  // namespace
 
 void AddMotionAxes(const MotionArgs& m, const std::string& depth, const std::string& decel,
                    ModelKind kind, bool random, SweepPlan& plan) {
@@ -324,6 +378,7 @@ void AddMotionAxes(const MotionArgs& m, const std::string& depth, const std::str
     // v_init and t_imp are monotonic in h and a: the corners bound every row.
     for (double h : {plan.axes[0].lo, plan.axes[0].hi})
       for (double d : {plan.axes[1].lo, plan.axes[1].hi}) CheckMotion(h, d, "--depth/--decel");
+    BodyAxes(m, kind, random, plan);
     return;
   }
   if (!depth.empty() || !decel.empty())
@@ -339,9 +394,11 @@ void AddMotionAxes(const MotionArgs& m, const std::string& depth, const std::str
   axis("latency", m.latency, "--latency", false);
   axis("brake", m.brake, "--brake", true);
   axis("retract_speed", m.retract_speed, "--retract-speed", r.after == AfterStop::kRetract);
+  BodyAxes(m, kind, random, plan);
 }
 
-std::string DescribeMotion(const RobotMotion& m) {
+namespace {
+std::string DescribeKind(const RobotMotion& m) {
   switch (m.kind) {
     case MotionKind::kDecel:
       return fmt::format("h = {:.4g} mm, a = {:.4g} m/s^2", m.depth * 1e3, m.decel);
@@ -358,6 +415,16 @@ std::string DescribeMotion(const RobotMotion& m) {
                          m.StopTime() * 1e3);
   }
   return {};
+}
+}  // namespace
+
+std::string DescribeMotion(const RobotMotion& m) {
+  std::string s = DescribeKind(m);
+  if (m.finite_mass()) {
+    s += fmt::format(", robot mass {:.4g} kg", m.robot_mass);
+    if (m.drive_force != 0) s += fmt::format(" (drive force {:.4g} N)", m.drive_force);
+  }
+  return s;
 }
 
 }  // namespace hrimpact::cli

@@ -21,11 +21,12 @@ struct MotionArgs {
   std::string motion = "decel";
   std::string speed, detect_force, latency, brake, after = "hold", retract_speed, profile;
   std::string profile_columns, profile_scale;
+  std::string robot_mass, drive_force;  ///< decel, reactive: the robot's body (docs/model.md §11)
 };
 
 /// Adds --motion, --detect-force, --latency, --brake, --after, --retract-speed,
-/// --profile, --profile-columns and --profile-scale (the command adds --speed, --depth
-/// and --decel itself).
+/// --profile, --profile-columns, --profile-scale, --robot-mass and --drive-force (the
+/// command adds --speed, --depth and --decel itself).
 void AddMotionFlags(CLI::App* cmd, MotionArgs& a);
 
 /// Adds --depth and --speed (into a.speed) as simulate and assess take them: the stop depth,
@@ -87,7 +88,8 @@ void AddMotionAxisFlags(CLI::App* cmd, std::string& depth, std::string& decel, M
 void AddMotionAxes(const MotionArgs& m, const std::string& depth, const std::string& decel,
                    ModelKind kind, bool random, SweepPlan& plan);
 
-/// One line describing the motion for text output ("h = 20 mm, a = 3 m/s^2", ...).
+/// One line describing the motion for text output ("h = 20 mm, a = 3 m/s^2", ...; a robot
+/// with finite mass: ", robot mass 10 kg").
 std::string DescribeMotion(const RobotMotion& m);
 
 }  // namespace hrimpact::cli

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "hrimpact/safety/assessment.hpp"
 #include "hrimpact/safety/iso.hpp"
@@ -54,11 +55,15 @@ std::vector<std::string> ResultWarnings(ModelKind kind, const Scenario& sc, cons
   return w;
 }
 
-std::string MetricsJson(ModelKind kind, const Scenario& sc, const SimResult& res, int indent) {
+namespace {
+
+nlohmann::json MetricsObject(ModelKind kind, std::optional<ContactLaw> law, const Scenario& sc,
+                             const SimResult& res) {
   const Metrics& m = res.metrics;
   nlohmann::json j;
   j["model"] = std::string(ModelName(kind));
   j["contact"] = std::string(ContactName(sc.contact));
+  if (law && *law != ContactLaw::kKelvinVoigt) j["contact_law"] = std::string(ContactLawName(*law));
   MotionKeys(sc.robot, j);
   j["t_end"] = sc.t_end;
   j["v_init"] = m.v_init;
@@ -91,7 +96,18 @@ std::string MetricsJson(ModelKind kind, const Scenario& sc, const SimResult& res
   for (const auto& e : res.events)
     ev.push_back({{"t", e.t}, {"kind", std::string(EventKindName(e.kind))}, {"joint", e.joint}});
   j["events"] = ev;
-  return j.dump(indent);
+  return j;
+}
+
+}  // namespace
+
+std::string MetricsJson(ModelKind kind, const Scenario& sc, const SimResult& res, int indent) {
+  return MetricsObject(kind, std::nullopt, sc, res).dump(indent);
+}
+
+std::string MetricsJson(const ModelParams& params, const Scenario& sc, const SimResult& res,
+                        int indent) {
+  return MetricsObject(params.kind(), params.contact_law(), sc, res).dump(indent);
 }
 
 }  // namespace hrimpact

@@ -106,9 +106,7 @@ RobotMotion ResolveProfile(const MotionSpec& m) {
   return motion;
 }
 
-}  // namespace
-
-RobotMotion ResolveMotion(const MotionSpec& spec) {
+RobotMotion ResolveKind(const MotionSpec& spec) {
   switch (spec.kind) {
     case MotionKind::kDecel:
       return ResolveDecel(spec);
@@ -118,6 +116,30 @@ RobotMotion ResolveMotion(const MotionSpec& spec) {
       return ResolveProfile(spec);
   }
   throw InputError("motion: unknown motion kind");
+}
+
+}  // namespace
+
+RobotMotion ResolveMotion(const MotionSpec& spec) {
+  return WithRobotBody(ResolveKind(spec), spec.robot_mass, spec.drive_force);
+}
+
+RobotMotion WithRobotBody(RobotMotion motion, std::optional<double> robot_mass,
+                          std::optional<double> drive_force) {
+  if (!robot_mass && !drive_force) return motion;
+  if (robot_mass) motion.robot_mass = *robot_mass;
+  if (drive_force) motion.drive_force = *drive_force;
+  // The motion's own Validate is the one place of these ranges and of the motions that
+  // refuse a finite mass; its reason begins with the field's name ("robot_mass must be
+  // > 0 kg"), written here as the request layer's "robot_mass: must be > 0 kg".
+  std::string why = motion.Validate();
+  if (why.empty()) return motion;
+  for (std::string_view field : {"robot_mass", "drive_force"})
+    if (why.starts_with(field) && why.size() > field.size() && why[field.size()] == ' ') {
+      why.insert(field.size(), ":");
+      break;
+    }
+  throw InputError(why);
 }
 
 Scenario Resolve(const ScenarioSpec& spec) {

@@ -23,7 +23,7 @@ std::string Row(const Loaded& L, const Assessment& a) {
   }
   const SafetyCriterion* g = a.governing >= 0 ? &a.criteria[a.governing] : nullptr;
   h << "<td>" << Fmt(m.peak_force) << "</td><td>" << Ms(m.t_detect) << "</td><td>"
-    << Fmt(m.stop_depth * 1e3) << "</td><td>" << Fmt(m.final_force) << "</td><td class=l>"
+    << Fmt(m.reached_depth * 1e3) << "</td><td>" << Fmt(m.final_force) << "</td><td class=l>"
     << (g ? HtmlEscape(g->quantity) : "–") << "</td><td>" << (g ? Pct(g->margin) : "–")
     << "</td><td class=l><b>" << VerdictName(a.verdict) << "</b>";
   for (const std::string& r : a.reasons)

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <exception>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -36,11 +37,18 @@ double Uniform01(std::uint64_t seed, std::uint64_t index, std::size_t axis) {
   return static_cast<double>(r >> 11) * 0x1.0p-53;
 }
 
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
 // Where an axis goes: the robot's depth, its deceleration, or a parameter index.
 constexpr int kDepth = -1, kDecel = -2, kUnknown = -3;
 // ... or a parameter of the reactive motion.
 constexpr int kSpeed = -4, kDetectForce = -5, kLatency = -6, kBrake = -7, kRetractSpeed = -8;
+// ... or the robot's body (docs/model.md §11), of either motion.
+constexpr int kRobotMass = -9, kDriveForce = -10;
+bool ReactiveOnly(int target) { return target <= kSpeed && target >= kRetractSpeed; }
 int AxisTarget(const ModelParams& base, std::string_view name) {
+  if (name == "robot_mass") return kRobotMass;
+  if (name == "drive_force") return kDriveForce;
   if (name == "speed") return kSpeed;
   if (name == "detect_force") return kDetectForce;
   if (name == "latency") return kLatency;
@@ -56,7 +64,7 @@ int AxisTarget(const ModelParams& base, std::string_view name) {
 // be zero >= 0, every other input > 0 (the one rule of ParseSweepAxis and CheckSweepAxis).
 enum ValueProblem { kValueOk, kValueNegative, kValueNotPositive };
 ValueProblem AxisValueProblem(const ModelParams& probe, int target, double v) {
-  const bool zero_ok = target == kLatency ||
+  const bool zero_ok = target == kLatency || target == kDriveForce ||
                        (target >= 0 && probe.Info()[static_cast<std::size_t>(target)].allow_zero);
   if (zero_ok) return std::isfinite(v) && v >= 0 ? kValueOk : kValueNegative;
   return std::isfinite(v) && v > 0 ? kValueOk : kValueNotPositive;
@@ -85,6 +93,7 @@ std::string SweepPlan::Validate() const {
   if (axes.size() > kMaxSweepAxes)
     return fmt::format("at most {} swept inputs (got {})", kMaxSweepAxes, axes.size());
   bool depth = false, decel = false;
+  const SweepAxis *mass = nullptr, *drive = nullptr;
   const bool reactive = motion.kind == MotionKind::kReactive;
   if (motion.kind == MotionKind::kProfile) return "a profile motion has no parameters to sweep";
   for (std::size_t i = 0; i < axes.size(); ++i) {
@@ -95,10 +104,12 @@ std::string SweepPlan::Validate() const {
                          ModelName(base.kind()));
     if (reactive && (target == kDepth || target == kDecel))
       return fmt::format("'{}' is not an input of the reactive motion", a.name);
-    if (!reactive && target <= kSpeed)
+    if (!reactive && ReactiveOnly(target))
       return fmt::format("'{}' is an input of the reactive motion only", a.name);
     depth |= target == kDepth;
     decel |= target == kDecel;
+    if (target == kRobotMass) mass = &a;
+    if (target == kDriveForce) drive = &a;
     for (std::size_t j = 0; j < i; ++j)
       if (axes[j].name == a.name) return fmt::format("'{}' is swept twice", a.name);
     if (!std::isfinite(a.lo) || !std::isfinite(a.hi) || !std::isfinite(a.step))
@@ -109,6 +120,15 @@ std::string SweepPlan::Validate() const {
     if (random == 0 && a.step == 0 && a.hi != a.lo)
       return fmt::format("{}: a grid range needs a step (A:B:STEP)", a.name);
   }
+  // The robot's body at its axes' ends, checked as a request's (a finite mass refused
+  // with a retract, a drive force without a mass, the mass's range).
+  if (mass || drive)
+    for (double m : {mass ? mass->lo : kInf, mass ? mass->hi : kInf})
+      for (double f : {drive ? drive->lo : 0.0, drive ? drive->hi : 0.0}) try {
+          WithRobotBody(motion, m, f);
+        } catch (const InputError& e) {
+          return e.what();
+        }
   if (!reactive && !depth) return "the depth must be given (a value or a range)";
   if (!reactive && !decel) return "the deceleration must be given (a value or a range)";
   if (random == 0) {
@@ -160,6 +180,10 @@ void SweepPlan::PointAt(std::size_t index, ModelParams& params, Scenario& scenar
       r.brake = v;
     else if (target == kRetractSpeed)
       r.retract_speed = v;
+    else if (target == kRobotMass)
+      scenario.robot.robot_mass = v;
+    else if (target == kDriveForce)
+      scenario.robot.drive_force = v;
     else if (target >= 0)
       params.Set(static_cast<std::size_t>(target), v);
   }
@@ -375,7 +399,9 @@ SweepAxis ParseSweepAxis(std::string_view name, std::string_view text, ModelKind
     if (target == kBrake) return ParseQuantity(s, Quantity::kAcceleration, what);
     if (target == kSpeed || target == kRetractSpeed)
       return ParseQuantity(s, Quantity::kSpeed, what);
-    if (target == kDetectForce) return ParseQuantity(s, Quantity::kForce, what);
+    if (target == kDetectForce || target == kDriveForce)
+      return ParseQuantity(s, Quantity::kForce, what);
+    if (target == kRobotMass) return ParseQuantity(s, Quantity::kMass, what);
     if (target == kLatency) return ParseQuantity(s, Quantity::kTime, what);
     const ParamInfo& info = probe.Info()[static_cast<std::size_t>(target)];
     return info.unit == "m" ? ParseLength(s, what) : ParseNumber(s, what, info.unit);

@@ -1,10 +1,12 @@
 // A sweep's motion axes from typed ranges (include/hrimpact/sweep/sweep.hpp): what each
-// motion requires and refuses, the ranges' checks and decel's corners.
+// motion requires and refuses, the ranges' checks, decel's corners and the robot body's.
 #include <fmt/format.h>
 
+#include <limits>
 #include <string>
 
 #include "hrimpact/core/error.hpp"
+#include "hrimpact/core/request.hpp"
 #include "hrimpact/sweep/sweep.hpp"
 
 namespace hrimpact {
@@ -42,21 +44,32 @@ void AddMotionAxes(const MotionAxes& m, ModelKind kind, bool random, SweepPlan& 
       for (double decel : {a.lo, a.hi})
         if (std::string why = ValidateDepthDecel(depth, decel); !why.empty())
           throw InputError(fmt::format("depth/decel: {}", why));
-    return;
+  } else {
+    refuse("depth", m.depth);
+    refuse("decel", m.decel);
+    ReactiveParams r;
+    r.after = m.after;
+    plan.motion = RobotMotion::Reactive(r);
+    add("speed", m.speed, true);
+    add("detect_force", m.detect_force, true);
+    add("latency", m.latency, false);
+    add("brake", m.brake, true);
+    if (m.after == AfterStop::kRetract)
+      add("retract_speed", m.retract_speed, true);
+    else if (m.retract_speed)
+      throw InputError("retract_speed: only with after retract");
   }
-  refuse("depth", m.depth);
-  refuse("decel", m.decel);
-  ReactiveParams r;
-  r.after = m.after;
-  plan.motion = RobotMotion::Reactive(r);
-  add("speed", m.speed, true);
-  add("detect_force", m.detect_force, true);
-  add("latency", m.latency, false);
-  add("brake", m.brake, true);
-  if (m.after == AfterStop::kRetract)
-    add("retract_speed", m.retract_speed, true);
-  else if (m.retract_speed)
-    throw InputError("retract_speed: only with after retract");
+  add("robot_mass", m.robot_mass, false);
+  add("drive_force", m.drive_force, false);
+  // The body at its ranges' ends, as a request's (refused with a retract, a drive force
+  // without a mass).
+  constexpr double kPrescribed = std::numeric_limits<double>::infinity();
+  if (m.robot_mass || m.drive_force)
+    for (double mass : {m.robot_mass ? m.robot_mass->lo : kPrescribed,
+                        m.robot_mass ? m.robot_mass->hi : kPrescribed})
+      for (double f :
+           {m.drive_force ? m.drive_force->lo : 0.0, m.drive_force ? m.drive_force->hi : 0.0})
+        WithRobotBody(plan.motion, mass, f);
 }
 
 }  // namespace hrimpact

@@ -21,7 +21,12 @@ std::vector<std::string> ResultWarnings(ModelKind kind, const Scenario& sc, cons
 /// max_disp, t_max_disp, final_force, final_disp, max_rotation, t_detect (null when
 /// never detected), t_react, t_stop, stop_depth, switches, steps, rhs_evals, status,
 /// warnings (array of strings), events (array of {t, kind, joint}); reactive adds
-/// speed, detect_force, latency, brake, after, retract_speed; profile adds knots.
+/// speed, detect_force, latency, brake, after, retract_speed; profile adds knots; a robot
+/// with finite mass adds robot_mass, drive_force, reached_depth, robot_speed_at_peak.
 std::string MetricsJson(ModelKind kind, const Scenario& sc, const SimResult& res, int indent = 2);
+/// The same for a simulation with `params`, naming its tissue law as "contact_law" when it
+/// is not the paper's Kelvin–Voigt (docs/model.md §12): "hunt-crossley".
+std::string MetricsJson(const ModelParams& params, const Scenario& sc, const SimResult& res,
+                        int indent = 2);
 
 }  // namespace hrimpact

@@ -35,6 +35,11 @@ struct MotionSpec {
   std::optional<AfterStop> after;       ///< reactive: hold (default) | retract
   std::optional<double> retract_speed;  ///< reactive retract: v_ret [m/s] (required by retract)
   std::shared_ptr<const ProfileKnots> profile;  ///< profile: the knots (required)
+  /// decel, reactive (hold): the robot effective mass m_R [kg] (docs/model.md §11; > 0);
+  /// not given: the prescribed motion (profile and retract refuse it).
+  std::optional<double> robot_mass;
+  /// With robot_mass: phase A's controller force F_drive [N] (>= 0, default 0: coasting).
+  std::optional<double> drive_force;
 };
 
 /// A scenario as requested: the motion, the contact law and the window.
@@ -49,9 +54,16 @@ struct ScenarioSpec {
 /// The motion of a request: every field given is checked (finite, within its physical
 /// range: speeds <= kMaxSpeed, depths <= kMaxStopDepth, ...), a field the motion does
 /// not use is refused ("brake: not used by motion decel"), a required one missing is
-/// refused ("detect_force: required by motion reactive"). Throws InputError naming the
-/// field.
+/// refused ("detect_force: required by motion reactive"); robot_mass and drive_force by
+/// RobotMotion::Validate's checks ("robot_mass: a profile motion is prescribed ...").
+/// Throws InputError naming the field.
 RobotMotion ResolveMotion(const MotionSpec& spec);
+
+/// `motion` (valid) with a request's robot body: robot_mass and drive_force (nullopt: the
+/// motion's own), checked as ResolveMotion checks them. Throws InputError naming the field
+/// ("robot_mass: must be > 0 kg ...", "drive_force: needs a finite robot_mass ...").
+RobotMotion WithRobotBody(RobotMotion motion, std::optional<double> robot_mass,
+                          std::optional<double> drive_force);
 
 /// The scenario of a request: ResolveMotion, and t_end checked (0 < t_end <=
 /// kMaxEndTime) or, when not given, SettledEndTime of the motion. Throws InputError.

@@ -43,4 +43,31 @@ inline std::span<const SampleColumn> SampleColumns(ModelKind kind) {
   return kHuman;
 }
 
+/// The columns of a robot with finite mass (docs/model.md §11): the model's, with the
+/// robot's speed `sdot` [m/s] right after `s`; `robot_body` false: SampleColumns(kind).
+inline std::span<const SampleColumn> SampleColumns(ModelKind kind, bool robot_body) {
+  if (!robot_body) return SampleColumns(kind);
+  using S = Sample;
+  static constexpr SampleColumn kPmla[] = {{"t", &S::t},          {"s", &S::s},
+                                           {"sdot", &S::sdot},    {"force", &S::force},
+                                           {"x", &S::x},          {"phi", &S::phi1},
+                                           {"omega", &S::omega1}, {"disp", &S::disp},
+                                           {"vel", &S::vel},      {"mode", nullptr, &S::mode1}};
+  static constexpr SampleColumn kHuman[] = {{"t", &S::t},
+                                            {"s", &S::s},
+                                            {"sdot", &S::sdot},
+                                            {"force", &S::force},
+                                            {"x", &S::x},
+                                            {"phi1", &S::phi1},
+                                            {"omega1", &S::omega1},
+                                            {"phi2", &S::phi2},
+                                            {"omega2", &S::omega2},
+                                            {"disp", &S::disp},
+                                            {"vel", &S::vel},
+                                            {"mode1", nullptr, &S::mode1},
+                                            {"mode2", nullptr, &S::mode2}};
+  if (kind == ModelKind::kPmla) return kPmla;
+  return kHuman;
+}
+
 }  // namespace hrimpact

@@ -197,6 +197,8 @@ struct MotionAxes {
   /// reactive: speed, detect_force and brake required, latency optional (0),
   /// retract_speed required by after retract (and refused otherwise)
   std::optional<SweepAxis> speed, detect_force, latency, brake, retract_speed;
+  /// either motion (optional): the robot's body, docs/model.md §11 (not given: prescribed)
+  std::optional<SweepAxis> robot_mass, drive_force;
 };
 
 /// Sets plan.motion and appends the motion's axes (depth, decel | speed, detect_force,
@@ -205,7 +207,8 @@ struct MotionAxes {
 /// ("brake: not used by motion decel"), a required one refused when missing
 /// ("speed: required by motion reactive"), each axis by CheckSweepAxis, and decel's four
 /// corners by ValidateDepthDecel (its contact speed and stop time are monotonic in depth
-/// and deceleration). Throws InputError naming the field.
+/// and deceleration), the robot body's ends by WithRobotBody (request.hpp). Throws
+/// InputError naming the field.
 void AddMotionAxes(const MotionAxes& motion, ModelKind kind, bool random, SweepPlan& plan);
 
 }  // namespace hrimpact

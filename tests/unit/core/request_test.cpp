@@ -72,6 +72,50 @@ TEST(Request, ErrorsNameTheField) {
   EXPECT_EQ(ErrorOf([&] { ResolveMotion(r); }), "retract_speed: required by after retract");
 }
 
+TEST(Request, RobotBodyIsCheckedByTheMotionAndNamesTheField) {
+  MotionSpec m = Reactive(0.3);
+  EXPECT_FALSE(ResolveMotion(m).finite_mass());  // not given: prescribed
+  m.robot_mass = 10;
+  m.drive_force = 20;
+  const RobotMotion body = ResolveMotion(m);
+  EXPECT_EQ(body.robot_mass, 10);
+  EXPECT_EQ(body.drive_force, 20);
+  EXPECT_EQ(body.reactive.speed, 0.3);
+  for (double bad : {0.0, -1.0, std::numeric_limits<double>::quiet_NaN()}) {
+    m.robot_mass = bad;
+    EXPECT_TRUE(ErrorOf([&] { ResolveMotion(m); }).starts_with("robot_mass: must be > 0 kg"))
+        << bad;
+  }
+  m.robot_mass = 1e13;
+  EXPECT_TRUE(
+      ErrorOf([&] { ResolveMotion(m); }).starts_with("robot_mass: 1e+13 kg is implausible"));
+  m.robot_mass = 10;
+  m.drive_force = -1;
+  EXPECT_TRUE(ErrorOf([&] { ResolveMotion(m); }).starts_with("drive_force: must be finite"));
+  m.robot_mass.reset();
+  m.drive_force = 5;
+  EXPECT_TRUE(
+      ErrorOf([&] { ResolveMotion(m); }).starts_with("drive_force: needs a finite robot_mass"));
+  m.robot_mass = 10;
+  m.after = AfterStop::kRetract;
+  m.retract_speed = 0.1;
+  EXPECT_TRUE(
+      ErrorOf([&] { ResolveMotion(m); }).starts_with("robot_mass: a finite robot mass holds"));
+  MotionSpec p;
+  p.kind = MotionKind::kProfile;
+  p.profile = std::make_shared<const ProfileKnots>(MakeProfileKnots({0, 0.1}, {0, 0.01}));
+  p.robot_mass = 10;
+  EXPECT_TRUE(
+      ErrorOf([&] { ResolveMotion(p); }).starts_with("robot_mass: a profile motion is prescribed"));
+  MotionSpec d;
+  d.depth = 0.02;
+  d.decel = 3;
+  d.robot_mass = 5;
+  const Scenario sc = Resolve({.motion = d});
+  EXPECT_EQ(sc.robot.robot_mass, 5);
+  EXPECT_GT(sc.t_end, 0);
+}
+
 TEST(Request, DefaultWindowIsTheSettledOne) {
   ScenarioSpec s;
   s.motion = Reactive(0.25);

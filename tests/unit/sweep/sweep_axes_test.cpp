@@ -2,6 +2,7 @@
 // and refuses, each range's checks, named by the request's field.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <string>
 
@@ -41,6 +42,39 @@ TEST(MotionAxes, DecelAxesEqualTheParsedTexts) {
   }
   EXPECT_EQ(typed.size(), 18u);
   EXPECT_EQ(typed.Validate(), "");
+}
+
+TEST(MotionAxes, RobotMassIsAnAxisOfEitherMotion) {
+  MotionAxes m;
+  m.depth = Range(0.02, 0.02, 0);
+  m.decel = Range(3, 3, 0);
+  m.robot_mass = Range(5, 20, 5);
+  SweepPlan plan;
+  plan.base = ModelParams(ModelKind::kPmla);
+  AddMotionAxes(m, ModelKind::kPmla, false, plan);
+  ASSERT_EQ(plan.axes.size(), 3u);
+  EXPECT_EQ(plan.axes[2].name, "robot_mass");
+  EXPECT_EQ(plan.Validate(), "");
+  ModelParams p;
+  Scenario sc;
+  std::array<double, kMaxSweepAxes> in{};
+  plan.PointAt(3, p, sc, in);
+  EXPECT_EQ(sc.robot.robot_mass, 20);
+  EXPECT_EQ(sc.robot.depth, 0.02);
+  // The text axis reads a mass with its unit.
+  EXPECT_EQ(
+      ParseSweepAxis("robot_mass", "5kg:20kg:5kg", ModelKind::kPmla, false, "--robot-mass").hi, 20);
+  m.robot_mass = Range(0, 20, 5);
+  EXPECT_EQ(Refusal(m), "robot_mass: values must be > 0 (got 0)");
+  m.robot_mass.reset();
+  m.drive_force = Range(0, 10, 5);
+  EXPECT_TRUE(Refusal(m).starts_with("drive_force: needs a finite robot_mass")) << Refusal(m);
+  MotionAxes r;
+  r.kind = MotionKind::kReactive;
+  r.after = AfterStop::kRetract;
+  r.speed = r.detect_force = r.brake = r.retract_speed = Range(0.1, 0.1, 0);
+  r.robot_mass = Range(10, 10, 0);
+  EXPECT_TRUE(Refusal(r).starts_with("robot_mass: a finite robot mass holds")) << Refusal(r);
 }
 
 TEST(MotionAxes, ReactiveSetsTheMotionAndItsAxes) {
