@@ -15,6 +15,7 @@ add_executable(hrimpact_tests
   cli/motion_verdict_cli_test.cpp
   cli/models_property_cli_test.cpp
   cli/report_cli_test.cpp
+  cli/robot_mass_cli_test.cpp
   cli/rt_cli_test.cpp
   cli/rt_framing_test.cpp
   cli/safety_cli_test.cpp

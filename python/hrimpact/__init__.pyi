@@ -22,6 +22,7 @@ ParamsArg = Union[None, PathArg, Mapping[str, Union[float, str]], "FitSummary"]
 ProfileArg = Union[None, PathArg, npt.ArrayLike, Sequence[npt.ArrayLike],
                    Mapping[str, npt.ArrayLike]]
 After = Literal["hold", "retract"]
+TissueLaw = Literal["kelvin-voigt", "hunt-crossley"]
 Range = Union[str, float, Tuple[float, float], Tuple[float, float, float], Sequence[float]]
 
 class LimitMotionKwargs(TypedDict, total=False):
@@ -30,7 +31,9 @@ class LimitMotionKwargs(TypedDict, total=False):
     motion "decel" (default): decel [m/s^2]; "reactive": speed [m/s], detect_force [N],
     brake [m/s^2], latency [s] (default 0), after "hold" (default) | "retract" with
     retract_speed [m/s]; "profile": profile (a CSV path or arrays of knots t [s], s [m]
-    [, v [m/s]]). contact "bilateral" (default) | "unilateral". Quantities may be strings
+    [, v [m/s]]). contact "bilateral" (default) | "unilateral". robot_mass [kg] (decel,
+    reactive hold; None: prescribed) with drive_force [N]; contact_law "kelvin-voigt" |
+    "hunt-crossley" (None: the params'). Quantities may be strings
     with a unit ("20mm", "10ms"). Arguments of another motion are refused.
     """
     decel: Quantity  # [m/s^2]
@@ -42,6 +45,9 @@ class LimitMotionKwargs(TypedDict, total=False):
     retract_speed: Quantity  # [m/s]
     profile: ProfileArg
     contact: ContactLaw
+    robot_mass: Optional[Quantity]  # [kg]; None: a prescribed motion (docs/model.md §11)
+    drive_force: Quantity  # [N], with robot_mass
+    contact_law: Optional[TissueLaw]  # None: the params' (docs/model.md §12)
 
 class MotionKwargs(LimitMotionKwargs, total=False):
     """The motion keywords with decel's depth [m] (or contact speed [m/s], h = v^2/(2a))
@@ -135,6 +141,9 @@ def sweep(
     seed: int = 1,
     threads: int = 0,
     raise_on_failure: bool = True,
+    robot_mass: Optional[Range] = None,
+    drive_force: Optional[Range] = None,
+    contact_law: Optional[TissueLaw] = None,
 ) -> Dict[str, np.ndarray]:
     """Grid / Monte Carlo sweep on all cores (`hrimpact sweep`), GIL released, Ctrl-C
     stops it (KeyboardInterrupt). t_end [s] for every row; None: each row its settled

@@ -32,7 +32,7 @@ SafetyKwargs ParseSafetyKwargs(std::string_view fn, const std::string& model,
   const bool limit = fn == "limit";
   SafetyKwargs s;
   s.kind = ModelArg(model);
-  s.params = ModelParams(s.kind);
+  pb::object params = pb::none();  // read once contact_law is known
   for (const auto& [key, value] : kw) {
     const std::string_view name = KeyName(key);
     // limit searches the depth (decel) or the speed (reactive): neither is an argument.
@@ -46,7 +46,7 @@ SafetyKwargs ParseSafetyKwargs(std::string_view fn, const std::string& model,
     } else if (name == "allow_other_region") {
       s.options.allow_other_region = Bool(value, name);
     } else if (name == "params") {
-      s.params = ParamsArg(s.kind, value);
+      params = pb::reinterpret_borrow<pb::object>(value);
     } else if (name == "area") {
       // [cm^2]: a number, or a str with an area unit ("150mm^2").
       if (!value.is_none())
@@ -66,8 +66,8 @@ SafetyKwargs ParseSafetyKwargs(std::string_view fn, const std::string& model,
       static constexpr std::string_view kSafety[] = {
           "region", "area", "site", "params", "t_end", "iso_data", "allow_other_region"};
       static constexpr std::string_view kLimitMotion[] = {
-          "motion", "decel",         "detect_force", "latency", "brake",
-          "after",  "retract_speed", "profile",      "contact"};
+          "motion",        "decel",   "detect_force", "latency",    "brake",       "after",
+          "retract_speed", "profile", "contact",      "robot_mass", "drive_force", "contact_law"};
       static constexpr std::string_view kLimitOwn[] = {"max_depth", "max_speed", "min_speed"};
       if (limit) UnexpectedKwarg(fn, name, {kLimitMotion, kSafety, kLimitOwn});
       UnexpectedKwarg(fn, name, {kMotionKwargs, kSafety});
@@ -75,6 +75,7 @@ SafetyKwargs ParseSafetyKwargs(std::string_view fn, const std::string& model,
   }
   if (!s.has_region)
     throw pb::type_error(fmt::format("{}() missing keyword argument 'region'", fn));
+  s.params = ParamsArg(s.kind, params, s.motion.contact_law);
   return s;
 }
 
@@ -169,7 +170,10 @@ constexpr const char* kMotionArgs = R"(
                 reactive: speed [m/s], detect_force [N], latency [s], brake [m/s^2],
                 after "hold" | "retract", retract_speed [m/s]; profile: a CSV path or
                 arrays of knots t [s], s [m][, v [m/s]]
-  contact       "bilateral" (the paper's) | "unilateral")";
+  contact       "bilateral" (the paper's) | "unilateral"
+  robot_mass    the robot effective mass m_R [kg] (decel, reactive hold; None: prescribed)
+  drive_force   with robot_mass: the controller's force before the reaction [N] (default 0)
+  contact_law   "kelvin-voigt" | "hunt-crossley"; None: the params')";
 
 constexpr const char* kSafetyArgs = R"(
   region        ISO/TS 15066 body region (hrimpact.iso.regions(); the models are of the
@@ -184,7 +188,8 @@ failed; .status names it).)";
 
 constexpr const char* kCommonSignature =
     "motion='decel', detect_force=None, latency=None, brake=None, after='hold', "
-    "retract_speed=None, profile=None, contact='bilateral', region, area=None, site='', "
+    "retract_speed=None, profile=None, contact='bilateral', robot_mass=None, drive_force=None, "
+    "contact_law=None, region, area=None, site='', "
     "params=None, t_end=None, iso_data=None, allow_other_region=False";
 
 // A docstring: the signature (after `model, *, `), what it returns, the motion's

@@ -15,15 +15,16 @@ namespace hrimpact::py {
 
 /// The motion's keyword arguments (simulate, simulate_at, assess, limit, RealtimeSession),
 /// in the order of their docstrings.
-inline constexpr std::string_view kMotionKwargs[] = {"motion",        "depth",   "decel",  "speed",
-                                                     "detect_force",  "latency", "brake",  "after",
-                                                     "retract_speed", "profile", "contact"};
+inline constexpr std::string_view kMotionKwargs[] = {
+    "motion", "depth",         "decel",   "speed",   "detect_force", "latency",     "brake",
+    "after",  "retract_speed", "profile", "contact", "robot_mass",   "drive_force", "contact_law"};
 
 /// The request of the motion keyword arguments, as typed values.
 struct MotionKwargs {
-  ScenarioSpec spec;          // motion and contact (t_end is each function's own)
-  bool motion_given = false;  // motion= was given (RealtimeSession: a built-in motion)
-  bool field_given = false;   // another motion argument was given
+  ScenarioSpec spec;                      // motion and contact (t_end is each function's own)
+  bool motion_given = false;              // motion= was given (RealtimeSession: a built-in motion)
+  bool field_given = false;               // another motion argument was given
+  std::optional<ContactLaw> contact_law;  // contact_law= (the parameters' tissue law)
 };
 /// Reads the keyword `name` into `m` when it is one of kMotionKwargs (a quantity: a
 /// number in SI or a str with a unit; None: not given); false otherwise. TypeError for a
@@ -43,6 +44,7 @@ struct SimulateKwargs {
 /// hrimpact.Result: one simulation; the dicts and arrays are built on first access.
 struct PyResult {
   ModelKind kind = ModelKind::kPmla;
+  ContactLaw law = ContactLaw::kKelvinVoigt;  // the tissue law (the metrics' contact_law)
   Scenario scenario;
   SimResult result;  // status, message, metrics, events (samples below)
   std::vector<Sample> samples;
@@ -58,7 +60,8 @@ struct PyResult {
 };
 
 /// The samples as one numpy array per CSV column (float64; modes int32).
-pb::dict SamplesToNumpy(ModelKind kind, const std::vector<Sample>& samples);
+pb::dict SamplesToNumpy(ModelKind kind, const std::vector<Sample>& samples,
+                        bool robot_body = false);
 
 /// The knots of a profile given as arrays: an (n, 2) / (n, 3) array, a sequence
 /// (t, s[, v]) or a mapping / DataFrame with columns t, s[, v] (the library's checks).

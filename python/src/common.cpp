@@ -94,8 +94,8 @@ Contact ContactArg(const std::string& contact) {
       "contact: unknown contact law '{}' (expected bilateral or unilateral)", Shown(contact)));
 }
 
-ModelParams ParamsArg(ModelKind kind, const pb::handle& params) {
-  ModelParams p(kind);
+ModelParams ParamsArg(ModelKind kind, const pb::handle& params, std::optional<ContactLaw> law) {
+  ModelParams p(kind, law.value_or(ContactLaw::kKelvinVoigt));
   if (params.is_none()) return p;
   if (PyDict_Check(params.ptr())) {
     for (const auto& [key, value] : pb::reinterpret_borrow<pb::dict>(params)) {
@@ -117,7 +117,9 @@ ModelParams ParamsArg(ModelKind kind, const pb::handle& params) {
   }
   if (!PyUnicode_Check(params.ptr()) && !pb::hasattr(params, "__fspath__"))
     WrongType("params", "None, a parameter file path or a dict name -> value", params);
-  return LoadParamFile(Path(params, "params"), kind).params;
+  p = LoadParamFile(Path(params, "params"), kind).params;
+  if (law) p.set_contact_law(*law);  // as the CLI's --contact-law over --params
+  return p;
 }
 
 std::string PathArg(const pb::handle& path) { return Path(path, "path"); }

@@ -7,6 +7,7 @@
 #include <pybind11/pybind11.h>
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -64,8 +65,10 @@ Contact ContactArg(const std::string& contact);
 
 /// The model's parameters: the defaults (None), a parameter file (str or os.PathLike),
 /// or the defaults overridden by a dict name -> value (a number in the parameter's unit,
-/// or a str with a unit suffix as `--set` takes it), each through ApplyParam.
-ModelParams ParamsArg(ModelKind kind, const pb::handle& params);
+/// or a str with a unit suffix as `--set` takes it), each through ApplyParam. `law`
+/// (contact_law=): the tissue law, set before the dict's names and over a file's own.
+ModelParams ParamsArg(ModelKind kind, const pb::handle& params,
+                      std::optional<ContactLaw> law = std::nullopt);
 
 /// A filesystem path given as str or os.PathLike.
 std::string PathArg(const pb::handle& path);

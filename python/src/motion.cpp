@@ -79,7 +79,9 @@ bool SetMotionKwarg(std::string_view name, const pb::handle& value, MotionKwargs
       {"detect_force", &MotionSpec::detect_force, Quantity::kForce},
       {"latency", &MotionSpec::latency, Quantity::kTime},
       {"brake", &MotionSpec::brake, Quantity::kAcceleration},
-      {"retract_speed", &MotionSpec::retract_speed, Quantity::kSpeed}};
+      {"retract_speed", &MotionSpec::retract_speed, Quantity::kSpeed},
+      {"robot_mass", &MotionSpec::robot_mass, Quantity::kMass},
+      {"drive_force", &MotionSpec::drive_force, Quantity::kForce}};
   for (const Q& q : kQuantities)
     if (name == q.name) {
       spec.*q.field = OptQuantity(value, name, q.q);
@@ -110,6 +112,15 @@ bool SetMotionKwarg(std::string_view name, const pb::handle& value, MotionKwargs
     m.field_given = true;
   } else if (name == "contact") {
     m.spec.contact = ContactArg(Str(value, name));
+  } else if (name == "contact_law") {
+    if (value.is_none()) return true;  // the parameters' own
+    const std::string text = Str(value, name);
+    const auto law = ParseContactLaw(text);
+    if (!law)
+      throw InputError(fmt::format(
+          "contact_law: unknown contact law '{}' (expected kelvin-voigt or hunt-crossley)",
+          Shown(text)));
+    m.contact_law = *law;
   } else {
     return false;
   }

@@ -28,12 +28,12 @@ constexpr std::string_view kSessionOwn[] = {"params",    "contact", "haptic_scal
 std::unique_ptr<PySession> MakeSession(const std::string& model, const pb::kwargs& kw) {
   const ModelKind kind = ModelArg(model);
   RealtimeConfig cfg;
-  cfg.params = ModelParams(kind);
-  MotionKwargs motion;  // the built-in motion of advance_to(), as simulate() takes it
+  pb::object params = pb::none();  // read once contact_law is known
+  MotionKwargs motion;             // the built-in motion of advance_to(), as simulate() takes it
   for (const auto& [key, value] : kw) {
     const std::string_view name = KeyName(key);
     if (name == "params")
-      cfg.params = ParamsArg(kind, value);
+      params = pb::reinterpret_borrow<pb::object>(value);
     else if (name == "contact")
       cfg.contact = ContactArg(Str(value, name));
     else if (name == "haptic_scale")
@@ -48,6 +48,7 @@ std::unique_ptr<PySession> MakeSession(const std::string& model, const pb::kwarg
     else if (!SetMotionKwarg(name, value, motion))
       UnexpectedKwarg("RealtimeSession", name, {kSessionOwn, kMotionKwargs});
   }
+  cfg.params = ParamsArg(kind, params, motion.contact_law);
   if (motion.field_given && !motion.motion_given)
     throw InputError(
         "motion: the built-in motion's arguments need motion= (decel, reactive "

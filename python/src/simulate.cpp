@@ -25,12 +25,12 @@ SimData& ThreadSimData() {
 
 }  // namespace
 
-pb::dict SamplesToNumpy(ModelKind kind, const std::vector<Sample>& samples) {
+pb::dict SamplesToNumpy(ModelKind kind, const std::vector<Sample>& samples, bool robot_body) {
   // The CSV's columns in its order (the library's one table): reals as float64, modes
   // as int32.
   const std::size_t n = samples.size();
   pb::dict out;
-  for (const SampleColumn& c : SampleColumns(kind)) {
+  for (const SampleColumn& c : SampleColumns(kind, robot_body)) {
     if (c.value) {
       pb::array_t<double> a(static_cast<pb::ssize_t>(n));
       double* p = a.mutable_data();
@@ -48,12 +48,13 @@ pb::dict SamplesToNumpy(ModelKind kind, const std::vector<Sample>& samples) {
 
 pb::object PyResult::Metrics() {
   if (!metrics_.has_value())
-    metrics_ = JsonToPy(nlohmann::json::parse(MetricsJson(kind, scenario, result, -1)));
+    metrics_ =
+        JsonToPy(nlohmann::json::parse(MetricsJson(ModelParams(kind, law), scenario, result, -1)));
   return metrics_.value();
 }
 
 pb::dict PyResult::Samples() {
-  if (!samples_.has_value()) samples_ = SamplesToNumpy(kind, samples);
+  if (!samples_.has_value()) samples_ = SamplesToNumpy(kind, samples, scenario.robot.finite_mass());
   return samples_.value();
 }
 
@@ -67,6 +68,7 @@ std::unique_ptr<PyResult> RunSimulate(const SimulateKwargs& k, const double* tim
                                       std::size_t n_times) {
   auto r = std::make_unique<PyResult>();
   r->kind = k.kind;
+  r->law = k.params.contact_law();
   r->scenario = Resolve(k.motion.spec);
   const ModelParams& params = k.params;
   SimOptions opt;

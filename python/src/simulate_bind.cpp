@@ -29,6 +29,10 @@ suffix as the command-line flags take them ("20mm", "10ms", "300mm/s", "0.1kN"):
                 (n, 3) array of knots (t, s[, v]), the arrays (t, s[, v]), or a dict /
                 DataFrame with columns "t", "s"[, "v"]; t from 0 increasing, s(0) = 0
   contact       "bilateral" (the paper's) | "unilateral"
+  robot_mass    decel, reactive (hold): the robot effective mass m_R [kg]; the arm slows
+                the robot (docs/model.md §11); None (default): a prescribed motion
+  drive_force   with robot_mass: the controller's force before the reaction [N] (default 0)
+  contact_law   "kelvin-voigt" | "hunt-crossley" (docs/model.md §12); None: the params'
   t_end         end time [s]; None (default): the robot's stop + 0.5 s settling, the
                 window of the CLI and the page (a reactive robot: + 0.5 s to detect)
   dt            sample spacing [s]
@@ -50,14 +54,14 @@ SimulateKwargs ParseKwargs(std::string_view fn, const std::string& model, const 
                            bool at, pb::object* times) {
   SimulateKwargs k;
   k.kind = ModelArg(model);
-  k.params = ModelParams(k.kind);
+  pb::object params = pb::none();  // read once contact_law is known
   for (const auto& [key, value] : kw) {
     const std::string_view name = KeyName(key);
     if (SetMotionKwarg(name, value, k.motion)) continue;
     if (name == "t_end")
       k.motion.spec.t_end = OptQuantity(value, name, Quantity::kTime);
     else if (name == "params")
-      k.params = ParamsArg(k.kind, value);
+      params = pb::reinterpret_borrow<pb::object>(value);
     else if (name == "rtol")
       k.rtol = Float(value, name);
     else if (!at && name == "dt")
@@ -71,6 +75,7 @@ SimulateKwargs ParseKwargs(std::string_view fn, const std::string& model, const 
     else
       UnexpectedKwarg(fn, name, {kMotionKwargs, kSimulateOwn});
   }
+  k.params = ParamsArg(k.kind, params, k.motion.contact_law);
   return k;
 }
 
@@ -110,7 +115,8 @@ void RegisterSimulate(pb::module_& m) {
       pb::arg("model"),
       (std::string("simulate(model, *, depth=None, decel=None, motion='decel', speed=None, "
                    "detect_force=None, latency=None, brake=None, after='hold', "
-                   "retract_speed=None, profile=None, contact='bilateral', t_end=None, "
+                   "retract_speed=None, profile=None, contact='bilateral', robot_mass=None, "
+                   "drive_force=None, contact_law=None, t_end=None, "
                    "dt=1e-3, params=None, rtol=1e-8, samples=True) -> Result\n\n"
                    "Simulates one impact (`hrimpact simulate`).\n") +
        kSimulateArgs)
@@ -140,7 +146,8 @@ void RegisterSimulate(pb::module_& m) {
       pb::arg("model"),
       (std::string("simulate_at(model, *, times, depth=None, decel=None, motion='decel', "
                    "speed=None, detect_force=None, latency=None, brake=None, after='hold', "
-                   "retract_speed=None, profile=None, contact='bilateral', t_end=None, "
+                   "retract_speed=None, profile=None, contact='bilateral', robot_mass=None, "
+                   "drive_force=None, contact_law=None, t_end=None, "
                    "params=None, rtol=1e-8) -> Result\n\n"
                    "Simulates like simulate() and samples the continuous solution at `times` "
                    "[s] (sorted ascending, <= t_end; times < 0 give the rest state before "

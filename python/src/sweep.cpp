@@ -211,9 +211,10 @@ struct SweepKwargs {
 };
 
 constexpr std::string_view kSweepKwargs[] = {
-    "depth", "decel", "motion",        "speed",  "detect_force", "latency",
-    "brake", "after", "retract_speed", "params", "axes",         "contact",
-    "t_end", "rtol",  "random",        "seed",   "threads",      "raise_on_failure"};
+    "depth",      "decel",       "motion",        "speed",  "detect_force", "latency",
+    "brake",      "after",       "retract_speed", "params", "axes",         "contact",
+    "t_end",      "rtol",        "random",        "seed",   "threads",      "raise_on_failure",
+    "robot_mass", "drive_force", "contact_law"};
 
 // A motion input's value: a number in SI or a str with a unit of `q`.
 auto QuantityOf(Quantity q) {
@@ -231,6 +232,8 @@ SweepKwargs ParseSweepKwargs(const std::string& model, const pb::kwargs& kw) {
   std::optional<pb::object> axes;
   std::map<std::string, pb::object> motion_axes;
   MotionAxes m;
+  pb::object params = pb::none();  // read once contact_law is known
+  MotionKwargs law;
   for (const auto& [key, value] : kw) {
     const std::string_view name = KeyName(key);
     if (name == "random") {
@@ -256,7 +259,9 @@ SweepKwargs ParseSweepKwargs(const std::string& model, const pb::kwargs& kw) {
             fmt::format("after: unknown '{}' (expected hold or retract)", Shown(text)));
       m.after = *after;
     } else if (name == "params") {
-      plan.base = ParamsArg(kind, value);
+      params = pb::reinterpret_borrow<pb::object>(value);
+    } else if (name == "contact_law") {
+      SetMotionKwarg(name, value, law);  // the motion arguments' one reading of it
     } else if (name == "axes") {
       if (!value.is_none()) axes = pb::reinterpret_borrow<pb::object>(value);
     } else if (name == "contact") {
@@ -279,6 +284,7 @@ SweepKwargs ParseSweepKwargs(const std::string& model, const pb::kwargs& kw) {
       UnexpectedKwarg("sweep", name, {kSweepKwargs});
     }
   }
+  plan.base = ParamsArg(kind, params, law.contact_law);
   if (plan.t_end == 0 && kw.contains("t_end") && !kw["t_end"].is_none())
     throw InputError("t_end: must be a time > 0 s (got 0); None: each row its settled window");
   if (std::string why = detail::ValidateTolerances(plan.options, 0); !why.empty())
@@ -298,7 +304,9 @@ SweepKwargs ParseSweepKwargs(const std::string& model, const pb::kwargs& kw) {
       {"detect_force", &MotionAxes::detect_force, Quantity::kForce},
       {"latency", &MotionAxes::latency, Quantity::kTime},
       {"brake", &MotionAxes::brake, Quantity::kAcceleration},
-      {"retract_speed", &MotionAxes::retract_speed, Quantity::kSpeed}};
+      {"retract_speed", &MotionAxes::retract_speed, Quantity::kSpeed},
+      {"robot_mass", &MotionAxes::robot_mass, Quantity::kMass},
+      {"drive_force", &MotionAxes::drive_force, Quantity::kForce}};
   for (const MotionAxis& a : kAxes)
     if (const auto it = motion_axes.find(a.name); it != motion_axes.end())
       m.*a.field = AxisArg(it->second, a.name, a.name, kind, random, QuantityOf(a.q));
@@ -430,7 +438,7 @@ void RegisterSweep(pb::module_& m) {
       "sweep(model, *, depth=None, decel=None, motion='decel', speed=None, detect_force=None, "
       "latency=None, brake=None, after='hold', retract_speed=None, params=None, axes=None, "
       "contact='bilateral', t_end=None, rtol=1e-6, random=0, seed=1, threads=0, "
-      "raise_on_failure=True) -> dict\n\n"
+      "raise_on_failure=True, robot_mass=None, drive_force=None, contact_law=None) -> dict\n\n"
       R"(Simulates a grid (or Monte Carlo samples) of scenarios, metrics only, on all
 cores (`hrimpact sweep`); the GIL is released while it runs, and Ctrl-C stops it
 (KeyboardInterrupt) within a fraction of a second.
@@ -440,6 +448,9 @@ step), a single value, or (lo, hi) / "A:B" with random=N.
   motion        "decel": depth [m] and decel [m/s^2] (both required);
                 "reactive": speed [m/s], detect_force [N], brake [m/s^2] (required),
                 latency [s] (default 0), after "hold" | "retract", retract_speed [m/s]
+  robot_mass    either motion: the robot effective mass m_R [kg] (a range or a value;
+                None: prescribed); drive_force [N] with it (default 0)
+  contact_law   "kelvin-voigt" | "hunt-crossley" (not a range); None: the params' 
                 (required by after="retract"); arguments of the other motion are refused
   params        values not swept: None, a parameter file path, or a dict name -> value
   axes          further swept parameters: dict name -> range (in the parameter's unit)

@@ -72,7 +72,7 @@ std::string Guarded(const std::string& request) {
 std::string SimulateImpl(const std::string& request) {
   const Request req = BuildRequest(ParseRequestSpec(ParseObject(request), kSimulateFields));
   const SimResult& res = RunRequest(req);
-  return MetricsJson(req.params.kind(), req.scenario, res, /*indent=*/-1);
+  return MetricsJson(req.params, req.scenario, res, /*indent=*/-1);
 }
 
 emscripten::val Samples() {

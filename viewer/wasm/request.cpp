@@ -107,6 +107,13 @@ Contact ContactField(const std::string& name) {
                   detail::ShownInMessage(name)));
 }
 
+ContactLaw ContactLawField(const std::string& name) {
+  if (const auto l = ParseContactLaw(name)) return *l;
+  throw InputError(
+      fmt::format("contact_law: unknown contact law '{}' (expected kelvin-voigt or hunt-crossley)",
+                  detail::ShownInMessage(name)));
+}
+
 SimData& SharedSimData() {
   static SimData ws;
   return ws;
@@ -160,6 +167,10 @@ RequestSpec ParseRequestSpec(const json& req, std::span<const std::string_view> 
   m.latency = QuantityField(req, "latency", Quantity::kTime);
   m.brake = QuantityField(req, "brake", Quantity::kAcceleration);
   m.retract_speed = QuantityField(req, "retract_speed", Quantity::kSpeed);
+  // The robot's body (docs/model.md §11): absent or null, a prescribed motion.
+  m.robot_mass = QuantityField(req, "robot_mass", Quantity::kMass);
+  m.drive_force = QuantityField(req, "drive_force", Quantity::kForce);
+  if (const auto law = StringField(req, "contact_law")) r.contact_law = ContactLawField(*law);
   r.scenario.t_end = QuantityField(req, "t_end", Quantity::kTime);
   r.dt = NumberField(req, "dt").value_or(r.dt);
   r.rtol = NumberField(req, "rtol").value_or(r.rtol);
@@ -183,7 +194,7 @@ Request BuildRequest(const RequestSpec& spec) {
   o.rtol = out.rtol;
   if (std::string why = detail::ValidateTolerances(o, detail::kMinMeetableRtol); !why.empty())
     throw InputError(why.rfind("rtol ", 0) == 0 ? "rtol: " + why.substr(5) : why);
-  out.params = ModelParams(kind);
+  out.params = ModelParams(kind, spec.contact_law.value_or(ContactLaw::kKelvinVoigt));
   for (const auto& [name, value] : spec.params) ApplyParam(out.params, name, value, "params");
   return out;
 }

@@ -31,27 +31,20 @@ inline constexpr std::array<std::string_view, 2> kMotions = {"decel", "reactive"
 
 /// The fields of each call, in the order of docs/viewer.md.
 inline constexpr std::string_view kSimulateFields[] = {
-    "model", "contact", "motion",        "depth", "decel", "speed", "detect_force", "latency",
-    "brake", "after",   "retract_speed", "t_end", "dt",    "rtol",  "params"};
-inline constexpr std::string_view kAssessFields[] = {"model",
-                                                     "contact",
-                                                     "motion",
-                                                     "depth",
-                                                     "decel",
-                                                     "speed",
-                                                     "detect_force",
-                                                     "latency",
-                                                     "brake",
-                                                     "after",
-                                                     "retract_speed",
-                                                     "t_end",
-                                                     "dt",
-                                                     "rtol",
-                                                     "params",
-                                                     "region",
-                                                     "site",
-                                                     "area",
-                                                     "allow_other_region",
+    "model",        "contact",     "motion", "depth", "decel",         "speed",
+    "detect_force", "latency",     "brake",  "after", "retract_speed", "robot_mass",
+    "drive_force",  "contact_law", "t_end",  "dt",    "rtol",          "params"};
+inline constexpr std::string_view kAssessFields[] = {"model",         "contact",
+                                                     "motion",        "depth",
+                                                     "decel",         "speed",
+                                                     "detect_force",  "latency",
+                                                     "brake",         "after",
+                                                     "retract_speed", "robot_mass",
+                                                     "drive_force",   "contact_law",
+                                                     "t_end",         "dt",
+                                                     "rtol",          "params",
+                                                     "region",        "site",
+                                                     "area",          "allow_other_region",
                                                      "energy"};
 inline constexpr std::string_view kSessionFields[] = {"model", "params", "contact", "haptic_scale",
                                                       "force_max"};
@@ -65,6 +58,8 @@ struct RequestSpec {
   std::vector<std::pair<std::string, double>> params;
   double dt = 1e-3;    ///< sample spacing [s]
   double rtol = 1e-8;  ///< relative tolerance (as simulate --rtol)
+  /// "contact_law": the tissue law of the parameters (absent: Kelvin–Voigt).
+  std::optional<ContactLaw> contact_law;
 };
 
 struct Request {
@@ -106,6 +101,9 @@ RequestSpec ParseRequestSpec(const nlohmann::json& req, std::span<const std::str
 ModelKind RequireModel(const std::optional<std::string>& name);
 /// "contact": bilateral / unilateral, else InputError.
 Contact ContactField(const std::string& name);
+
+/// "contact_law": kelvin-voigt / hunt-crossley, else InputError.
+ContactLaw ContactLawField(const std::string& name);
 
 /// The model's defaults overridden by the request's params {NAME: number}.
 ModelParams LoadParams(ModelKind kind, const nlohmann::json& req);
