@@ -58,8 +58,10 @@ add_executable(hrimpact_tests
   unit/models/params_test.cpp
   unit/models/pmla_test.cpp
   unit/report/plot_test.cpp
+  unit/report/report_robot_test.cpp
   unit/report/report_test.cpp
   unit/robot/robot_contact_test.cpp
+  unit/robot/robot_map_model_test.cpp
   unit/robot/robot_map_test.cpp
   unit/robot/robot_model_test.cpp
   unit/safety/assessment_test.cpp
