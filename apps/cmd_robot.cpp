@@ -29,9 +29,13 @@ namespace {
 
 using nlohmann::json;
 
-constexpr FieldFlag kRobotFields[] = {
-    {"tip", "--tip"},          {"offset", "--offset"},  {"q", "--q"}, {"direction", "--direction"},
-    {"grid", "--box/--steps"}, {"threads", "--threads"}};
+constexpr FieldFlag kRobotFields[] = {{"tip", "--tip"},
+                                      {"offset", "--offset"},
+                                      {"q", "--q"},
+                                      {"direction", "--direction"},
+                                      {"grid", "--box/--steps"},
+                                      {"threads", "--threads"},
+                                      {"drive_force", "--drive-force"}};
 
 // The parts of a comma-separated list.
 std::vector<std::string> SplitList(const std::string& text) {
@@ -230,10 +234,23 @@ void RunMap(const MapArgs& a) {
       throw InputError(
           fmt::format("{}: only with --model (the flags of the model-based limit)", f->get_name()));
   if (!a.model.empty()) {
+    if (!a.motion.robot_mass.empty())
+      throw InputError(
+          "--robot-mass: not used by robot map (the robot's mass is its m_u at each point)");
+    if (a.motion.after == "retract")
+      throw InputError(
+          "--after retract: not with robot map --model (the robot is a body of mass m_u at each "
+          "point, which holds after its stop)");
     MapModel m;
     m.params = a.Params();
-    LimitSetup(a.motion, a.decel, a.max_depth, a.min_speed, a.max_speed, a.contact,
+    // The drive force goes with m_u at each point; BuildRobotMap checks it as a body's.
+    MotionArgs motion = a.motion;
+    motion.drive_force.clear();
+    LimitSetup(motion, a.decel, a.max_depth, a.min_speed, a.max_speed, a.contact,
                a.t_end_flag->count() > 0 ? &a.t_end : nullptr, m.scenario, m.limit);
+    if (!a.motion.drive_force.empty())
+      m.scenario.robot.drive_force =
+          ParseQuantity(a.motion.drive_force, Quantity::kForce, "--drive-force");
     o.model = std::move(m);
   }
   const RobotModel robot = a.Robot();

@@ -9,6 +9,7 @@
 #include <limits>
 #include <thread>
 
+#include "args.hpp"
 #include "bind.hpp"
 #include "hrimpact/robot/map.hpp"
 #include "limit_args.hpp"
@@ -54,7 +55,16 @@ IsoData MapModelArgs(const std::optional<std::string>& model, const pb::kwargs& 
     return LoadIsoData(DefaultIsoData());
   }
   pb::dict limit_kw;
-  for (const auto& [k, v] : kw) limit_kw[k] = v;
+  std::optional<double> drive_force;  // goes with m_u at each point (BuildRobotMap checks it)
+  for (const auto& [k, v] : kw) {
+    const std::string_view name = KeyName(k);
+    if (name == "robot_mass")
+      throw InputError("robot_mass: not used by map() (the robot's mass is its m_u at each point)");
+    if (name == "drive_force")
+      drive_force = OptQuantity(v, name, Quantity::kForce);
+    else
+      limit_kw[k] = v;
+  }
   limit_kw["region"] = region;
   limit_kw["site"] = site;
   limit_kw["area"] = area ? pb::cast(*area) : pb::none();
@@ -62,6 +72,7 @@ IsoData MapModelArgs(const std::optional<std::string>& model, const pb::kwargs& 
   MapModel mm;
   mm.params = s.params;
   LimitArgs(s, mm.scenario, mm.limit);
+  if (drive_force) mm.scenario.robot.drive_force = *drive_force;
   o.model = std::move(mm);
   o.iso.allow_other_region = s.options.allow_other_region;
   return IsoArgs(s);
@@ -165,7 +176,7 @@ point in grid order (x fastest): x, y, z [m], reachable (bool), effective_mass [
 iso_speed [m/s] (NaN where unreachable); the GIL is released while it runs.
 With model ('pmla' or 'human') and limit()'s motion arguments (motion, decel, detect_force,
 latency, brake, after, retract_speed, contact, params, t_end, max_depth, min_speed,
-max_speed, allow_other_region), also model_speed [m/s]: the model's largest passing
+max_speed, drive_force, allow_other_region; not robot_mass: it is m_u), also model_speed [m/s]: the model's largest passing
 contact speed with the finite robot mass m_R = m_u at each point (NaN where none passes
 or unreachable), and model_bound (limit()'s bound: 'fail', 'invalid', 'range', 'none';
 None where unreachable).)");

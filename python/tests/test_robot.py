@@ -61,5 +61,11 @@ def test_map_with_a_model_equals_the_cli_and_limit():
     assert np.all(np.asarray(heavy["model_speed"]) < speeds)
     with pytest.raises(TypeError, match="need model="):
         hrimpact.robot.map(UR5E, **kw, motion="reactive")
+    with pytest.raises(hrimpact.InputError, match="robot_mass: not used by map"):
+        hrimpact.robot.map(UR5E, model="human", **kw, **limit, robot_mass=5)
+    pushed = hrimpact.robot.map(UR5E, model="human", **kw, **limit, drive_force=20)
+    assert np.all(np.asarray(pushed["model_speed"]) != speeds)
+    with pytest.raises(hrimpact.InputError, match="drive_force: must be finite"):
+        hrimpact.robot.map(UR5E, model="human", **kw, **limit, drive_force=-1)
     with pytest.raises(hrimpact.InputError, match="max_depth: not used by motion reactive"):
         hrimpact.robot.map(UR5E, model="pmla", **kw, **limit, max_depth=0.01)

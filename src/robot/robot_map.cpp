@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "hrimpact/core/error.hpp"
+#include "hrimpact/core/request.hpp"
 #include "hrimpact/core/units.hpp"
 #include "hrimpact/data/csv.hpp"
 #include "hrimpact/robot/map.hpp"
@@ -76,7 +77,7 @@ struct MapJob {
 LimitResult ModelLimit(const MapModel& m, const IsoData& iso, const AssessOptions& o, SimData& ws,
                        RobotMapPoint& p) {
   Scenario sc = m.scenario;
-  sc.robot.robot_mass = p.effective_mass;
+  sc.robot = WithRobotBody(m.scenario.robot, p.effective_mass, m.scenario.robot.drive_force);
   const LimitResult lr = sc.robot.kind == MotionKind::kReactive
                              ? LimitSpeed(m.params, sc, iso, o, m.limit, m.sim, ws)
                              : LimitDepth(m.params, sc, iso, o, m.limit, m.sim, ws);
@@ -164,6 +165,11 @@ RobotMap BuildRobotMap(const RobotModel& robot, const ContactPoint& contact, con
     RobotContact c(robot, contact);  // the contact's checks, before any thread starts
     const EffectiveMass m0 = c.Mass(o.seed, u);
     map.iso_mass = m0.iso_mass;
+    // The motion as a robot body (a finite mass; the seed's m_u, or 1 kg where it is
+    // unbounded): a motion that cannot be one (retract) or a bad drive_force fails here.
+    if (o.model)
+      (void)WithRobotBody(o.model->scenario.robot, m0.singular.empty() ? m0.effective_mass : 1.0,
+                          o.model->scenario.robot.drive_force);
   }
   const PermissibleSpeed v_iso =
       IsoSpeedForMass(region, o.iso.site, ContactType::kTransient, map.iso_mass, o.iso.area);

@@ -288,6 +288,20 @@ TEST(RobotCli, MapWithAModelIsTheLimitSearchWithEachPointsEffectiveMass) {
     // ISO's spring-mass speed with the same mass is another number: the column is the model's.
     EXPECT_GT(std::abs(*p.model_speed - p.iso_speed), 0.1);
   }
+  // The first reachable point is `hrimpact limit` with --robot-mass m_u (the CSV's 9 digits:
+  // the answer within the search's rel_tol).
+  for (const RobotMapPoint& p : map.points) {
+    if (!p.reachable) continue;
+    const testing::CliResult l = RunCli(fmt::format(
+        "limit --model pmla --motion reactive --detect-force 10 --brake 5 --max-speed 5 "
+        "--region lower-arm --robot-mass {:.9g} --json",
+        p.effective_mass));
+    ASSERT_EQ(l.code, 0) << l.err;
+    const json j = json::parse(l.out);
+    EXPECT_NEAR(j["speed"].get<double>(), *p.model_speed, 2e-3 * *p.model_speed);
+    EXPECT_EQ(j["bound"].get<std::string>(), p.model_bound);
+    break;
+  }
   // The model's flags need --model; the limit's refusals name the flag: exit 2, one line.
   for (const auto& [args, expected] : std::vector<std::pair<std::string, std::string>>{
            {"--motion reactive", "--motion: only with --model"},
@@ -296,7 +310,13 @@ TEST(RobotCli, MapWithAModelIsTheLimitSearchWithEachPointsEffectiveMass) {
            {"--model pmla --motion reactive --detect-force 10 --brake 5 --max-depth 3mm",
             "--max-depth: not used by --motion reactive"},
            {"--model pmla --decel 3 --region hand", "needs --allow-other-region"},
-           {"--model pmla", "--decel is required"}}) {
+           {"--model pmla", "--decel is required"},
+           {"--model pmla --decel 3 --robot-mass 5", "--robot-mass: not used by robot map"},
+           {"--model pmla --motion reactive --detect-force 10 --brake 5 --drive-force -1",
+            "--drive-force: must be finite and >= 0 N"},
+           {"--model pmla --motion reactive --detect-force 10 --brake 5 --after retract "
+            "--retract-speed 0.1",
+            "--after retract: not with robot map --model"}}) {
     const std::string bad = (Dir() / "bad_model.csv").string();
     const testing::CliResult b = RunCli(base + args + " --output " + bad);
     EXPECT_EQ(b.code, 2) << args << b.err;

@@ -42,7 +42,8 @@ struct MapGrid {
 struct MapModel {
   ModelParams params;
   /// The motion searched: decel (its deceleration; LimitDepth) or reactive (its detection,
-  /// latency and braking; LimitSpeed); its robot mass is set to m_u at each point.
+  /// latency and braking; LimitSpeed); its robot_mass is set to m_u at each point
+  /// (WithRobotBody: its drive_force is kept, checked as a robot body's before any point).
   Scenario scenario;
   LimitOptions limit;
   SimOptions sim;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "hrimpact/core/error.hpp"
+#include "hrimpact/core/request.hpp"
 #include "hrimpact/robot/map.hpp"
 #include "robot_urdfs.hpp"
 
@@ -205,6 +206,48 @@ TEST(RobotMapModel, TheThreadCountChangesNothingAndProgressCountsEveryPoint) {
   const RobotMap two = BuildRobotMap(Arm(), kTip, Iso(), o);
   EXPECT_EQ(RobotMapCsv(one), RobotMapCsv(two));
   EXPECT_EQ(last, 18u);
+}
+
+TEST(RobotMapModel, TheDriveForceGoesWithTheEffectiveMass) {
+  RobotMapOptions o = ArmLine();
+  o.model = Reactive();
+  // The human arm model, whose limit is the force limit (the PMLA's here: its geometry).
+  o.model->params = ModelParams(ModelKind::kHuman);
+  o.model->scenario.robot.drive_force = 20;  // the controller pushes until detection
+  const RobotMap map = BuildRobotMap(Arm(), kTip, Iso(), o);
+  RobotMapOptions coast = o;
+  coast.model->scenario.robot.drive_force = 0;
+  const RobotMap free = BuildRobotMap(Arm(), kTip, Iso(), coast);
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < map.points.size(); ++i) {
+    const RobotMapPoint& p = map.points[i];
+    if (!p.reachable) continue;
+    Scenario sc = o.model->scenario;
+    sc.robot = WithRobotBody(sc.robot, p.effective_mass, 20.0);
+    SimData ws;
+    AssessOptions ao;
+    ao.region = "lower-arm";
+    const LimitResult lr = LimitSpeed(o.model->params, sc, Iso(), ao, o.model->limit, {}, ws);
+    ASSERT_TRUE(lr.speed && p.model_speed);
+    EXPECT_DOUBLE_EQ(*p.model_speed, *lr.speed);
+    differ += *p.model_speed != *free.points[i].model_speed;
+  }
+  EXPECT_GT(differ, 0u);  // the force was handed over, not dropped
+}
+
+TEST(RobotMapModel, AMotionThatCannotBeABodyIsRefusedBeforeAnyPoint) {
+  RobotMapOptions o = ArmLine();
+  o.model = Reactive();
+  o.model->scenario.robot.reactive.after = AfterStop::kRetract;
+  o.model->scenario.robot.reactive.retract_speed = 0.1;
+  std::size_t calls = 0;
+  o.progress = [&](std::size_t, std::size_t) { ++calls; };
+  EXPECT_THROW(BuildRobotMap(Arm(), kTip, Iso(), o), InputError);
+  EXPECT_EQ(calls, 0u);
+  o = ArmLine();
+  o.model = Reactive();
+  o.model->scenario.robot.drive_force = -1;
+  EXPECT_THROW(BuildRobotMap(Arm(), kTip, Iso(), o), InputError);
 }
 
 TEST(RobotMapModel, AnErrorInAWorkerIsThrownToTheCaller) {
