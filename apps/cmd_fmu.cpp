@@ -75,6 +75,26 @@ void ApplyMotionFlags(const FmuArgs& a, FmuConfig& c) {
     throw InputError(
         fmt::format("--motion {}: a flag of another motion was given", FmuMotionName(c.motion)));
   RequireMotionFlags(a, c.motion);
+  // The robot's body (docs/model.md §11), checked as a request's.
+  if (given(a.m.robot_mass) || given(a.m.drive_force)) {
+    if (c.motion == FmuMotion::kDriven)
+      throw InputError(fmt::format(
+          "{}: a driven FMU's robot is its importer's, a prescribed motion (--motion decel or "
+          "reactive take a mass)",
+          given(a.m.robot_mass) ? "--robot-mass" : "--drive-force"));
+    MotionSpec body;
+    if (given(a.m.robot_mass))
+      body.robot_mass = ParseQuantity(a.m.robot_mass, Quantity::kMass, "--robot-mass");
+    if (given(a.m.drive_force))
+      body.drive_force = ParseQuantity(a.m.drive_force, Quantity::kForce, "--drive-force");
+    WithFlags(
+        [&] {
+          const RobotMotion m = WithRobotBody(c.Robot(), body.robot_mass, body.drive_force);
+          c.robot.robot_mass = m.robot_mass;
+          c.robot.drive_force = m.drive_force;
+        },
+        MotionFieldFlags());
+  }
 }
 
 }  // namespace
@@ -97,7 +117,12 @@ void RegisterFmu(CLI::App& app) {
        {"--brake", &a->m.brake, "reactive (required): braking deceleration [m/s^2]"},
        {"--after", &a->m.after, "reactive: hold (default) | retract"},
        {"--retract-speed", &a->m.retract_speed,
-        "reactive, with --after retract (required): retract speed [m/s]"}});
+        "reactive, with --after retract (required): retract speed [m/s]"},
+       {"--robot-mass", &a->m.robot_mass,
+        "decel, reactive (hold): robot effective mass m_R (10kg); adds the parameters "
+        "robot_mass and drive_force (default: a prescribed motion)"},
+       {"--drive-force", &a->m.drive_force,
+        "with --robot-mass: the controller's force before the reaction [N] (default 0)"}});
   AddRenderFlags(cmd, *a, "1e6");
   cmd->callback([a] {
     FmuConfig c;

@@ -11,6 +11,7 @@ add_executable(hrimpact_tests
   cli/fit_cli_test.cpp
   cli/fmu_archive_test.cpp
   cli/fmu_motion_test.cpp
+  cli/fmu_robot_mass_test.cpp
   cli/hardening_test.cpp
   cli/motion_verdict_cli_test.cpp
   cli/models_property_cli_test.cpp

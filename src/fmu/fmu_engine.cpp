@@ -10,6 +10,7 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <vector>
 
 #include "fmu/fmu_state.hpp"
@@ -30,6 +31,10 @@ RealtimeConfig SessionConfig(const FmuConfig& c) {
   // may go into one communication step (a master may take a single 0.5 s step).
   rc.max_steps_per_tick = SimOptions{}.max_steps;
   rc.motion = c.Robot();
+  // A built-in motion runs on the batch engine (AdvanceBuiltIn), which takes a robot with
+  // finite mass; the session, which does not, is then unused: it gets the motion without.
+  rc.motion.robot_mass = std::numeric_limits<double>::infinity();
+  rc.motion.drive_force = 0;
   return rc;
 }
 

@@ -133,6 +133,21 @@ void AddOutputs(const FmuConfig& c, std::vector<FmuVariable>& v) {
                      FmiType::kInteger));
 }
 
+// A robot with finite mass (docs/model.md §11): its mass and phase A's force. An FMU
+// built without a mass is prescribed and has neither (the importer cannot make a
+// prescribed FMU a body: its variables are fixed at build time).
+void AddRobotBody(const FmuConfig& c, std::vector<FmuVariable>& v) {
+  using namespace fmu;
+  if (!c.robot.finite_mass()) return;
+  v.push_back(
+      Bounded(Parameter(kRobotMass, "robot_mass", "kg",
+                        "robot effective mass m_R along the impact line", c.robot.robot_mass),
+              0, kMaxRobotMass));
+  v.push_back(Bounded(Parameter(kDriveForce, "drive_force", "N",
+                                "controller force before the reaction", c.robot.drive_force),
+                      0, kMaxDetectForce));
+}
+
 void AddMotion(const FmuConfig& c, std::vector<FmuVariable>& v) {
   using namespace fmu;
   if (c.motion == FmuMotion::kDriven) {
@@ -153,6 +168,7 @@ void AddMotion(const FmuConfig& c, std::vector<FmuVariable>& v) {
         Bounded(Parameter(kDepth, "depth", "m", "stop depth h", c.robot.depth), 0, kMaxStopDepth));
     v.push_back(Bounded(Parameter(kDecel, "decel", "m/s^2", "deceleration a", c.robot.decel),
                         kMinDeceleration, kMaxDeceleration));
+    AddRobotBody(c, v);
     return;
   }
   const ReactiveParams& r = c.robot.reactive;
@@ -169,6 +185,7 @@ void AddMotion(const FmuConfig& c, std::vector<FmuVariable>& v) {
   v.push_back(
       Bounded(Parameter(kRetractSpeed, "retract_speed", "m/s", "retract speed", r.retract_speed), 0,
               kMaxSpeed));
+  AddRobotBody(c, v);
 }
 
 std::string Xml(std::string_view s) { return detail::EscapeMarkup(s); }

@@ -23,6 +23,7 @@ namespace {
 double* Member(FmuConfig& c, unsigned vr) {
   using namespace fmu;
   const bool decel = c.motion == FmuMotion::kDecel, reactive = c.motion == FmuMotion::kReactive;
+  const bool driven = c.motion == FmuMotion::kDriven;
   switch (vr) {
     case kHapticScale:
       return &c.haptic_scale;
@@ -44,6 +45,10 @@ double* Member(FmuConfig& c, unsigned vr) {
       return reactive ? &c.robot.reactive.brake : nullptr;
     case kRetractSpeed:
       return reactive ? &c.robot.reactive.retract_speed : nullptr;
+    case kRobotMass:  // only a built-in motion built with a mass has them (AddRobotBody)
+      return !driven && c.robot.finite_mass() ? &c.robot.robot_mass : nullptr;
+    case kDriveForce:
+      return !driven && c.robot.finite_mass() ? &c.robot.drive_force : nullptr;
     default:
       return nullptr;
   }
@@ -122,7 +127,8 @@ std::string FmuConfig::Validate() const {
     double x = 0;
     FmuGetParameter(*this, v.vr, x);
     if (std::string e = FmuCheckValue(v, x); !e.empty()) return "parameter " + e;
-    const bool may_be_zero = v.vr == fmu::kLatency || v.type == FmiType::kInteger;
+    const bool may_be_zero =
+        v.vr == fmu::kLatency || v.vr == fmu::kDriveForce || v.type == FmiType::kInteger;
     if (may_be_zero ? x < 0 : x <= 0)
       return fmt::format("parameter {} = {:g} must be {} 0", v.name, x, may_be_zero ? ">=" : ">");
   }
@@ -169,6 +175,9 @@ FmuConfig LoadFmuResources(const std::string& dir) {
   FmuConfig c;
   c.motion = *motion;
   c.params = LoadParamFile((std::filesystem::path(dir) / kParamsFile).string(), *model).params;
+  // An FMU built with a robot mass has its variables (AddRobotBody): read it first.
+  if (const auto mass = t["robot_mass"].value<double>(); mass && *motion != FmuMotion::kDriven)
+    c.robot.robot_mass = *mass;
   const std::vector<FmuVariable> vars = FmuVariables(c);
   for (const auto& [key, node] : t) {
     if (key == "model" || key == "motion") continue;

@@ -41,6 +41,9 @@ enum Vr : unsigned {
   kBrake = 313,
   kAfter = 314,  ///< Integer
   kRetractSpeed = 315,
+  // a built-in motion's robot body (docs/model.md §11): only in an FMU built with a mass
+  kRobotMass = 320,
+  kDriveForce = 321,
 };
 
 }  // namespace hrimpact::fmu

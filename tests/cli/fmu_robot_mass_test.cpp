@@ -1,0 +1,61 @@
+// The FMU of a robot with finite mass (`hrimpact fmu --robot-mass`, docs/fmu.md): its
+// parameters robot_mass and drive_force, co-simulated through the test importer against
+// `hrimpact simulate` with the same mass, and absent from a prescribed FMU.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "cli_support.hpp"
+#include "fmu_importer.hpp"
+
+namespace hrimpact {
+namespace {
+
+using testing::ExpectRel;
+using testing::UnpackedFmu;
+
+const std::string kReaction =
+    "--model pmla --motion reactive --speed 0.3 --detect-force 50 --latency 10ms --brake 5";
+
+nlohmann::json Simulated(const std::string& body) {
+  const testing::CliResult r =
+      testing::RunCli("simulate " + kReaction + " " + body + " --t-end 0.5 --metrics-json");
+  EXPECT_EQ(r.code, 0) << r.err;
+  return r.code == 0 ? nlohmann::json::parse(r.out) : nlohmann::json::object();
+}
+
+TEST(FmuRobotMass, CoSimulationEqualsTheCli) {
+  UnpackedFmu f = UnpackedFmu::Make("robot_mass", kReaction + " --robot-mass 10kg");
+  ASSERT_TRUE(f.vr.count("robot_mass") && f.vr.count("drive_force"));
+  // The mass it was built with, then another set by the importer, each as the CLI's.
+  for (const auto& [params, flags] :
+       {std::pair{std::vector<std::pair<std::string, double>>{}, std::string("--robot-mass 10")},
+        {{{"robot_mass", 20.0}, {"drive_force", 15.0}}, "--robot-mass 20 --drive-force 15"}}) {
+    SCOPED_TRACE(flags);
+    const nlohmann::json ref = Simulated(flags);
+    for (double h : {1e-3, 1e-2}) {
+      const testing::CoSimRun r = testing::RunCoSim(f, h, 0.5, params);
+      ExpectRel(r.peak_force, ref["peak_force"].get<double>(), 1e-9, "peak force");
+      ExpectRel(r.max_disp, ref["max_disp"].get<double>(), 1e-9, "max disp");
+      ExpectRel(r.final_force, ref["final_force"].get<double>(), 1e-9, "final force");
+    }
+  }
+  // An importer's mass <= 0 is refused naming the parameter.
+  fmi2Component c = f.Instantiate("bad");
+  ASSERT_NE(c, nullptr);
+  EXPECT_NE(f.SetReal(c, "robot_mass", -1), fmi2OK);
+  f.fmi2FreeInstance(c);
+  // A prescribed FMU has no such parameter; a driven one refuses the flag.
+  UnpackedFmu p = UnpackedFmu::Make("prescribed", kReaction);
+  EXPECT_FALSE(p.vr.count("robot_mass"));
+  const testing::CliResult d =
+      testing::RunCli("fmu --model pmla --motion driven --robot-mass 10 --out " +
+                      (testing::TempDir("fmu_driven_mass") / "d.fmu").string());
+  EXPECT_EQ(d.code, 2);
+  EXPECT_NE(d.err.find("--robot-mass: a driven FMU's robot is its importer's"), std::string::npos)
+      << d.err;
+}
+
+}  // namespace
+}  // namespace hrimpact
