@@ -154,6 +154,7 @@ add_executable(hrimpact_cli
   apps/fit_json.cpp
   apps/main.cpp
   apps/motion_flags.cpp
+  apps/robot_flags.cpp
   apps/rt_timing.cpp
   apps/signals.cpp
   apps/sweep_dist.cpp

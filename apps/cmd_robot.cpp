@@ -23,6 +23,7 @@
 #include "hrimpact/robot/robot.hpp"
 #include "hrimpact/safety/assessment.hpp"
 #include "motion_flags.hpp"
+#include "robot_flags.hpp"
 
 namespace hrimpact::cli {
 namespace {
@@ -36,59 +37,6 @@ constexpr FieldFlag kRobotFields[] = {{"tip", "--tip"},
                                       {"grid", "--box/--steps"},
                                       {"threads", "--threads"},
                                       {"drive_force", "--drive-force"}};
-
-// The parts of a comma-separated list.
-std::vector<std::string> SplitList(const std::string& text) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = text.find(',', start);
-    out.push_back(text.substr(start, comma - start));
-    if (comma == std::string::npos) return out;
-    start = comma + 1;
-  }
-}
-
-Vec3 ParseVec3(const std::string& text, const std::string& flag, Quantity q) {
-  const std::vector<std::string> parts = SplitList(text);
-  if (parts.size() != 3)
-    throw InputError(
-        fmt::format("{}: expected three comma-separated numbers X,Y,Z (got '{}')", flag, text));
-  Vec3 v{};
-  for (int i = 0; i < 3; ++i)
-    v[i] = ParseQuantity(parts[i], q, fmt::format("{} ({})", flag, "xyz"[i]));
-  return v;
-}
-
-Vec3 ParseDirection(const std::string& text) {
-  const std::vector<std::string> parts = SplitList(text);
-  if (parts.size() != 3)
-    throw InputError(fmt::format(
-        "--direction: expected three comma-separated numbers UX,UY,UZ (got '{}')", text));
-  Vec3 v{};
-  for (int i = 0; i < 3; ++i)
-    v[i] = ParseNumber(parts[i], fmt::format("--direction ({})", "xyz"[i]));
-  return UnitDirection(v, "--direction");
-}
-
-// --q: one position per moving joint in file order, an angle (rad, or deg with the unit) for
-// a revolute or continuous joint, a length for a prismatic one.
-std::vector<double> ParseJointPositions(const std::string& text, const RobotModel& robot,
-                                        const std::string& flag) {
-  const std::vector<std::string> parts = SplitList(text);
-  std::vector<double> q;
-  if (parts.size() != robot.dof()) {
-    q.assign(parts.size(), 0.0);
-    CheckJointPositions(q, robot);  // the message listing the joints
-  }
-  for (std::size_t i = 0; i < parts.size(); ++i) {
-    const RobotJoint& j = robot.joints()[i];
-    q.push_back(ParseQuantity(
-        parts[i], j.kind == RobotJointKind::kPrismatic ? Quantity::kLength : Quantity::kAngle,
-        fmt::format("{} (joint {}, '{}')", flag, i + 1, j.name)));
-  }
-  return q;
-}
 
 // The robot and contact flags of robot mass and robot map.
 struct RobotArgs : IsoFlags {

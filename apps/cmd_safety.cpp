@@ -17,6 +17,7 @@
 #include "hrimpact/core/units.hpp"
 #include "hrimpact/safety/assessment.hpp"
 #include "motion_flags.hpp"
+#include "robot_flags.hpp"
 #include "util/json_null.hpp"
 
 namespace hrimpact::cli {
@@ -32,6 +33,7 @@ std::string Pct(double margin) { return fmt::format("{:+.1f} %", margin); }
 struct ModelArgs : ModelFlags, IsoFlags {
   std::string decel;
   MotionArgs motion;
+  UrdfMassArgs urdf_mass;  // --urdf ...: the robot mass as the robot's m_u(q)
   std::string t_end;
   const CLI::Option* t_end_flag = nullptr;
   bool json = false, allow_other_region = false, fail_exit = false, allow_extrapolation = false;
@@ -50,6 +52,7 @@ void AddJudgedFlags(CLI::App* cmd, ModelArgs& a) {
   AddModelFlags(cmd, a);
   cmd->add_option("--decel", a.decel, "decel: deceleration a after contact [m/s^2]");
   AddMotionFlags(cmd, a.motion);
+  AddUrdfMassFlags(cmd, a.urdf_mass);
   AddIsoFlags(cmd, a, "ISO/TS 15066 body region (see `hrimpact iso regions`)", true);
   a.t_end_flag = cmd->add_option("--t-end", a.t_end,
                                  "end time [s] (default: the robot's stop + 0.5 s settling, at "
@@ -515,7 +518,12 @@ void RegisterSafety(CLI::App& app) {
     auto a = std::make_shared<AssessArgs>();
     AddJudgedFlags(cmd, *a);
     AddDepthSpeedFlags(cmd, a->depth, a->motion);
-    cmd->callback([a] { WithFlags([&] { RunAssess(*a); }); });
+    cmd->callback([a] {
+      WithFlags([&] {
+        ApplyUrdfMass(a->urdf_mass, a->motion);
+        RunAssess(*a);
+      });
+    });
   }
   {
     auto* cmd = app.add_subcommand(
@@ -532,7 +540,12 @@ void RegisterSafety(CLI::App& app) {
     cmd->add_option("--min-speed", a->min_speed,
                     "reactive: lower end of the speed search (default: the validated domain's, "
                     "0.10 m/s PMLA, 0.14 m/s human arm)");
-    cmd->callback([a] { WithFlags([&] { RunLimit(*a); }); });
+    cmd->callback([a] {
+      WithFlags([&] {
+        ApplyUrdfMass(a->urdf_mass, a->motion);
+        RunLimit(*a);
+      });
+    });
   }
 }
 

@@ -23,6 +23,7 @@
 #include "hrimpact/safety/iso.hpp"
 #include "hrimpact/sweep/sweep.hpp"
 #include "motion_flags.hpp"
+#include "robot_flags.hpp"
 #include "sweep_dist.hpp"
 #include "sweep_parts.hpp"
 
@@ -34,7 +35,8 @@ constexpr FieldFlag kSweepPlanFlags[] = {{"random", "--random"}};
 
 struct SweepArgs : IsoFlags {
   std::string model, depth, decel, params, contact = "bilateral", output = "-";
-  MotionArgs motion;  // --motion and the reactive inputs (each a value or a range)
+  MotionArgs motion;       // --motion and the reactive inputs (each a value or a range)
+  UrdfMassArgs urdf_mass;  // --urdf ...: the robot mass as the robot's m_u(q)
   std::vector<std::string> sets;
   int threads = 0;
   std::uint64_t random = 0;
@@ -311,6 +313,7 @@ void RegisterSweep(CLI::App& app) {
   auto a = std::make_shared<SweepArgs>();
   cmd->add_option("--model", a->model, "pmla | human")->required();
   AddMotionAxisFlags(cmd, a->depth, a->decel, a->motion);
+  AddUrdfMassFlags(cmd, a->urdf_mass);
   cmd->add_option(
       "--set", a->sets,
       "sweep a parameter NAME=A:B:STEP (repeatable, cartesian grid), or fix NAME=VALUE");
@@ -340,7 +343,12 @@ void RegisterSweep(CLI::App& app) {
               false);
   cmd->add_flag("--allow-other-region", a->allow_other_region,
                 "judge a region other than lower-arm with the forearm models");
-  cmd->callback([a] { WithFlags([&] { RunSweepCommand(*a); }); });
+  cmd->callback([a] {
+    WithFlags([&] {
+      ApplyUrdfMass(a->urdf_mass, a->motion);
+      RunSweepCommand(*a);
+    });
+  });
 }
 
 }  // namespace hrimpact::cli

@@ -326,5 +326,54 @@ TEST(RobotCli, MapWithAModelIsTheLimitSearchWithEachPointsEffectiveMass) {
   }
 }
 
+// assess, limit and sweep with --urdf ... take the robot's m_u(q) as their --robot-mass: the
+// same output as with --robot-mass set to robot mass's m_u; bad combinations exit 2.
+TEST(RobotCli, UrdfFlagsSetTheRobotMassToTheEffectiveMass) {
+  const std::string urdf = fs::path(HRIMPACT_SOURCE_DIR) / "data" / "robots" / "ur5e.urdf";
+  const std::string robot = "--urdf " + urdf +
+                            " --tip tool0 --offset 0,0,0.05 --q 0,-90deg,90deg,-90deg,-90deg,0 "
+                            "--direction 0,0,-1 --payload 1";
+  const testing::CliResult m = RunCli("robot mass " + robot + " --json");
+  ASSERT_EQ(m.code, 0) << m.err;
+  const double mu = json::parse(m.out)["effective_mass"].get<double>();
+  EXPECT_NEAR(mu, 4.0672, 1e-4);  // docs/robot.md's example
+  const std::string mass = fmt::format("--robot-mass {:.17g}", mu);
+  const std::string cmds[] = {
+      "assess --model pmla --depth 20mm --decel 3 --region lower-arm --json",
+      "limit --model human --motion reactive --detect-force 10 --brake 5 --max-speed 5 "
+      "--region lower-arm --json",
+      "sweep --model pmla --depth 10mm:20mm:10mm --decel 3 --quiet"};
+  for (const std::string& c : cmds) {
+    const testing::CliResult with_urdf = RunCli(c + " " + robot);
+    const testing::CliResult with_mass = RunCli(c + " " + mass);
+    ASSERT_EQ(with_urdf.code, 0) << c << "\n" << with_urdf.err;
+    ASSERT_EQ(with_mass.code, 0) << c << "\n" << with_mass.err;
+    EXPECT_EQ(with_urdf.out, with_mass.out) << c;
+    // It is a finite robot mass: not the prescribed motion's answer.
+    const testing::CliResult prescribed = RunCli(c);
+    EXPECT_NE(prescribed.out, with_urdf.out) << c;
+  }
+  const std::string base = "assess --model pmla --depth 20mm --decel 3 --region lower-arm ";
+  for (const auto& [args, expected] : std::vector<std::pair<std::string, std::string>>{
+           {robot + " --robot-mass 5", "--urdf, --robot-mass: give the robot's mass either way"},
+           {"--tip tool0", "--tip: only with --urdf"},
+           {"--payload 1", "--payload: only with --urdf"},
+           {"--urdf " + urdf + " --q 0,0,0,0,0,0 --direction 0,0,1", "--tip: required by --urdf"},
+           {"--urdf " + urdf + " --tip tool0 --direction 0,0,1", "--q: required by --urdf"},
+           {"--urdf " + urdf + " --tip tool0 --q 0,0 --direction 0,0,1",
+            "--q: " + urdf + " has 6 moving joints"},
+           {"--urdf " + urdf + " --tip hand --q 0,0,0,0,0,0 --direction 0,0,1",
+            "--tip: unknown link 'hand'"},
+           {"--urdf " + urdf + " --tip tool0 --q 0,0,0,0,0,0 --direction 0,0", "--direction: "},
+           {"--urdf " + (Dir() / "none.urdf").string() + " --tip a --q 0 --direction 0,0,1",
+            "none.urdf: no such file"}}) {
+    const testing::CliResult b = RunCli(base + args);
+    EXPECT_EQ(b.code, 2) << args << b.err;
+    EXPECT_NE(b.err.find(expected), std::string::npos) << args << ": " << b.err;
+    EXPECT_EQ(std::count(b.err.begin(), b.err.end(), '\n'), 1) << b.err;
+    EXPECT_EQ(b.out, "") << args;
+  }
+}
+
 }  // namespace
 }  // namespace hrimpact
