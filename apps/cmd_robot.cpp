@@ -22,68 +22,21 @@
 #include "hrimpact/robot/robot.hpp"
 #include "hrimpact/safety/assessment.hpp"
 #include "hrimpact/util/error.hpp"
+#include "motion_flags.hpp"
+#include "robot_flags.hpp"
 
 namespace hrimpact::cli {
 namespace {
 
 using nlohmann::json;
 
-constexpr FieldFlag kRobotFields[] = {
-    {"tip", "--tip"},          {"offset", "--offset"},  {"q", "--q"}, {"direction", "--direction"},
-    {"grid", "--box/--steps"}, {"threads", "--threads"}};
-
-// The parts of a comma-separated list.
-std::vector<std::string> SplitList(const std::string& text) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = text.find(',', start);
-    out.push_back(text.substr(start, comma - start));
-    if (comma == std::string::npos) return out;
-    start = comma + 1;
-  }
-}
-
-Vec3 ParseVec3(const std::string& text, const std::string& flag, Quantity q) {
-  const std::vector<std::string> parts = SplitList(text);
-  if (parts.size() != 3)
-    throw InputError(
-        fmt::format("{}: expected three comma-separated numbers X,Y,Z (got '{}')", flag, text));
-  Vec3 v{};
-  for (int i = 0; i < 3; ++i)
-    v[i] = ParseQuantity(parts[i], q, fmt::format("{} ({})", flag, "xyz"[i]));
-  return v;
-}
-
-Vec3 ParseDirection(const std::string& text) {
-  const std::vector<std::string> parts = SplitList(text);
-  if (parts.size() != 3)
-    throw InputError(fmt::format(
-        "--direction: expected three comma-separated numbers UX,UY,UZ (got '{}')", text));
-  Vec3 v{};
-  for (int i = 0; i < 3; ++i)
-    v[i] = ParseNumber(parts[i], fmt::format("--direction ({})", "xyz"[i]));
-  return UnitDirection(v, "--direction");
-}
-
-// --q: one position per moving joint in file order, an angle (rad, or deg with the unit) for
-// a revolute or continuous joint, a length for a prismatic one.
-std::vector<double> ParseJointPositions(const std::string& text, const RobotModel& robot,
-                                        const std::string& flag) {
-  const std::vector<std::string> parts = SplitList(text);
-  std::vector<double> q;
-  if (parts.size() != robot.dof()) {
-    q.assign(parts.size(), 0.0);
-    CheckJointPositions(q, robot);  // the message listing the joints
-  }
-  for (std::size_t i = 0; i < parts.size(); ++i) {
-    const RobotJoint& j = robot.joints()[i];
-    q.push_back(ParseQuantity(
-        parts[i], j.kind == RobotJointKind::kPrismatic ? Quantity::kLength : Quantity::kAngle,
-        fmt::format("{} (joint {}, '{}')", flag, i + 1, j.name)));
-  }
-  return q;
-}
+constexpr FieldFlag kRobotFields[] = {{"tip", "--tip"},
+                                      {"offset", "--offset"},
+                                      {"q", "--q"},
+                                      {"direction", "--direction"},
+                                      {"grid", "--box/--steps"},
+                                      {"threads", "--threads"},
+                                      {"drive_force", "--drive-force"}};
 
 // The robot and contact flags of robot mass and robot map.
 struct RobotArgs : IsoFlags {
@@ -179,10 +132,14 @@ void RunMass(const MassArgs& a) {
 }
 
 // ------------------------------------------------------------------------------ robot map
-struct MapArgs : RobotArgs {
+struct MapArgs : RobotArgs, ModelFlags {
   std::string seed, box, steps, orientation = "keep", output = "-", figure;
+  std::string decel, max_depth, min_speed, max_speed, t_end;
+  MotionArgs motion;
+  const CLI::Option* t_end_flag = nullptr;
+  std::vector<const CLI::Option*> model_only;  ///< the flags of the model-based limit
   int threads = 0;
-  bool quiet = false;
+  bool quiet = false, allow_other_region = false;
 };
 
 MapGrid ParseGrid(const std::string& box, const std::string& steps) {
@@ -216,9 +173,34 @@ void RunMap(const MapArgs& a) {
   o.iso.region = a.Region();
   o.iso.site = a.site;
   o.iso.area = ParseArea(a.area);
+  o.iso.allow_other_region = a.allow_other_region;
   if (a.threads < 0) throw InputError(fmt::format("--threads: must be >= 1 (got {})", a.threads));
   o.threads = a.threads > 0 ? a.threads
                             : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  for (const CLI::Option* f : a.model_only)
+    if (a.model.empty() && f->count() > 0)
+      throw InputError(
+          fmt::format("{}: only with --model (the flags of the model-based limit)", f->get_name()));
+  if (!a.model.empty()) {
+    if (!a.motion.robot_mass.empty())
+      throw InputError(
+          "--robot-mass: not used by robot map (the robot's mass is its m_u at each point)");
+    if (a.motion.after == "retract")
+      throw InputError(
+          "--after retract: not with robot map --model (the robot is a body of mass m_u at each "
+          "point, which holds after its stop)");
+    MapModel m;
+    m.params = a.Params();
+    // The drive force goes with m_u at each point; BuildRobotMap checks it as a body's.
+    MotionArgs motion = a.motion;
+    motion.drive_force.clear();
+    LimitSetup(motion, a.decel, a.max_depth, a.min_speed, a.max_speed, a.contact,
+               a.t_end_flag->count() > 0 ? &a.t_end : nullptr, m.scenario, m.limit);
+    if (!a.motion.drive_force.empty())
+      m.scenario.robot.drive_force =
+          ParseQuantity(a.motion.drive_force, Quantity::kForce, "--drive-force");
+    o.model = std::move(m);
+  }
   const RobotModel robot = a.Robot();
   o.seed = ParseJointPositions(a.seed, robot, "--seed");
   const ContactPoint contact = a.Contact();
@@ -227,12 +209,20 @@ void RunMap(const MapArgs& a) {
   if (!a.quiet)
     o.progress = ProgressPrinter(std::chrono::steady_clock::now(), "robot map", "points");
   const RobotMap map = BuildRobotMap(robot, contact, iso, o);
+  std::size_t failed = 0;
+  for (const auto& p : map.points) failed += p.reachable && p.model_status != SimStatus::kOk;
+  if (failed > 0)
+    throw CliExit(3, fmt::format("robot map: the limit search failed at {} point{}", failed,
+                                 failed == 1 ? "" : "s"));
   if (map.reachable == 0)
     throw CliExit(
         3, fmt::format("robot map: no point of the grid is reachable from --seed {}", a.seed));
   if (!a.figure.empty()) {
     std::filesystem::create_directories(a.figure);
-    plot::Render(report::RobotMapFigure(map, "robot_map", report::RobotMapTitle(map)), a.figure);
+    const std::string title = report::RobotMapTitle(map);
+    plot::Render(report::RobotMapFigure(map, "robot_map", title), a.figure);
+    if (!map.model.empty())  // ISO's speed with m_u beside the model's limit
+      plot::Render(report::RobotMapFigure(map, "robot_map_iso", title, true), a.figure);
   }
   csv.Write(RobotMapCsv(map));
   csv.Commit();
@@ -278,11 +268,33 @@ void RegisterRobot(CLI::App& app) {
          {"--threads", &a->threads, "worker threads (default: all cores)"},
          {"--output", &a->output, "CSV file (written atomically), or - for stdout (default)"},
          {"--figure", &a->figure,
-          "folder for the heat map robot_map.{svg,png,dat,gp} (created if missing)"},
+          "folder for the heat map robot_map.{svg,png,dat,gp} (created if missing; with "
+          "--model: the model's limit, and ISO's speed as robot_map_iso)"},
          {"--quiet", &a->quiet, "no progress on stderr"}});
     cmd->get_option("--seed")->required();
     cmd->get_option("--box")->required();
     cmd->get_option("--steps")->required();
+    // The model-based limit: limit's flags. Every option added from here on needs --model.
+    const std::size_t before = cmd->get_options().size();
+    AddModelFlags(cmd, *a);
+    cmd->get_option("--model")->required(false)->description(
+        "pmla | human: add the model's largest passing contact speed with m_R = m_u");
+    cmd->add_option("--decel", a->decel, "decel: deceleration a after contact [m/s^2]");
+    AddMotionFlags(cmd, a->motion);
+    cmd->add_option("--max-depth", a->max_depth,
+                    "decel: upper end of the search (default: the validated 30 mm)");
+    cmd->add_option("--min-speed", a->min_speed,
+                    "reactive: lower end of the speed search (default: the validated domain's)");
+    cmd->add_option("--max-speed", a->max_speed,
+                    "decel: upper end as a contact speed V [m/s] instead, h = V^2/(2a); "
+                    "reactive: upper end of the speed search (default: the validated 0.55 m/s)");
+    a->t_end_flag = cmd->add_option("--t-end", a->t_end,
+                                    "end time [s] (default: each candidate's settled window)");
+    cmd->add_flag("--allow-other-region", a->allow_other_region,
+                  "judge a region other than lower-arm with the forearm models");
+    const std::vector<CLI::Option*> all = cmd->get_options();
+    for (std::size_t i = before; i < all.size(); ++i)
+      if (all[i]->get_name() != "--model") a->model_only.push_back(all[i]);
     cmd->callback([a] { WithFlags([&] { RunMap(*a); }, kRobotFields); });
   }
 }

@@ -34,7 +34,7 @@ volatile std::sig_atomic_t g_signal = 0;
 extern "C" void OnStopSignal(int sig) { g_signal = sig; }
 
 struct RtArgs : ModelFlags, RenderFlags {
-  std::string udp, method;
+  std::string udp, method, robot_mass;
 };
 
 std::string Header(ModelKind kind) {
@@ -257,6 +257,9 @@ void RegisterRt(CLI::App& app) {
   AddRenderFlags(cmd, *a, "none");
   AddMethodFlag(cmd, a->method);
   cmd->add_option("--udp", a->udp, "HOST:PORT: one datagram per tick, replied to the sender");
+  // Taken to be refused by the session's own check (its robot is driven, prescribed),
+  // rather than as an unknown flag.
+  cmd->add_option("--robot-mass", a->robot_mass, "not available: the driven robot is prescribed");
   cmd->callback([a] {
     const ModelKind kind = a->Kind();
     RealtimeConfig cfg;
@@ -264,6 +267,10 @@ void RegisterRt(CLI::App& app) {
     cfg.contact = a->ContactLaw();
     ApplyRenderFlags(*a, cfg.haptic_scale, cfg.force_max, cfg.options.rtol);
     ApplyMethodFlag(a->method, cfg.options.method);
+    if (!a->robot_mass.empty()) {
+      cfg.motion.robot_mass = ParseQuantity(a->robot_mass, Quantity::kMass, "--robot-mass");
+      WithFlags([&] { RealtimeSession{cfg}; });
+    }
     if (!a->udp.empty()) {
       std::string host;
       UdpPort(a->udp, host);  // bad input before anything is written

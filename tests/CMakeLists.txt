@@ -11,10 +11,12 @@ add_executable(hrimpact_tests
   cli/fit_cli_test.cpp
   cli/fmu_archive_test.cpp
   cli/fmu_motion_test.cpp
+  cli/fmu_robot_mass_test.cpp
   cli/hardening_test.cpp
   cli/motion_verdict_cli_test.cpp
   cli/models_property_cli_test.cpp
   cli/report_cli_test.cpp
+  cli/robot_mass_cli_test.cpp
   cli/rt_cli_test.cpp
   cli/rt_framing_test.cpp
   cli/safety_cli_test.cpp
@@ -58,8 +60,10 @@ add_executable(hrimpact_tests
   unit/models/params_test.cpp
   unit/models/pmla_test.cpp
   unit/report/plot_test.cpp
+  unit/report/report_robot_test.cpp
   unit/report/report_test.cpp
   unit/robot/robot_contact_test.cpp
+  unit/robot/robot_map_model_test.cpp
   unit/robot/robot_map_test.cpp
   unit/robot/robot_model_test.cpp
   unit/safety/assessment_test.cpp

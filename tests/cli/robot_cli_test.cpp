@@ -12,6 +12,7 @@
 #include "../unit/robot/robot_urdfs.hpp"
 #include "cli_support.hpp"
 #include "hrimpact/robot/map.hpp"
+#include "hrimpact/safety/assessment.hpp"
 
 namespace hrimpact {
 namespace {
@@ -243,6 +244,134 @@ TEST(RobotCli, MapWritesTheCsvAndTheHeatMapAndTheReportReadsIt) {
     EXPECT_NE(b.err.find(expected), std::string::npos) << b.err;
     EXPECT_EQ(std::count(b.err.begin(), b.err.end(), '\n'), 1) << b.err;
     EXPECT_FALSE(fs::exists(bad));
+  }
+}
+
+// robot map --model: each reachable point's model_speed is the library's limit search with the
+// finite robot mass m_R = m_u of its row (limit's own search, rel_tol 1e-3).
+TEST(RobotCli, MapWithAModelIsTheLimitSearchWithEachPointsEffectiveMass) {
+  const std::string csv = (Dir() / "model_map.csv").string();
+  const std::string urdf = fs::path(HRIMPACT_SOURCE_DIR) / "data" / "robots" / "ur5e.urdf";
+  const std::string base = "robot map --urdf " + urdf +
+                           " --tip tool0 --offset 0,0,0.05 --payload 1 --seed "
+                           "0,-90deg,90deg,-90deg,-90deg,0 --box -0.9,-0.1333,-0.1:-0.1,-0.1333,"
+                           "0.8 --steps 3,1,3 --direction 0,0,-1 ";
+  const testing::CliResult r =
+      RunCli(base +
+             "--model pmla --motion reactive --detect-force 10 --brake 5 --max-speed 5 "
+             "--threads 2 --output " +
+             csv);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("points (100.0 %)"), std::string::npos) << r.err;
+  const std::string text = testing::Slurp(csv);
+  EXPECT_NE(text.find(" model=pmla motion=reactive search=0.1:5 extrapolated=1\n"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("iso_speed,model_speed,model_bound,shoulder_pan_joint"), std::string::npos);
+  const RobotMap map = ParseRobotMapCsv(text, csv);
+  ASSERT_GT(map.reachable, 4u);
+  const IsoData iso = LoadIsoData(DefaultIsoDataPath());
+  for (const RobotMapPoint& p : map.points) {
+    if (!p.reachable) continue;
+    Scenario sc;
+    sc.robot = RobotMotion::Reactive({.speed = 1, .detect_force = 10, .brake = 5});
+    sc.robot.robot_mass = p.effective_mass;
+    LimitOptions lim;
+    lim.settled_window = true;
+    lim.max_speed = 5;
+    AssessOptions o;
+    o.region = "lower-arm";
+    SimData ws;
+    const LimitResult lr = LimitSpeed(ModelParams(ModelKind::kPmla), sc, iso, o, lim, {}, ws);
+    ASSERT_TRUE(lr.speed && p.model_speed);
+    EXPECT_NEAR(*p.model_speed, *lr.speed, 1e-3 * *lr.speed) << p.effective_mass;
+    // ISO's spring-mass speed with the same mass is another number: the column is the model's.
+    EXPECT_GT(std::abs(*p.model_speed - p.iso_speed), 0.1);
+  }
+  // The first reachable point is `hrimpact limit` with --robot-mass m_u (the CSV's 9 digits:
+  // the answer within the search's rel_tol).
+  for (const RobotMapPoint& p : map.points) {
+    if (!p.reachable) continue;
+    const testing::CliResult l = RunCli(fmt::format(
+        "limit --model pmla --motion reactive --detect-force 10 --brake 5 --max-speed 5 "
+        "--region lower-arm --robot-mass {:.9g} --json",
+        p.effective_mass));
+    ASSERT_EQ(l.code, 0) << l.err;
+    const json j = json::parse(l.out);
+    EXPECT_NEAR(j["speed"].get<double>(), *p.model_speed, 2e-3 * *p.model_speed);
+    EXPECT_EQ(j["bound"].get<std::string>(), p.model_bound);
+    break;
+  }
+  // The model's flags need --model; the limit's refusals name the flag: exit 2, one line.
+  for (const auto& [args, expected] : std::vector<std::pair<std::string, std::string>>{
+           {"--motion reactive", "--motion: only with --model"},
+           {"--max-speed 1", "--max-speed: only with --model"},
+           {"--model pmla --motion profile", "--motion profile: limit has nothing to search"},
+           {"--model pmla --motion reactive --detect-force 10 --brake 5 --max-depth 3mm",
+            "--max-depth: not used by --motion reactive"},
+           {"--model pmla --decel 3 --region hand", "needs --allow-other-region"},
+           {"--model pmla", "--decel is required"},
+           {"--model pmla --decel 3 --robot-mass 5", "--robot-mass: not used by robot map"},
+           {"--model pmla --motion reactive --detect-force 10 --brake 5 --drive-force -1",
+            "--drive-force: must be finite and >= 0 N"},
+           {"--model pmla --motion reactive --detect-force 10 --brake 5 --after retract "
+            "--retract-speed 0.1",
+            "--after retract: not with robot map --model"}}) {
+    const std::string bad = (Dir() / "bad_model.csv").string();
+    const testing::CliResult b = RunCli(base + args + " --output " + bad);
+    EXPECT_EQ(b.code, 2) << args << b.err;
+    EXPECT_NE(b.err.find(expected), std::string::npos) << args << ": " << b.err;
+    EXPECT_EQ(std::count(b.err.begin(), b.err.end(), '\n'), 1) << b.err;
+    EXPECT_FALSE(fs::exists(bad));
+  }
+}
+
+// assess, limit and sweep with --urdf ... take the robot's m_u(q) as their --robot-mass: the
+// same output as with --robot-mass set to robot mass's m_u; bad combinations exit 2.
+TEST(RobotCli, UrdfFlagsSetTheRobotMassToTheEffectiveMass) {
+  const std::string urdf = fs::path(HRIMPACT_SOURCE_DIR) / "data" / "robots" / "ur5e.urdf";
+  const std::string robot = "--urdf " + urdf +
+                            " --tip tool0 --offset 0,0,0.05 --q 0,-90deg,90deg,-90deg,-90deg,0 "
+                            "--direction 0,0,-1 --payload 1";
+  const testing::CliResult m = RunCli("robot mass " + robot + " --json");
+  ASSERT_EQ(m.code, 0) << m.err;
+  const double mu = json::parse(m.out)["effective_mass"].get<double>();
+  EXPECT_NEAR(mu, 4.0672, 1e-4);  // docs/robot.md's example
+  const std::string mass = fmt::format("--robot-mass {:.17g}", mu);
+  const std::string cmds[] = {
+      "assess --model pmla --depth 20mm --decel 3 --region lower-arm --json",
+      "limit --model human --motion reactive --detect-force 10 --brake 5 --max-speed 5 "
+      "--region lower-arm --json",
+      "sweep --model pmla --depth 10mm:20mm:10mm --decel 3 --quiet"};
+  for (const std::string& c : cmds) {
+    const testing::CliResult with_urdf = RunCli(c + " " + robot);
+    const testing::CliResult with_mass = RunCli(c + " " + mass);
+    ASSERT_EQ(with_urdf.code, 0) << c << "\n" << with_urdf.err;
+    ASSERT_EQ(with_mass.code, 0) << c << "\n" << with_mass.err;
+    EXPECT_EQ(with_urdf.out, with_mass.out) << c;
+    // It is a finite robot mass: not the prescribed motion's answer.
+    const testing::CliResult prescribed = RunCli(c);
+    EXPECT_NE(prescribed.out, with_urdf.out) << c;
+  }
+  const std::string base = "assess --model pmla --depth 20mm --decel 3 --region lower-arm ";
+  for (const auto& [args, expected] : std::vector<std::pair<std::string, std::string>>{
+           {robot + " --robot-mass 5", "--urdf, --robot-mass: give the robot's mass either way"},
+           {"--tip tool0", "--tip: only with --urdf"},
+           {"--payload 1", "--payload: only with --urdf"},
+           {"--urdf " + urdf + " --q 0,0,0,0,0,0 --direction 0,0,1", "--tip: required by --urdf"},
+           {"--urdf " + urdf + " --tip tool0 --direction 0,0,1", "--q: required by --urdf"},
+           {"--urdf " + urdf + " --tip tool0 --q 0,0 --direction 0,0,1",
+            "--q: " + urdf + " has 6 moving joints"},
+           {"--urdf " + urdf + " --tip hand --q 0,0,0,0,0,0 --direction 0,0,1",
+            "--tip: unknown link 'hand'"},
+           {"--urdf " + urdf + " --tip tool0 --q 0,0,0,0,0,0 --direction 0,0", "--direction: "},
+           {"--urdf " + (Dir() / "none.urdf").string() + " --tip a --q 0 --direction 0,0,1",
+            "none.urdf: no such file"}}) {
+    const testing::CliResult b = RunCli(base + args);
+    EXPECT_EQ(b.code, 2) << args << b.err;
+    EXPECT_NE(b.err.find(expected), std::string::npos) << args << ": " << b.err;
+    EXPECT_EQ(std::count(b.err.begin(), b.err.end(), '\n'), 1) << b.err;
+    EXPECT_EQ(b.out, "") << args;
   }
 }
 
