@@ -15,7 +15,6 @@
 #include <type_traits>
 
 #include "commands.hpp"
-#include "hrimpact/util/error.hpp"
 #include "hrimpact/core/sample_columns.hpp"
 #include "hrimpact/core/units.hpp"
 #include "hrimpact/safety/assessment.hpp"
@@ -189,12 +188,7 @@ void AddMethodFlag(CLI::App* cmd, std::string& method) {
 }
 
 void ApplyMethodFlag(const std::string& text, Method& method) {
-  if (text.empty()) return;
-  const std::optional<Method> m = ParseMethod(text);
-  if (!m)
-    throw InputError(
-        fmt::format("--method: unknown integrator '{}' (expected dopri5 or dop853)", text));
-  method = *m;
+  if (!text.empty()) method = MethodNamed(text, "--method");
 }
 
 void AddRenderFlags(CLI::App* cmd, RenderFlags& r, std::string_view force_max_default) {

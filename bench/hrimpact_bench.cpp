@@ -7,8 +7,8 @@
 #include <time.h>
 
 #include <algorithm>
-#include <string>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "hrimpact/core/probes.hpp"

@@ -87,6 +87,7 @@ def simulate(
     dt: Quantity = 1e-3,
     params: ParamsArg = None,
     rtol: float = 1e-8,
+    method: Literal["dopri5", "dop853"] = "dopri5",
     samples: bool = True,
     **motion: Unpack[MotionKwargs],
 ) -> Result:
@@ -97,7 +98,8 @@ def simulate(
     after "hold" | "retract" with retract_speed [m/s]; "profile": profile (a CSV path or
     arrays of knots t [s], s [m][, v [m/s]]). Quantities may be strings with a unit
     ("20mm", "10ms"). t_end [s] (None: the robot's stop + 0.5 s settling, the CLI's and
-    the page's window), dt [s]. samples=False: metrics only (fastest). Raises TypeError
+    the page's window), dt [s]. method: the integrator (docs/numerics.md). samples=False:
+    metrics only (fastest). Raises TypeError
     (a wrong type or an unknown keyword, named), InputError (a bad value: the library's
     one-line message naming the argument) or SimulationError.
     """
@@ -109,6 +111,7 @@ def simulate_at(
     t_end: Optional[Quantity] = None,
     params: ParamsArg = None,
     rtol: float = 1e-8,
+    method: Literal["dopri5", "dop853"] = "dopri5",
     **motion: Unpack[MotionKwargs],
 ) -> Result:
     """Like simulate(), sampled at `times` [s] (finite, sorted, <= t_end; < 0: rest before

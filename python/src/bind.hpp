@@ -38,6 +38,7 @@ struct SimulateKwargs {
   ModelParams params;
   double dt = 1e-3;
   double rtol = 1e-8;
+  Method method = Method::kDopri5;  // the integrator (SimOptions::method)
   bool samples = true;
 };
 

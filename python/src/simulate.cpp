@@ -73,6 +73,7 @@ std::unique_ptr<PyResult> RunSimulate(const SimulateKwargs& k, const double* tim
   const ModelParams& params = k.params;
   SimOptions opt;
   opt.rtol = k.rtol;
+  opt.method = k.method;
   opt.sampling = k.samples ? Sampling::Grid(k.dt) : Sampling::None();
   SimData& ws = ThreadSimData();
   {

@@ -38,6 +38,7 @@ suffix as the command-line flags take them ("20mm", "10ms", "300mm/s", "0.1kN"):
   dt            sample spacing [s]
   params        None (defaults), a parameter file path, or a dict name -> value
   rtol          relative tolerance of the integrator
+  method        the integrator: "dopri5" (default) | "dop853" (docs/numerics.md)
   samples       False: metrics only (fastest; .samples is empty)
 Arguments of another motion are refused. Raises TypeError (an argument of the wrong
 type, or an unknown one: the message names it and lists the expected ones), InputError
@@ -47,8 +48,8 @@ FILE:LINE:COL) or SimulationError (numerical failure; .status names it).)";
 // The keyword arguments, matched by name over the ones given only: pybind11's own
 // matching looks every declared argument up in the dict, a third of the call's overhead.
 constexpr std::string_view kTimes[] = {"times"};
-constexpr std::string_view kAtOwn[] = {"t_end", "params", "rtol"};
-constexpr std::string_view kSimulateOwn[] = {"t_end", "dt", "params", "rtol", "samples"};
+constexpr std::string_view kAtOwn[] = {"t_end", "params", "rtol", "method"};
+constexpr std::string_view kSimulateOwn[] = {"t_end", "dt", "params", "rtol", "method", "samples"};
 
 SimulateKwargs ParseKwargs(std::string_view fn, const std::string& model, const pb::kwargs& kw,
                            bool at, pb::object* times) {
@@ -64,6 +65,8 @@ SimulateKwargs ParseKwargs(std::string_view fn, const std::string& model, const 
       params = pb::reinterpret_borrow<pb::object>(value);
     else if (name == "rtol")
       k.rtol = Float(value, name);
+    else if (name == "method")
+      k.method = MethodNamed(Str(value, name), name);
     else if (!at && name == "dt")
       k.dt = QuantityArg(value, name, Quantity::kTime);
     else if (!at && name == "samples")
@@ -117,7 +120,7 @@ void RegisterSimulate(pb::module_& m) {
                    "detect_force=None, latency=None, brake=None, after='hold', "
                    "retract_speed=None, profile=None, contact='bilateral', robot_mass=None, "
                    "drive_force=None, contact_law=None, t_end=None, "
-                   "dt=1e-3, params=None, rtol=1e-8, samples=True) -> Result\n\n"
+                   "dt=1e-3, params=None, rtol=1e-8, method='dopri5', samples=True) -> Result\n\n"
                    "Simulates one impact (`hrimpact simulate`).\n") +
        kSimulateArgs)
           .c_str());
@@ -148,7 +151,7 @@ void RegisterSimulate(pb::module_& m) {
                    "speed=None, detect_force=None, latency=None, brake=None, after='hold', "
                    "retract_speed=None, profile=None, contact='bilateral', robot_mass=None, "
                    "drive_force=None, contact_law=None, t_end=None, "
-                   "params=None, rtol=1e-8) -> Result\n\n"
+                   "params=None, rtol=1e-8, method='dopri5') -> Result\n\n"
                    "Simulates like simulate() and samples the continuous solution at `times` "
                    "[s] (sorted ascending, <= t_end; times < 0 give the rest state before "
                    "contact). The metrics are those over [0, t_end].\n") +

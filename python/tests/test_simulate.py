@@ -13,6 +13,9 @@ from conftest import cli_error, cli_json, run_cli
     ("human", [], {}),
     ("pmla", ["--contact", "unilateral", "--t-end", "0.3"], {"contact": "unilateral", "t_end": 0.3}),
     ("human", ["--set", "Kr=8000", "--set", "r=12cm"], {"params": {"Kr": 8000, "r": "12cm"}}),
+    # --metrics-json stores no samples; DOP853 evaluates its dense-output stages (counted
+    # in rhs_evals) only where output is taken, so the two match metrics-only.
+    ("human", ["--method", "dop853"], {"method": "dop853", "samples": False}),
 ])
 def test_metrics_equal_cli_json(model, extra, kwargs):
     expected = cli_json("simulate", "--model", model, "--depth", "20mm", "--decel", "3",
@@ -21,6 +24,11 @@ def test_metrics_equal_cli_json(model, extra, kwargs):
     assert r.metrics == expected  # same keys, floats equal to the last bit
     assert r.events == expected["events"]
     assert r.status == "ok"
+
+
+def test_unknown_method_is_refused_by_name():
+    with pytest.raises(hrimpact.InputError, match=r"^method: unknown integrator 'rk4'"):
+        hrimpact.simulate("pmla", depth=0.02, decel=3.0, method="rk4")
 
 
 def test_depth_with_unit_equals_metres():

@@ -34,6 +34,14 @@ constexpr auto kEventKindNames = util::MakeNameTable<Event::Kind::kKnot>(
 std::string_view MethodName(Method m) { return kMethodNames.Name(m); }
 std::optional<Method> ParseMethod(std::string_view name) { return kMethodNames.Parse(name); }
 
+Method MethodNamed(std::string_view name, std::string_view field) {
+  const std::optional<Method> m = ParseMethod(name);
+  if (!m)
+    throw InputError(
+        fmt::format("{}: unknown integrator '{}' (expected dopri5 or dop853)", field, name));
+  return *m;
+}
+
 std::string_view SimStatusName(SimStatus s) { return kSimStatusNames.Name(s); }
 
 std::string_view EventKindName(Event::Kind k) { return kEventKindNames.Name(k); }

@@ -11,7 +11,6 @@
 #include <mutex>
 #include <thread>
 
-#include "hrimpact/util/error.hpp"
 #include "hrimpact/core/request.hpp"
 #include "hrimpact/core/units.hpp"
 #include "hrimpact/data/csv.hpp"

@@ -5,7 +5,6 @@
 #include <limits>
 #include <string>
 
-#include "hrimpact/util/error.hpp"
 #include "hrimpact/core/request.hpp"
 #include "hrimpact/sweep/sweep.hpp"
 #include "hrimpact/util/error.hpp"

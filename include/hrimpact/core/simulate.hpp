@@ -68,6 +68,9 @@ enum class Method : std::uint8_t {
 };
 std::string_view MethodName(Method m);
 std::optional<Method> ParseMethod(std::string_view name);
+/// ParseMethod for a front-end's field: throws InputError "FIELD: unknown integrator
+/// 'NAME' (expected dopri5 or dop853)", FIELD being the front-end's spelling.
+Method MethodNamed(std::string_view name, std::string_view field);
 
 /// How it is simulated.
 struct SimOptions {

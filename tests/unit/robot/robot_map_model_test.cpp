@@ -6,9 +6,9 @@
 #include <cmath>
 #include <vector>
 
-#include "hrimpact/util/error.hpp"
 #include "hrimpact/core/request.hpp"
 #include "hrimpact/robot/map.hpp"
+#include "hrimpact/util/error.hpp"
 #include "robot_urdfs.hpp"
 
 namespace hrimpact {
