@@ -1,7 +1,8 @@
 // hrimpact bench: the speed figures for both models (default scenario
 // h = 20 mm, a = 3 m/s^2, t_end 0.5 s, rtol 1e-6): median µs per simulation with 1 kHz
 // samples and metrics only, steps, RHS evaluations, ns per RHS evaluation and the
-// overhead ratio time / (RHS evals x ns per RHS).
+// overhead ratio time / (RHS evals x ns per RHS); and the same scenario with a robot of
+// finite mass (10 kg), metrics only, against the prescribed one.
 #include <fmt/format.h>
 #include <time.h>
 
@@ -59,7 +60,13 @@ struct ModelFigures {
   long steps, rhs_evals, n_samples;
   Timing floor;          // the same number of bare dopri5 steps (no events, no output)
   long floor_rhs_evals;  // RHS evaluations of one such run
+  // The same scenario with a robot of finite mass (docs/model.md §11), metrics only.
+  Timing body;
+  long body_steps, body_rhs_evals;
 };
+
+// The robot effective mass of the bench's finite-mass case [kg] (a 20-kg cobot's m_R).
+constexpr double kBenchRobotMass = 10.0;
 
 ModelFigures MeasureModel(ModelKind kind, int reps) {
   ModelFigures f;
@@ -80,6 +87,13 @@ ModelFigures MeasureModel(ModelKind kind, int reps) {
   f.steps = ws.result.metrics.steps;
   f.rhs_evals = ws.result.metrics.rhs_evals;
   f.metrics = Measure(reps, 200, [&] { Simulate(model, sc, opt, ws); });
+  Scenario body = sc;
+  body.robot.robot_mass = kBenchRobotMass;
+  if (Simulate(model, body, opt, ws).status != SimStatus::kOk)
+    throw CliExit(3, "bench: the finite-mass scenario failed: " + ws.result.message);
+  f.body_steps = ws.result.metrics.steps;
+  f.body_rhs_evals = ws.result.metrics.rhs_evals;
+  f.body = Measure(reps, 200, [&] { Simulate(model, body, opt, ws); });
   const long n = 20000;
   volatile double sink = 0;
   Timing t = Measure(reps, 1, [&] {
@@ -153,7 +167,15 @@ void RegisterBench(CLI::App& app) {
                                    {{"steps", f.steps},
                                     {"rhs_evals", f.floor_rhs_evals},
                                     {"cpu_us", f.floor.cpu_us},
-                                    {"ratio", ratio_of(f.floor, f.floor_rhs_evals)}}}};
+                                    {"ratio", ratio_of(f.floor, f.floor_rhs_evals)}}},
+                                  {"finite_mass",
+                                   {{"robot_mass", kBenchRobotMass},
+                                    {"cpu_us", f.body.cpu_us},
+                                    {"wall_us", f.body.wall_us},
+                                    {"best_cpu_us", f.body.best_cpu_us},
+                                    {"steps", f.body_steps},
+                                    {"rhs_evals", f.body_rhs_evals},
+                                    {"vs_prescribed", f.body.cpu_us / f.metrics.cpu_us}}}};
       } else {
         for (const auto& [mode, t] :
              {std::pair{"samples", f.samples}, std::pair{"metrics", f.metrics}})
@@ -163,6 +185,10 @@ void RegisterBench(CLI::App& app) {
         std::printf("%-6s %-8s %10.2f %10.2f %8.2f %6ld %9ld %8.2f %7.2f\n", f.model.c_str(),
                     "floor", f.floor.cpu_us, f.floor.wall_us, f.floor.best_cpu_us, f.steps,
                     f.floor_rhs_evals, f.rhs_ns.cpu_us, ratio_of(f.floor, f.floor_rhs_evals));
+        std::printf("%-6s %-8s %10.2f %10.2f %8.2f %6ld %9ld %8.2f %7.2f  (%.2fx metrics)\n",
+                    f.model.c_str(), "mass", f.body.cpu_us, f.body.wall_us, f.body.best_cpu_us,
+                    f.body_steps, f.body_rhs_evals, f.rhs_ns.cpu_us,
+                    ratio_of(f.body, f.body_rhs_evals), f.body.cpu_us / f.metrics.cpu_us);
       }
     }
     if (*json)
@@ -171,7 +197,8 @@ void RegisterBench(CLI::App& app) {
       std::printf(
           "cpu_us: median batch, best_us: fastest batch (thread CPU time per simulation);\n"
           "ratio = cpu_us / (rhs_evals x ns/rhs); samples: 1 kHz (501 per run); floor: the\n"
-          "same number of bare odeint dopri5 steps of the slipping model (no events, no output)\n");
+          "same number of bare odeint dopri5 steps of the slipping model (no events, no output);\n"
+          "mass: metrics only with a robot of 10 kg (docs/model.md §11), its time / metrics'\n");
   });
 }
 

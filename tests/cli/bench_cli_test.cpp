@@ -40,6 +40,14 @@ TEST(CliBench, JsonCountsMatchTheSimulation) {
           << name << " " << mode;
     }
     EXPECT_GT(m["ns_per_rhs"].get<double>(), 0) << name;
+    // The finite-mass case: a robot of 10 kg, as Simulate runs it.
+    Scenario body{.robot = RobotMotion::Decel(0.02, 3.0)};
+    body.robot.robot_mass = 10;
+    const Metrics mb = Simulate(Model(ModelParams(kind)), body, opt, ws).metrics;
+    EXPECT_EQ(m["finite_mass"]["robot_mass"].get<double>(), 10) << name;
+    EXPECT_EQ(m["finite_mass"]["steps"].get<long>(), mb.steps) << name;
+    EXPECT_EQ(m["finite_mass"]["rhs_evals"].get<long>(), mb.rhs_evals) << name;
+    EXPECT_GT(m["finite_mass"]["vs_prescribed"].get<double>(), 0) << name;
   }
 }
 

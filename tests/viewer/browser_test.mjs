@@ -33,10 +33,15 @@ const SCENARIOS = [
   { model: 'human', contact: 'unilateral', motion: 'decel', depth: 0.015, decel: 4 },
   { model: 'pmla', contact: 'unilateral', motion: 'reactive', speed: 0.3, detect_force: 25, latency: 0.01, brake: 4, t_end: 0.5 },
   { model: 'human', contact: 'bilateral', motion: 'reactive', speed: 0.25, detect_force: 30, latency: 0.005, brake: 5, t_end: 0.5 },
+  // A robot of 10 kg the arm slows (docs/model.md §11), the same request in every front-end.
+  { model: 'pmla', contact: 'bilateral', motion: 'reactive', speed: 0.3, detect_force: 50, latency: 0.01, brake: 5, robot_mass: 10 },
+  { model: 'human', contact: 'bilateral', motion: 'decel', depth: 0.02, decel: 3, robot_mass: 20, drive_force: 10 },
 ];
 function cliArgs(sc) {
   const a = ['simulate', '--model', sc.model, '--contact', sc.contact, '--metrics-json'];
   if (sc.t_end) a.push('--t-end', String(sc.t_end));
+  if (sc.robot_mass) a.push('--robot-mass', String(sc.robot_mass));
+  if (sc.drive_force) a.push('--drive-force', String(sc.drive_force));
   if (sc.motion === 'decel') return [...a, '--depth', String(sc.depth), '--decel', String(sc.decel)];
   return [...a, '--motion', 'reactive', '--speed', String(sc.speed), '--detect-force',
     String(sc.detect_force), '--latency', String(sc.latency), '--brake', String(sc.brake)];
@@ -74,7 +79,7 @@ try {
   const caps = await tab.evaluate(() => ({ motions: window.hrimpact.catalog().motions,
     session: window.hrimpact.hasSession() }));
   for (const sc of SCENARIOS) {
-    const name = `${sc.model} ${sc.contact} ${sc.motion}`;
+    const name = `${sc.model} ${sc.contact} ${sc.motion}${sc.robot_mass ? ` ${sc.robot_mass} kg` : ''}`;
     if (!caps.motions.includes(sc.motion)) {
       console.log(`SKIP simulate = CLI: ${name} (motion not in this build: ${caps.motions})`);
       continue;

@@ -155,7 +155,9 @@ export const api = {
    *  keys of `assess --json`. */
   assess(request) { return call('assess', request); },
   /** A model's parameters: [{name, unit, meaning, fitted, value}]. */
-  defaults(model) { return call('defaults', model); },
+  defaults(model, contactLaw) {
+    return call('defaults', contactLaw ? JSON.stringify({ model, contact_law: contactLaw }) : model);
+  },
   /** Names of the bundled campaign experiments, their fitted parameters and ISO regions. */
   catalog() { return call('catalog', '{}'); },
   /** One bundled experiment, aligned on its contact onset: {name, depth, decel, t, force, ...}. */

@@ -1,4 +1,4 @@
-// The control panel: scenario, motion, model parameters (with units), ISO region/site/area
+// The control panel: scenario (with the tissue law and the robot's mass), motion, model parameters (with units), ISO region/site/area
 // and the experiment overlay. It only builds the request object of window.hrimpact; the
 // library validates every value (a refused value shows the library's message).
 
@@ -53,6 +53,10 @@ export class Controls {
     const scen = el('fieldset', {}, el('legend', { text: 'Scenario' }));
     scen.append(row('model', select('model', [['pmla', 'PMLA (1 DOF)'], ['human', 'human arm (2 DOF)']], 'pmla')));
     scen.append(row('contact', select('contact', [['bilateral', 'bilateral'], ['unilateral', 'unilateral']], 'bilateral')));
+    scen.append(row('tissue law', select('contact_law', [['kelvin-voigt', 'Kelvin–Voigt (paper)'], ['hunt-crossley', 'Hunt–Crossley']], 'kelvin-voigt')));
+    // Empty (∞): the prescribed robot of the paper; a mass makes it a body the arm slows.
+    scen.append(row('robot mass', el('input', { id: 'robot_mass', type: 'number', step: 'any', min: '0', placeholder: '∞ (prescribed)' }), 'kg'));
+    scen.append(row('drive force', el('input', { id: 'drive_force', type: 'number', step: 'any', min: '0', placeholder: '0' }), 'N'));
     const motionNames = { decel: 'decel (paper)', reactive: 'reactive (PFL)' };
     scen.append(row('motion', select('motion', this.catalog.motions.filter((m) => motionNames[m])
       .map((m) => [m, motionNames[m]]), 'decel')));
@@ -97,7 +101,8 @@ export class Controls {
   fillParams(model, values = null) {
     const fs = this.$('fs-params');
     fs.replaceChildren(el('legend', { text: `Model parameters (${model})` }));
-    this.paramInfo = this.api.defaults(model);
+    const law = this.$('contact_law').value;
+    this.paramInfo = this.api.defaults(model, law === 'kelvin-voigt' ? undefined : law);
     for (const p of this.paramInfo) {
       const input = number(`p_${p.name}`, values ? values[p.name] : p.value);
       const r = row(p.name, input, p.unit);
@@ -114,7 +119,7 @@ export class Controls {
 
   changed(ev) {
     const id = ev.target.id;
-    if (id === 'model') this.fillParams(this.$('model').value);
+    if (id === 'model' || id === 'contact_law') this.fillParams(this.$('model').value);
     if (id === 'motion') this.showMotion();
     if (id === 'region') this.fillSites();
     if (id === 'experiment') this.loadExperiment();
@@ -131,6 +136,7 @@ export class Controls {
     this.experiment = e;
     this.$('model').value = c.model;
     this.$('motion').value = 'decel';
+    this.$('contact_law').value = 'kelvin-voigt';  // the fits are of the paper's law
     this.$('depth').value = String(e.depth * 1000);
     this.$('decel').value = String(e.decel);
     this.fillParams(c.model, c.fitted);
@@ -153,6 +159,11 @@ export class Controls {
       params: this.params(),
     };
     if (this.$('t_end').value !== '') req.t_end = Number(this.$('t_end').value);
+    // Only what differs from the paper's: a prescribed robot and Kelvin–Voigt are the
+    // defaults of the request.
+    if (this.$('contact_law').value !== 'kelvin-voigt') req.contact_law = this.$('contact_law').value;
+    if (this.$('robot_mass').value !== '') req.robot_mass = Number(this.$('robot_mass').value);
+    if (this.$('drive_force').value !== '') req.drive_force = Number(this.$('drive_force').value);
     const fields = req.motion === 'reactive' ? REACTIVE_FIELDS : DECEL_FIELDS;
     const prefix = req.motion === 'reactive' ? 'r_' : '';
     for (const [id, , , , toReq] of fields) req[id] = toReq(Number(this.$(`${prefix}${id}`).value));

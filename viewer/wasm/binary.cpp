@@ -132,6 +132,8 @@ RequestSpec Spec() {
   r.scenario.t_end = Value(b[11]);
   if (!std::isnan(b[12])) r.dt = b[12];
   if (!std::isnan(b[13])) r.rtol = b[13];
+  m.robot_mass = Value(b[14]);
+  m.drive_force = Value(b[15]);
   if (r.model) r.params = Params(*r.model, b.data() + kRequestFields.size());
   return r;
 }
@@ -183,6 +185,12 @@ void Metrics(ModelKind kind, const Scenario& sc, const SimResult& res, Answer& a
   a.Optional(Key("t_react"), m.t_react);
   a.Optional(Key("t_stop"), m.t_stop);
   a.Number(Key("stop_depth"), m.stop_depth);
+  if (sc.robot.finite_mass()) {  // as MetricsJson (docs/model.md §11)
+    a.Number(Key("robot_mass"), sc.robot.robot_mass);
+    a.Number(Key("drive_force"), sc.robot.drive_force);
+    a.Number(Key("reached_depth"), m.reached_depth);
+    a.Number(Key("robot_speed_at_peak"), m.robot_speed_at_peak);
+  }
   a.Number(Key("switches"), m.switches);
   a.Number(Key("steps"), static_cast<double>(m.steps));
   a.Number(Key("rhs_evals"), static_cast<double>(m.rhs_evals));

@@ -8,7 +8,8 @@
 //                         or the reason (binary.hpp); binaryLayout() describes the buffers
 //   samples()          -> Float64Array view of the last samples, column-major
 //                         (kSampleColumns, each sampleCount() long); valid until the next call
-//   defaults(model)    -> the model's parameters: name, unit, meaning, default value
+//   defaults(model)    -> the model's parameters: name, unit, meaning, default value; or
+//                         defaults({"model", "contact_law"}) those of a tissue law
 //   catalog(), experiment(request) -> the bundled campaigns, fits, ISO regions (catalog.hpp)
 //   assess(request)    -> the verdict of the request's impact (assess.hpp)
 //   sessionStart(config), sessionStep(t, s, v), sessionTicks(knots), sessionReset(),
@@ -97,7 +98,18 @@ std::string SampleColumns() {
 }
 
 std::string DefaultsImpl(const std::string& model) {
-  const ModelParams p(RequireModel(model));
+  // A model's name, or {"model": ..., "contact_law": ...} (docs/model.md §12's parameters).
+  ModelParams p(ModelKind::kPmla);
+  if (!model.empty() && model.front() == '{') {
+    const json req = ParseObject(model);
+    static constexpr std::string_view kFields[] = {"model", "contact_law"};
+    RefuseUnknownFields(req, kFields);
+    const auto law = StringField(req, "contact_law");
+    p = ModelParams(RequireModel(StringField(req, "model")),
+                    law ? ContactLawField(*law) : ContactLaw::kKelvinVoigt);
+  } else {
+    p = ModelParams(RequireModel(model));
+  }
   json out = json::array();
   for (std::size_t i = 0; i < p.size(); ++i) {
     const ParamInfo& info = p.Info()[i];
