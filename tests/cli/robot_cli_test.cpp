@@ -288,6 +288,20 @@ TEST(RobotCli, MapWithAModelIsTheLimitSearchWithEachPointsEffectiveMass) {
     // ISO's spring-mass speed with the same mass is another number: the column is the model's.
     EXPECT_GT(std::abs(*p.model_speed - p.iso_speed), 0.1);
   }
+  // The first reachable point is `hrimpact limit` with --robot-mass m_u (the CSV's 9 digits:
+  // the answer within the search's rel_tol).
+  for (const RobotMapPoint& p : map.points) {
+    if (!p.reachable) continue;
+    const testing::CliResult l = RunCli(fmt::format(
+        "limit --model pmla --motion reactive --detect-force 10 --brake 5 --max-speed 5 "
+        "--region lower-arm --robot-mass {:.9g} --json",
+        p.effective_mass));
+    ASSERT_EQ(l.code, 0) << l.err;
+    const json j = json::parse(l.out);
+    EXPECT_NEAR(j["speed"].get<double>(), *p.model_speed, 2e-3 * *p.model_speed);
+    EXPECT_EQ(j["bound"].get<std::string>(), p.model_bound);
+    break;
+  }
   // The model's flags need --model; the limit's refusals name the flag: exit 2, one line.
   for (const auto& [args, expected] : std::vector<std::pair<std::string, std::string>>{
            {"--motion reactive", "--motion: only with --model"},
@@ -296,13 +310,68 @@ TEST(RobotCli, MapWithAModelIsTheLimitSearchWithEachPointsEffectiveMass) {
            {"--model pmla --motion reactive --detect-force 10 --brake 5 --max-depth 3mm",
             "--max-depth: not used by --motion reactive"},
            {"--model pmla --decel 3 --region hand", "needs --allow-other-region"},
-           {"--model pmla", "--decel is required"}}) {
+           {"--model pmla", "--decel is required"},
+           {"--model pmla --decel 3 --robot-mass 5", "--robot-mass: not used by robot map"},
+           {"--model pmla --motion reactive --detect-force 10 --brake 5 --drive-force -1",
+            "--drive-force: must be finite and >= 0 N"},
+           {"--model pmla --motion reactive --detect-force 10 --brake 5 --after retract "
+            "--retract-speed 0.1",
+            "--after retract: not with robot map --model"}}) {
     const std::string bad = (Dir() / "bad_model.csv").string();
     const testing::CliResult b = RunCli(base + args + " --output " + bad);
     EXPECT_EQ(b.code, 2) << args << b.err;
     EXPECT_NE(b.err.find(expected), std::string::npos) << args << ": " << b.err;
     EXPECT_EQ(std::count(b.err.begin(), b.err.end(), '\n'), 1) << b.err;
     EXPECT_FALSE(fs::exists(bad));
+  }
+}
+
+// assess, limit and sweep with --urdf ... take the robot's m_u(q) as their --robot-mass: the
+// same output as with --robot-mass set to robot mass's m_u; bad combinations exit 2.
+TEST(RobotCli, UrdfFlagsSetTheRobotMassToTheEffectiveMass) {
+  const std::string urdf = fs::path(HRIMPACT_SOURCE_DIR) / "data" / "robots" / "ur5e.urdf";
+  const std::string robot = "--urdf " + urdf +
+                            " --tip tool0 --offset 0,0,0.05 --q 0,-90deg,90deg,-90deg,-90deg,0 "
+                            "--direction 0,0,-1 --payload 1";
+  const testing::CliResult m = RunCli("robot mass " + robot + " --json");
+  ASSERT_EQ(m.code, 0) << m.err;
+  const double mu = json::parse(m.out)["effective_mass"].get<double>();
+  EXPECT_NEAR(mu, 4.0672, 1e-4);  // docs/robot.md's example
+  const std::string mass = fmt::format("--robot-mass {:.17g}", mu);
+  const std::string cmds[] = {
+      "assess --model pmla --depth 20mm --decel 3 --region lower-arm --json",
+      "limit --model human --motion reactive --detect-force 10 --brake 5 --max-speed 5 "
+      "--region lower-arm --json",
+      "sweep --model pmla --depth 10mm:20mm:10mm --decel 3 --quiet"};
+  for (const std::string& c : cmds) {
+    const testing::CliResult with_urdf = RunCli(c + " " + robot);
+    const testing::CliResult with_mass = RunCli(c + " " + mass);
+    ASSERT_EQ(with_urdf.code, 0) << c << "\n" << with_urdf.err;
+    ASSERT_EQ(with_mass.code, 0) << c << "\n" << with_mass.err;
+    EXPECT_EQ(with_urdf.out, with_mass.out) << c;
+    // It is a finite robot mass: not the prescribed motion's answer.
+    const testing::CliResult prescribed = RunCli(c);
+    EXPECT_NE(prescribed.out, with_urdf.out) << c;
+  }
+  const std::string base = "assess --model pmla --depth 20mm --decel 3 --region lower-arm ";
+  for (const auto& [args, expected] : std::vector<std::pair<std::string, std::string>>{
+           {robot + " --robot-mass 5", "--urdf, --robot-mass: give the robot's mass either way"},
+           {"--tip tool0", "--tip: only with --urdf"},
+           {"--payload 1", "--payload: only with --urdf"},
+           {"--urdf " + urdf + " --q 0,0,0,0,0,0 --direction 0,0,1", "--tip: required by --urdf"},
+           {"--urdf " + urdf + " --tip tool0 --direction 0,0,1", "--q: required by --urdf"},
+           {"--urdf " + urdf + " --tip tool0 --q 0,0 --direction 0,0,1",
+            "--q: " + urdf + " has 6 moving joints"},
+           {"--urdf " + urdf + " --tip hand --q 0,0,0,0,0,0 --direction 0,0,1",
+            "--tip: unknown link 'hand'"},
+           {"--urdf " + urdf + " --tip tool0 --q 0,0,0,0,0,0 --direction 0,0", "--direction: "},
+           {"--urdf " + (Dir() / "none.urdf").string() + " --tip a --q 0 --direction 0,0,1",
+            "none.urdf: no such file"}}) {
+    const testing::CliResult b = RunCli(base + args);
+    EXPECT_EQ(b.code, 2) << args << b.err;
+    EXPECT_NE(b.err.find(expected), std::string::npos) << args << ": " << b.err;
+    EXPECT_EQ(std::count(b.err.begin(), b.err.end(), '\n'), 1) << b.err;
+    EXPECT_EQ(b.out, "") << args;
   }
 }
 
