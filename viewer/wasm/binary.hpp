@@ -25,19 +25,48 @@
 namespace hrimpact::wasm {
 
 inline constexpr std::array<std::string_view, 16> kRequestFields = {
-    "model",   "contact", "motion",        "after", "depth", "decel",      "speed",
-    "detect_force", "latency", "brake", "retract_speed", "t_end", "dt", "rtol",
-    "robot_mass", "drive_force"};
+    "model",   "contact", "motion",        "after", "depth", "decel", "speed",      "detect_force",
+    "latency", "brake",   "retract_speed", "t_end", "dt",    "rtol",  "robot_mass", "drive_force"};
 
 /// The keys of the `simulate --metrics-json` object, in its (sorted) order.
-inline constexpr std::array<std::string_view, 38> kMetricKeys = {
-    "after",        "brake",       "contact",      "decel",      "depth",      "detect_force",
-    "drive_force",  "events",      "final_disp",   "final_force", "knots",     "latency",
-    "max_disp",     "max_rotation", "model",       "motion",     "peak_force", "peak_vel",
-    "reached_depth", "retract_speed", "rhs_evals", "robot_mass", "robot_speed_at_peak",
-    "speed",        "status",      "steps",        "stop_depth", "switches",   "t_detect",
-    "t_end",        "t_imp",       "t_max_disp",   "t_peak_force", "t_peak_vel", "t_react",
-    "t_stop",       "v_init",      "warnings"};
+inline constexpr std::array<std::string_view, 38> kMetricKeys = {"after",
+                                                                 "brake",
+                                                                 "contact",
+                                                                 "decel",
+                                                                 "depth",
+                                                                 "detect_force",
+                                                                 "drive_force",
+                                                                 "events",
+                                                                 "final_disp",
+                                                                 "final_force",
+                                                                 "knots",
+                                                                 "latency",
+                                                                 "max_disp",
+                                                                 "max_rotation",
+                                                                 "model",
+                                                                 "motion",
+                                                                 "peak_force",
+                                                                 "peak_vel",
+                                                                 "reached_depth",
+                                                                 "retract_speed",
+                                                                 "rhs_evals",
+                                                                 "robot_mass",
+                                                                 "robot_speed_at_peak",
+                                                                 "speed",
+                                                                 "status",
+                                                                 "steps",
+                                                                 "stop_depth",
+                                                                 "switches",
+                                                                 "t_detect",
+                                                                 "t_end",
+                                                                 "t_imp",
+                                                                 "t_max_disp",
+                                                                 "t_peak_force",
+                                                                 "t_peak_vel",
+                                                                 "t_react",
+                                                                 "t_stop",
+                                                                 "v_init",
+                                                                 "warnings"};
 
 /// How a metric's value is given: absent (no such key), a number, null, a string (the next
 /// text), warnings (value = count of texts), events (value = count; t and joint in the
