@@ -86,6 +86,7 @@ add_library(hrimpact
   src/report/report.cpp
   src/report/report_figures.cpp
   src/report/report_html.cpp
+  src/report/report_mass.cpp
   src/report/report_motion.cpp
   src/report/report_robot.cpp
   src/robot/robot_contact.cpp

@@ -1,8 +1,10 @@
 // hrimpact report: the HTML report with the paper's figures for any campaign.
 #include <fmt/format.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <sstream>
 
@@ -10,6 +12,7 @@
 #include "commands.hpp"
 #include "fit_json.hpp"
 #include "hrimpact/core/error.hpp"
+#include "hrimpact/core/units.hpp"
 #include "hrimpact/data/csv.hpp"
 #include "hrimpact/report/report.hpp"
 #include "hrimpact/robot/map.hpp"
@@ -30,6 +33,7 @@ struct ReportArgs : IsoFlags {
   std::vector<std::string> links;
   std::vector<std::string> sweeps, robot_maps;
   std::string out, title = "hrimpact report", intro, commands_file, gnuplot;
+  std::string mass_study;  // --mass-study M1,M2,...: the "Robot mass" figure
   bool no_png = false;
   // The robot motion judged with each section's parameters (none unless given).
   MotionArgs motion;
@@ -104,6 +108,9 @@ void AddReportFlags(CLI::App* cmd, ReportArgs& a) {
   cmd->add_option("--gnuplot", a.gnuplot,
                   "gnuplot executable (default: $HRIMPACT_GNUPLOT or gnuplot)");
   cmd->add_flag("--no-png", a.no_png, "write SVG figures only");
+  cmd->add_option("--mass-study", a.mass_study,
+                  "robot effective masses M1,M2,... (5kg,10kg,20kg,inf; inf: prescribed): a "
+                  "figure of peak force vs contact speed, model vs ISO spring model");
   // The robot motion of the "Robot motion" table (docs/motions.md): present when --motion
   // or a decel flag is given.
   AddMotionFlags(cmd, a.motion);
@@ -157,7 +164,8 @@ std::string ReproduceCommand(const ReportArgs& a) {
       {"--profile-scale", one(m.profile_scale)},
       {"--robot-mass", one(m.robot_mass)},
       {"--drive-force", one(m.drive_force)},
-      {"--contact", one(a.contact, "bilateral")}};
+      {"--contact", one(a.contact, "bilateral")},
+      {"--mass-study", one(a.mass_study)}};
   std::string self = "hrimpact report";
   for (const auto& [flag, values] : flags)
     for (const std::string& v : values) self += fmt::format(" {} {}", flag, ShellWord(v));
@@ -261,6 +269,26 @@ void RunReport(const ReportArgs& a) {
             "{}: a property of the judged motion: give it with --motion or --depth/--decel", flag));
   }
   in.motion_contact = ParseContactFlag(a.contact);
+  if (!a.mass_study.empty()) {
+    report::MassStudyInput study;
+    for (const std::string& m : SplitList(a.mass_study)) {
+      const double mass = m == "inf" ? std::numeric_limits<double>::infinity()
+                                     : ParseQuantity(m, Quantity::kMass, "--mass-study");
+      if (!(mass > 0 && mass <= kMaxRobotMass) && std::isfinite(mass))
+        throw InputError(
+            fmt::format("--mass-study: '{}' must be a mass > 0 kg (at most {:g} kg), or inf", m,
+                        kMaxRobotMass));
+      study.masses.push_back(mass);
+    }
+    if (in.motion) {  // the judged motion, prescribed: the study sets each point's mass
+      if (in.motion->kind == MotionKind::kProfile)
+        throw InputError("--mass-study: a profile motion has no contact speed to vary");
+      study.motion = *in.motion;
+      study.motion.robot_mass = std::numeric_limits<double>::infinity();
+      study.motion.drive_force = 0;
+    }
+    in.mass_study = std::move(study);
+  }
   in.render.gnuplot = a.gnuplot;
   in.render.png = !a.no_png;
   if (!a.commands_file.empty()) {

@@ -93,6 +93,9 @@ args+=(--campaign $data/human/S1 --params $out/fits/human_S1_fminsearch.toml
   --campaign $data/human --params $out/fits/human_pooled.toml --fit $out/fits/human_pooled.json
   --true-params - --figures bars
   --section-title "Human arm, pooled: one parameter set for all 5 subjects")
+# The robot as a body (docs/model.md §11): peak force vs contact speed for 5, 10, 20 kg and a
+# prescribed robot, the model (first section's fit) beside ISO/TS 15066 A.3's spring model.
+args+=(--mass-study 5kg,10kg,20kg,inf)
 args+=(--sweep $out/sweeps/pmla.csv --sweep $out/sweeps/human_S1.csv --robot-map $out/robot_map.csv)
 # The 3D viewer (make viewer), when it has been built.
 if [ -f out/viewer/index.html ]; then args+=(--link "3D viewer=../viewer/index.html"); fi

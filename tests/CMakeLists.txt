@@ -59,6 +59,7 @@ add_executable(hrimpact_tests
   unit/models/params_test.cpp
   unit/models/pmla_test.cpp
   unit/report/plot_test.cpp
+  unit/report/report_mass_test.cpp
   unit/report/report_robot_test.cpp
   unit/report/report_test.cpp
   unit/robot/robot_contact_test.cpp

@@ -150,6 +150,7 @@ void WritePageHead(std::ostream& h, const ReportInput& input, const std::vector<
   h << "<nav>";
   for (const Loaded& L : secs) h << "<a href=\"#" << L.id << "\">" << HtmlEscape(L.title) << "</a>";
   if (input.motion) h << "<a href=\"#motion\">Robot motion</a>";
+  if (input.mass_study) h << "<a href=\"#robot-mass\">Robot mass</a>";
   h << "<a href=\"#heatmaps\">Peak-force maps</a>";
   if (!input.robot_maps.empty()) h << "<a href=\"#robot-maps\">Robot workspace maps</a>";
   h << "<a href=\"#reproduce\">Reproduce</a>";
@@ -295,6 +296,13 @@ ReportOutput BuildReport(const ReportInput& input) {
       robot_maps.back().push_back(render(job));
   }
 
+  std::optional<std::size_t> mass_fig;
+  if (input.mass_study) {
+    if (secs.empty()) throw InputError("mass_study: needs a section (its parameters)");
+    FigureJob job = MassStudyFigure(*input.mass_study, secs.front().params, region, lim);
+    mass_fig = render(job);
+  }
+
   // ---- the page ----
   std::ostringstream h;
   WritePageHead(h, input, secs);
@@ -308,6 +316,8 @@ ReportOutput BuildReport(const ReportInput& input) {
     }
   }
   if (input.motion) h << MotionHtml(input, secs, iso);
+  if (mass_fig)
+    h << MassStudyIntro() << FigureHtml(out.figures[*mass_fig], svgs[*mass_fig], out_dir);
   WriteHeatmapsIntro(h, input, iso, region, lim);
   for (std::size_t i : heat) h << FigureHtml(out.figures[i], svgs[i], out_dir);
   if (!input.robot_maps.empty()) h << RobotMapsIntro();

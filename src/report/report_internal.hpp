@@ -109,4 +109,11 @@ std::vector<FigureJob> RobotMapJobs(const RobotMapInput& in, std::size_t index);
 std::string RobotMapNumbersHtml(const RobotMapInput& in);
 std::string RobotMapsIntro();
 
+/// The "Robot mass" figure (src/report/report_mass.cpp): peak force against contact speed
+/// per mass, the model's with `params` and ISO/TS 15066 A.3's spring model of `region`,
+/// the transient `limit`. Throws InputError naming "mass_study".
+FigureJob MassStudyFigure(const MassStudyInput& in, const ModelParams& params,
+                          const BodyRegion& region, const ForceLimit& limit);
+std::string MassStudyIntro();
+
 }  // namespace hrimpact::report::detail

@@ -65,6 +65,19 @@ struct RobotMapInput {
   std::string title;  ///< the figure's title; empty: RobotMapTitle
 };
 
+/// The robot's effective mass (docs/model.md §11): peak force against contact speed for
+/// each mass, the model's beside ISO/TS 15066 A.3's spring model F = v sqrt(mu k) of the
+/// same m_R (mu = 1/(1/m_H + 1/m_R), m_H and k of the report's region).
+struct MassStudyInput {
+  /// [kg], each > 0; +inf: the prescribed robot (the spring model's fixed body, mu = m_H)
+  std::vector<double> masses;
+  /// The motion each point runs with its contact speed set (decel: h = v²/(2a); reactive:
+  /// its approach speed); the report's judged motion when given, else decel at 3 m/s².
+  RobotMotion motion = RobotMotion::Decel(0.02, 3.0);
+  double speed_min = 0.05, speed_max = 0.6;  ///< contact speeds [m/s]
+  int points = 23;                           ///< speeds, evenly spaced (>= 2)
+};
+
 /// What to build.
 struct ReportInput {
   std::vector<Section> sections;
@@ -93,6 +106,9 @@ struct ReportInput {
   /// Robot workspace maps (section "Robot workspace maps"); none: no such section.
   std::vector<RobotMapInput> robot_maps;
   std::string motion_text;  ///< the motion in words, as its heading says it
+  /// The robot-mass figure, simulated with the first section's parameters (section
+  /// "Robot mass"); none: no such section.
+  std::optional<MassStudyInput> mass_study;
   Contact motion_contact = Contact::kBilateral;
   plot::RenderOptions render;
 };
