@@ -253,37 +253,21 @@ double Down(double x, int decimals) {
   return std::floor(x * f * (1 + 1e-12)) / f;
 }
 
-// ISO/TS 15066 Annex A.3's spring model for the simulated robot's effective mass m_R
-// (docs/model.md §11: every finite-mass result is shown beside it): its permissible
-// transient speed, and its peak force F = v sqrt(mu k) at contact speed v, written as
-// F_max v / v_perm with the permissible speed's own F_max and sqrt(mu k).
-struct SpringFigure {
-  PermissibleSpeed perm;
-  double peak_force = 0;  // at the contact speed [N]
-};
-SpringFigure IsoSpring(const BodyRegion& region, const Assessment& as, double robot_mass,
-                       double speed) {
-  SpringFigure f;
-  f.perm = IsoSpeedForMass(region, as.site, ContactType::kTransient, robot_mass, as.area);
-  f.peak_force = f.perm.force_limit * speed / f.perm.speed_force;
-  return f;
-}
-
-std::string SpringText(const SpringFigure& f, double speed, double model_peak) {
+// ISO/TS 15066 Annex A.3's spring model beside a finite-mass result (docs/model.md §11).
+std::string SpringText(const SpringModel& f, double model_peak) {
   return fmt::format(
       "  ISO/TS 15066 A.3 spring model, m_R = {:.4g} kg (mu = {:.4g} kg): permissible speed "
       "{:.4f} m/s ({}-governed); peak force at {:.4g} m/s {:.5g} N (model {:.5g} N)\n",
-      f.perm.robot_effective_mass, f.perm.reduced_mass, Down(f.perm.speed, 4), f.perm.governing,
-      speed, f.peak_force, model_peak);
+      f.permissible.robot_effective_mass, f.permissible.reduced_mass, Down(f.permissible.speed, 4),
+      f.permissible.governing, f.contact_speed, f.peak_force, model_peak);
 }
 
-json SpringJson(const SpringFigure& f, double speed) {
-  return {{"robot_mass", f.perm.robot_effective_mass},
-          {"reduced_mass", f.perm.reduced_mass},
-          {"permissible_speed", f.perm.speed},
-          {"governing", f.perm.governing},
-          {"contact_speed", speed},
-          {"peak_force", f.peak_force}};
+// A --json object with the spring model's (a prescribed robot: the text as it is).
+std::string WithSpring(const std::string& text, const std::optional<SpringModel>& f) {
+  if (!f) return text;
+  json j = json::parse(text);
+  j["iso_spring_model"] = json::parse(SpringModelJson(*f));
+  return j.dump(2);
 }
 
 void RunAssess(const AssessArgs& a) {
@@ -306,17 +290,11 @@ void RunAssess(const AssessArgs& a) {
     ThrowIfFailed(failed);
   }
   WarnOutsideDomain(as.run.domain);
-  std::optional<SpringFigure> spring;
+  std::optional<SpringModel> spring;
   if (sc.robot.finite_mass())
-    spring = IsoSpring(region, as, sc.robot.robot_mass, as.metrics.v_init);
+    spring = IsoSpringModel(region, as.site, sc.robot.robot_mass, as.metrics.v_init, as.area);
   if (a.json) {
-    if (!spring) {
-      std::puts(AssessmentJson(as).c_str());
-    } else {
-      json j = json::parse(AssessmentJson(as));
-      j["iso_spring_model"] = SpringJson(*spring, as.metrics.v_init);
-      std::puts(j.dump(2).c_str());
-    }
+    std::puts(WithSpring(AssessmentJson(as), spring).c_str());
     ExitOnVerdict(a, as.verdict, as.run.in_domain());
     return;
   }
@@ -339,7 +317,7 @@ void RunAssess(const AssessArgs& a) {
       "({} Table A.3)\n",
       as.model_effective_mass, kind == ModelKind::kPmla ? "J/r^2" : "2-DOF chain at rest posture",
       as.iso_effective_mass, as.standard);
-  if (spring) out += SpringText(*spring, m.v_init, m.peak_force);
+  if (spring) out += SpringText(*spring, m.peak_force);
   if (as.energy)
     out += fmt::format(
         "  energy transferred (integral F ds/dt dt): {:.4g} J{}\n", *as.energy,
@@ -446,17 +424,12 @@ void RunLimit(const LimitArgs& a) {
   WarnOutsideDomain(lr.at.run.domain);
   // A finite robot mass: the spring model's figure for that m_R, at the limit's speed (at
   // the speed judged when none passes).
-  std::optional<SpringFigure> spring;
+  std::optional<SpringModel> spring;
   const double v_at = lr.speed ? *lr.speed : lr.at.metrics.v_init;
-  if (sc.robot.finite_mass()) spring = IsoSpring(region, lr.at, sc.robot.robot_mass, v_at);
+  if (sc.robot.finite_mass())
+    spring = IsoSpringModel(region, lr.at.site, sc.robot.robot_mass, v_at, lr.at.area);
   if (a.json) {
-    if (!spring) {
-      std::puts(LimitJson(lr).c_str());
-    } else {
-      json j = json::parse(LimitJson(lr));
-      j["iso_spring_model"] = SpringJson(*spring, v_at);
-      std::puts(j.dump(2).c_str());
-    }
+    std::puts(WithSpring(LimitJson(lr), spring).c_str());
     ExitOnVerdict(a, lr.verdict, lr.at.run.in_domain());
     return;
   }
@@ -477,7 +450,7 @@ void RunLimit(const LimitArgs& a) {
   out += by_speed ? LimitSpeedText(lr) : LimitDepthText(lr, sc.robot.decel);
   out += CriteriaText(at);
   out += by_speed ? RangeNote(lr, "m/s", 1) : RangeNote(lr, "mm", 1e3);
-  if (spring) out += SpringText(*spring, v_at, lr.at.metrics.peak_force);
+  if (spring) out += SpringText(*spring, lr.at.metrics.peak_force);
   out += fmt::format("  (ISO spring-mass speed for an unlimited robot mass: {:.4f} m/s)\n",
                      Down(lr.iso_speed_rigid_robot, 4));
   Print(out);

@@ -157,6 +157,17 @@ pb::object Judged(Run&& run, Json&& json) {
   return JsonToPy(nlohmann::json::parse(text));
 }
 
+// The --json object with ISO/TS 15066 A.3's spring model of a robot with finite mass at
+// contact speed v added under "iso_spring_model", as `assess --json` / `limit --json` add it.
+std::string WithSpringModel(const std::string& text, const Scenario& sc, const BodyRegion& region,
+                            const Assessment& a, double v) {
+  if (!sc.robot.finite_mass()) return text;
+  nlohmann::json j = nlohmann::json::parse(text);
+  j["iso_spring_model"] = nlohmann::json::parse(
+      SpringModelJson(IsoSpringModel(region, a.site, sc.robot.robot_mass, v, a.area)));
+  return j.dump();
+}
+
 constexpr const char* kMotionArgs = R"(
   motion        "decel" (default) | "reactive" | "profile", with the arguments of
                 simulate(): decel: depth [m] (or speed [m/s]) and decel [m/s^2];
@@ -204,8 +215,12 @@ void RegisterAssess(pb::module_& m) {
         const SafetyKwargs s = ParseSafetyKwargs("assess", model, kw);
         const Scenario sc = Resolve(s.motion.spec);
         const IsoData iso = IsoArgs(s);
+        const BodyRegion& region = ResolveRegion(iso, s.options);
         return Judged([&](SimData& ws) { return Assess(s.params, sc, iso, s.options, ws); },
-                      &AssessmentJson);
+                      [&](const Assessment& a, int indent) {
+                        return WithSpringModel(AssessmentJson(a, indent), sc, region, a,
+                                               a.metrics.v_init);
+                      });
       },
       pb::arg("model"),
       Doc("assess", "depth=None, speed=None, decel=None, ", "",
@@ -224,13 +239,17 @@ void RegisterAssess(pb::module_& m) {
         LimitOptions lim;
         const MotionKind motion = LimitArgs(s, sc, lim);
         const IsoData iso = IsoArgs(s);
+        const BodyRegion& region = ResolveRegion(iso, s.options);
         return Judged(
             [&](SimData& ws) {
               return motion == MotionKind::kReactive
                          ? LimitSpeed(s.params, sc, iso, s.options, lim, {}, ws)
                          : LimitDepth(s.params, sc, iso, s.options, lim, {}, ws);
             },
-            &LimitJson);
+            [&](const LimitResult& r, int indent) {
+              return WithSpringModel(LimitJson(r, indent), sc, region, r.at,
+                                     r.speed ? *r.speed : r.at.metrics.v_init);
+            });
       },
       pb::arg("model"),
       Doc("limit", "decel=None, ", ", max_depth=None, max_speed=None, min_speed=None",

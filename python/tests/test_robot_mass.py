@@ -45,6 +45,13 @@ def test_assess_and_sweep_take_the_mass():
     cli = cli_json("assess", "--model", "pmla", *REACTIVE, "--robot-mass", "10kg",
                    "--region", "lower-arm", "--json")
     assert a["peak_force"] == cli["peak_force"] and a["verdict"] == cli["verdict"]
+    assert a["iso_spring_model"] == cli["iso_spring_model"]
+    assert a["iso_spring_model"]["robot_mass"] == 10
+    lim = hrimpact.limit("pmla", region="lower-arm", decel=3, robot_mass=10, max_speed=1)
+    cli_lim = cli_json("limit", "--model", "pmla", "--decel", "3", "--robot-mass", "10",
+                       "--max-speed", "1", "--region", "lower-arm", "--json")
+    assert lim["speed"] == cli_lim["speed"] and lim["iso_spring_model"] == cli_lim["iso_spring_model"]
+    assert "iso_spring_model" not in hrimpact.assess("pmla", region="lower-arm", **REACTIVE_KW)
     s = hrimpact.sweep("pmla", depth=0.02, decel=3, robot_mass=(5, 20, 5))
     np.testing.assert_array_equal(s["robot_mass"], [5, 10, 15, 20])
     for m, f in zip(s["robot_mass"], s["peak_force"]):

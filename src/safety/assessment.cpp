@@ -345,4 +345,14 @@ std::string PermissibleSpeedJson(const IsoData& iso, const BodyRegion& region, d
   return j.dump(indent);
 }
 
+std::string SpringModelJson(const SpringModel& f, int indent) {
+  return json{{"robot_mass", f.permissible.robot_effective_mass},
+              {"reduced_mass", f.permissible.reduced_mass},
+              {"permissible_speed", f.permissible.speed},
+              {"governing", f.permissible.governing},
+              {"contact_speed", f.contact_speed},
+              {"peak_force", f.peak_force}}
+      .dump(indent);
+}
+
 }  // namespace hrimpact

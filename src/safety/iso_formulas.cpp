@@ -25,6 +25,20 @@ PermissibleSpeed IsoSpeed(const BodyRegion& region, std::string_view site_id, Co
   return IsoSpeedForMass(region, site_id, contact, RobotEffectiveMass(robot_mass, payload), area);
 }
 
+SpringModel IsoSpringModel(const BodyRegion& region, std::string_view site,
+                           double robot_effective_mass, double contact_speed,
+                           std::optional<double> area) {
+  if (!(std::isfinite(contact_speed) && contact_speed >= 0))
+    throw InputError(
+        fmt::format("contact_speed: must be a finite number >= 0 (got {})", contact_speed));
+  SpringModel f;
+  f.permissible =
+      IsoSpeedForMass(region, site, ContactType::kTransient, robot_effective_mass, area);
+  f.contact_speed = contact_speed;
+  f.peak_force = f.permissible.force_limit * contact_speed / f.permissible.speed_force;
+  return f;
+}
+
 PermissibleSpeed IsoSpeedForMass(const BodyRegion& region, std::string_view site_id,
                                  ContactType contact, double robot_effective_mass,
                                  std::optional<double> area) {

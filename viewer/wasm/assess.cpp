@@ -24,7 +24,14 @@ std::string AssessJson(const std::string& request) {
   o.allow_other_region = BoolField(fields, "allow_other_region").value_or(false);
   o.energy = BoolField(fields, "energy").value_or(true);
   const Assessment a = Assess(req.params, req.scenario, BundledIso(), o, SharedSimData());
-  return AssessmentJson(a, /*indent=*/-1);
+  if (!req.scenario.robot.finite_mass()) return AssessmentJson(a, /*indent=*/-1);
+  // A robot with finite mass: ISO/TS 15066 A.3's spring model of its mass beside it, as
+  // `assess --json` gives it (docs/model.md §11).
+  json j = json::parse(AssessmentJson(a, /*indent=*/-1));
+  j["iso_spring_model"] = json::parse(
+      SpringModelJson(IsoSpringModel(ResolveRegion(BundledIso(), o), a.site,
+                                     req.scenario.robot.robot_mass, a.metrics.v_init, a.area)));
+  return j.dump();
 }
 
 }  // namespace hrimpact::wasm

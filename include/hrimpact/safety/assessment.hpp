@@ -249,4 +249,9 @@ std::string LimitJson(const LimitResult& r, int indent = 2);
 std::string PermissibleSpeedJson(const IsoData& iso, const BodyRegion& region, double robot_mass,
                                  double payload, const PermissibleSpeed& v, int indent = 2);
 
+/// The object "iso_spring_model" that `assess --json` and `limit --json` (and Python's
+/// assess/limit) add for a robot with finite mass: robot_mass (m_R), reduced_mass,
+/// permissible_speed, governing, contact_speed, peak_force.
+std::string SpringModelJson(const SpringModel& f, int indent = -1);
+
 }  // namespace hrimpact

@@ -122,6 +122,21 @@ PermissibleSpeed IsoSpeedForMass(const BodyRegion& region, std::string_view site
                                  ContactType contact, double robot_effective_mass,
                                  std::optional<double> area);
 
+/// ISO/TS 15066 Annex A.3's spring model for a robot of effective mass m_R meeting the
+/// body at contact speed v (the figure every finite-mass result is shown beside,
+/// docs/model.md §11): its permissible transient speed, and its peak force
+/// F = v sqrt(mu k) (written F_max v / v_perm with the permissible speed's own F_max and
+/// sqrt(mu k)).
+struct SpringModel {
+  PermissibleSpeed permissible;  ///< IsoSpeedForMass(m_R), transient contact
+  double contact_speed = 0;      ///< v [m/s]
+  double peak_force = 0;         ///< v sqrt(mu k) [N]
+};
+/// Throws as IsoSpeedForMass, and InputError "contact_speed: ..." unless v is finite, >= 0.
+SpringModel IsoSpringModel(const BodyRegion& region, std::string_view site,
+                           double robot_effective_mass, double contact_speed,
+                           std::optional<double> area);
+
 /// The force limit a simulated transient peak force must stay within:
 /// F_lim = min(transient force limit, transient pressure limit x area).
 struct ForceLimit {
