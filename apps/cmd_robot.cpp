@@ -292,6 +292,10 @@ void RegisterRobot(CLI::App& app) {
                                     "end time [s] (default: each candidate's settled window)");
     cmd->add_flag("--allow-other-region", a->allow_other_region,
                   "judge a region other than lower-arm with the forearm models");
+    // The robot's mass is m_u at each point: --robot-mass is refused, so not offered.
+    cmd->get_option("--robot-mass")->group("");
+    cmd->get_option("--drive-force")
+        ->description("the controller's force before the reaction [N] (default 0), with m_u");
     const std::vector<CLI::Option*> all = cmd->get_options();
     for (std::size_t i = before; i < all.size(); ++i)
       if (all[i]->get_name() != "--model") a->model_only.push_back(all[i]);
