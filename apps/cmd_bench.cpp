@@ -1,7 +1,9 @@
 // hrimpact bench: the speed figures for both models and both steppers (default scenario
 // h = 20 mm, a = 3 m/s^2, t_end 0.5 s, rtol 1e-6): median µs per simulation with 1 kHz
 // samples and metrics only, steps, RHS evaluations, ns per RHS evaluation, the overhead
-// ratio time / (RHS evals x ns per RHS) and the ratio to the stepper's bare floor.
+// ratio time / (RHS evals x ns per RHS) and the ratio to the stepper's bare floor; and
+// the same scenario with a robot of finite mass (10 kg), metrics only, against the
+// prescribed one.
 #include <fmt/format.h>
 #include <time.h>
 
@@ -59,7 +61,13 @@ struct ModelFigures {
   long steps, rhs_evals, n_samples;
   Timing floor;          // the same number of bare steps (no events, no output)
   long floor_rhs_evals;  // RHS evaluations of one such run
+  // The same scenario with a robot of finite mass (docs/model.md §11), metrics only.
+  Timing body;
+  long body_steps, body_rhs_evals;
 };
+
+// The robot effective mass of the bench's finite-mass case [kg] (a 20-kg cobot's m_R).
+constexpr double kBenchRobotMass = 10.0;
 
 ModelFigures MeasureModel(ModelKind kind, Method method, int reps) {
   ModelFigures f;
@@ -81,6 +89,13 @@ ModelFigures MeasureModel(ModelKind kind, Method method, int reps) {
   f.steps = ws.result.metrics.steps;
   f.rhs_evals = ws.result.metrics.rhs_evals;
   f.metrics = Measure(reps, 200, [&] { Simulate(model, sc, opt, ws); });
+  Scenario body = sc;
+  body.robot.robot_mass = kBenchRobotMass;
+  if (Simulate(model, body, opt, ws).status != SimStatus::kOk)
+    throw CliExit(3, "bench: the finite-mass scenario failed: " + ws.result.message);
+  f.body_steps = ws.result.metrics.steps;
+  f.body_rhs_evals = ws.result.metrics.rhs_evals;
+  f.body = Measure(reps, 200, [&] { Simulate(model, body, opt, ws); });
   const long n = 20000;
   volatile double sink = 0;
   Timing t = Measure(reps, 1, [&] {
@@ -126,7 +141,15 @@ void AddJson(nlohmann::json& out, const ModelFigures& f, Method method) {
                                    {{"steps", f.steps},
                                     {"rhs_evals", f.floor_rhs_evals},
                                     {"cpu_us", f.floor.cpu_us},
-                                    {"ratio", Ratio(f, f.floor, f.floor_rhs_evals)}}}};
+                                    {"ratio", Ratio(f, f.floor, f.floor_rhs_evals)}}},
+                                  {"finite_mass",
+                                   {{"robot_mass", kBenchRobotMass},
+                                    {"cpu_us", f.body.cpu_us},
+                                    {"wall_us", f.body.wall_us},
+                                    {"best_cpu_us", f.body.best_cpu_us},
+                                    {"steps", f.body_steps},
+                                    {"rhs_evals", f.body_rhs_evals},
+                                    {"vs_prescribed", f.body.cpu_us / f.metrics.cpu_us}}}};
   nlohmann::json& m = out["models"][f.model];
   m[std::string(MethodName(method))] = figures;
   if (method == SimOptions{}.method) m.update(figures);
@@ -141,6 +164,10 @@ void PrintRows(const ModelFigures& f, Method method) {
   std::printf("%-6s %-7s %-8s %9.2f %9.2f %8.2f %6ld %9ld %7.2f %6.2f %6.2f\n", f.model.c_str(),
               name, "floor", f.floor.cpu_us, f.floor.wall_us, f.floor.best_cpu_us, f.steps,
               f.floor_rhs_evals, f.rhs_ns.cpu_us, Ratio(f, f.floor, f.floor_rhs_evals), 1.0);
+  std::printf("%-6s %-7s %-8s %9.2f %9.2f %8.2f %6ld %9ld %7.2f %6.2f %6.2f  (%.2fx metrics)\n",
+              f.model.c_str(), name, "mass", f.body.cpu_us, f.body.wall_us, f.body.best_cpu_us,
+              f.body_steps, f.body_rhs_evals, f.rhs_ns.cpu_us, Ratio(f, f.body, f.body_rhs_evals),
+              f.body.cpu_us / f.floor.cpu_us, f.body.cpu_us / f.metrics.cpu_us);
 }
 
 }  // namespace
@@ -187,7 +214,8 @@ void RegisterBench(CLI::App& app) {
           "cpu_us: median batch, best_us: fastest batch (thread CPU time per simulation);\n"
           "ratio = cpu_us / (rhs_evals x ns/rhs); floor = cpu_us / the floor's cpu_us, the floor\n"
           "being the same number of bare steps of the same stepper on the slipping model (no\n"
-          "events, no output); samples: 1 kHz (501 per run)\n");
+          "events, no output); samples: 1 kHz (501 per run); mass: metrics only with a robot\n"
+          "of 10 kg (docs/model.md §11), its time / metrics' in parentheses\n");
   });
 }
 
