@@ -6,8 +6,8 @@
 #include <cmath>
 #include <sstream>
 
-#include "hrimpact/util/error.hpp"
 #include "hrimpact/safety/iso.hpp"
+#include "hrimpact/util/error.hpp"
 #include "report_internal.hpp"
 
 namespace hrimpact::report::detail {

@@ -6,9 +6,9 @@
 #include <limits>
 #include <variant>
 
-#include "hrimpact/util/error.hpp"
 #include "hrimpact/report/report.hpp"
 #include "hrimpact/safety/iso.hpp"
+#include "hrimpact/util/error.hpp"
 #include "report/report_internal.hpp"
 
 namespace hrimpact::report {
