@@ -437,11 +437,19 @@ void RunLimit(const LimitArgs& a) {
   const ForceLimit& fl = lr.force_limit;
   const ReactiveParams& r = sc.robot.reactive;
   const std::string what =
-      by_speed ? fmt::format(
-                     "reactive (F_det = {:.4g} N, latency {:.4g} ms, a_b = {:.4g} m/s^2, {}): the "
-                     "largest contact speed",
-                     r.detect_force, r.latency * 1e3, r.brake, AfterStopName(r.after))
-               : fmt::format("a = {:.4g} m/s^2: the largest stop depth", sc.robot.decel);
+      by_speed
+          ? fmt::format(
+                "reactive (F_det = {:.4g} N, latency {:.4g} ms, a_b = {:.4g} m/s^2, {}{}): "
+                "the largest contact speed",
+                r.detect_force, r.latency * 1e3, r.brake, AfterStopName(r.after),
+                sc.robot.finite_mass() ? fmt::format(", robot mass {:.4g} kg", sc.robot.robot_mass)
+                                       : std::string())
+          : fmt::format("a = {:.4g} m/s^2{}: the largest stop depth", sc.robot.decel,
+                        sc.robot.finite_mass()
+                            ? fmt::format(", robot mass {:.4g} kg (h = v^2/(2a) of the "
+                                          "unloaded robot: the contact speed v is searched)",
+                                          sc.robot.robot_mass)
+                            : std::string());
   std::string out = fmt::format(
       "{} model, {} ({}), {} whose full verdict (transient and quasi-static) is PASS\n"
       "  limits: {}, site {}{}; transient F_lim = {:.5g} N ({}-governed)\n",
