@@ -159,6 +159,40 @@ try {
   check('control change redraws the plot', change.redraws > change.before.redraws, JSON.stringify(change));
   check('the controls\' request takes the binary path', change.binary === change.before.binary + 1, JSON.stringify(change));
 
+  // 4a. The robot-mass control (empty: ∞, prescribed) and the tissue-law select go into
+  // the request as robot_mass and contact_law; the page's peak is the CLI's for that robot.
+  const body = await tab.evaluate(() => {
+    const v = window.hrimpactViewer;
+    const set = (id, value) => {
+      const e = document.getElementById(id);
+      e.value = value;
+      e.dispatchEvent(new Event('change', { bubbles: true }));
+    };
+    set('robot_mass', '10');
+    const withMass = { request: v.request, peak: v.run.metrics.peak_force, mass: v.run.metrics.robot_mass };
+    set('contact_law', 'hunt-crossley');
+    const law = { request: v.request, params: Object.keys(v.request.params), peak: v.run.metrics.peak_force,
+      key: v.run.metrics.contact_law };
+    set('contact_law', 'kelvin-voigt');
+    set('robot_mass', '');
+    return { withMass, law, prescribed: v.request };
+  });
+  check('robot-mass control', body.withMass.request.robot_mass === 10 && body.withMass.mass === 10 &&
+    !('robot_mass' in body.prescribed), JSON.stringify(body.withMass));
+  check('tissue-law select', body.law.request.contact_law === 'hunt-crossley' && body.law.key === 'hunt-crossley' &&
+    body.law.params.includes('Kh') && !body.law.params.includes('Kr'), JSON.stringify(body.law));
+  {
+    const r = body.withMass.request;
+    const args = ['simulate', '--model', r.model, '--contact', r.contact, '--metrics-json', '--robot-mass', '10'];
+    if (r.motion === 'decel') args.push('--depth', String(r.depth), '--decel', String(r.decel));
+    else args.push('--motion', 'reactive', '--speed', String(r.speed), '--detect-force', String(r.detect_force),
+      '--latency', String(r.latency), '--brake', String(r.brake));
+    for (const [k, x] of Object.entries(r.params)) args.push('--set', `${k}=${x}`);
+    const ref = cliJson(args);
+    check('robot-mass control = CLI', relDiff(body.withMass.peak, ref.peak_force) <= 1e-9,
+      `page ${body.withMass.peak}, CLI ${ref.peak_force}`);
+  }
+
   // 4b. Playback draws the scene only when a pose moves something by half a pixel or
   // more; a pause returns to full resolution.
   const redraw = await tab.evaluate(async () => {
