@@ -25,7 +25,7 @@ struct FmiUnit {
   std::string_view name;
   int kg, m, s, rad;
 };
-constexpr std::array<FmiUnit, 15> kUnits{{
+constexpr std::array<FmiUnit, 16> kUnits{{
     {"m", "m", 0, 1, 0, 0},
     {"m/s", "m/s", 0, 1, -1, 0},
     {"m/s^2", "m/s2", 0, 1, -2, 0},
@@ -41,11 +41,14 @@ constexpr std::array<FmiUnit, 15> kUnits{{
     {"kg m^2", "kg.m2", 1, 2, 0, 0},
     {"rad", "rad", 0, 0, 0, 1},
     {"rad/s", "rad/s", 0, 0, -1, 1},
+    {"s/m", "s/m", 0, -1, 1, 0},  // Hunt–Crossley's lambda
 }};
 
-// FMI unit name of a unit as the library writes it ("1": dimensionless, no unit).
+// FMI unit name of a unit as the library writes it ("1": dimensionless, no unit). Hunt–
+// Crossley's stiffness, N/m^n, has base-unit exponents that depend on its parameter n:
+// FMI has no such unit, so it carries none (its description names it).
 std::string FmiUnitName(std::string_view unit) {
-  if (unit == "1" || unit.empty()) return {};
+  if (unit == "1" || unit.empty() || unit == "N/m^n") return {};
   for (const FmiUnit& u : kUnits)
     if (u.param_unit == unit) return std::string(u.name);
   throw InputError(fmt::format("FMU: no FMI unit definition for '{}'", unit));
@@ -256,6 +259,13 @@ std::string FmuCheckValue(const FmuVariable& v, double x) {
   return {};
 }
 
+// A model parameter's description; a unit FMI cannot declare (N/m^n) is named there.
+std::string ParamDescription(const ParamInfo& info) {
+  std::string d(info.meaning);
+  if (info.unit != "1" && FmiUnitName(info.unit).empty()) d += fmt::format(" [{}]", info.unit);
+  return d;
+}
+
 std::vector<FmuVariable> FmuVariables(const FmuConfig& c) {
   std::vector<FmuVariable> v;
   AddOutputs(c, v);
@@ -264,7 +274,7 @@ std::vector<FmuVariable> FmuVariables(const FmuConfig& c) {
   for (std::size_t i = 0; i < info.size(); ++i)
     v.push_back(
         Bounded(Parameter(fmu::kModelParam0 + static_cast<unsigned>(i), std::string(info[i].name),
-                          info[i].unit, std::string(info[i].meaning), c.params.Get(i)),
+                          info[i].unit, ParamDescription(info[i]), c.params.Get(i)),
                 0, std::nullopt));
   v.push_back(Bounded(Parameter(fmu::kHapticScale, "haptic_scale", "1",
                                 "haptic scale of the render force, in (0, 1]", c.haptic_scale),

@@ -57,5 +57,18 @@ TEST(FmuRobotMass, CoSimulationEqualsTheCli) {
       << d.err;
 }
 
+// Hunt–Crossley tissue (docs/model.md §12) in the FMU: its parameters Kh (whose N/m^n FMI
+// cannot declare: named in its description), n, lambda; the co-simulation is the CLI's.
+TEST(FmuRobotMass, HuntCrossleyCoSimulationEqualsTheCli) {
+  UnpackedFmu f = UnpackedFmu::Make("hunt_crossley",
+                                    kReaction + " --robot-mass 10kg --contact-law hunt-crossley");
+  ASSERT_TRUE(f.vr.count("Kh") && f.vr.count("n") && f.vr.count("lambda") && !f.vr.count("Kr"));
+  const nlohmann::json ref = Simulated("--robot-mass 10 --contact-law hunt-crossley");
+  ASSERT_EQ(ref["contact_law"], "hunt-crossley");
+  const testing::CoSimRun r = testing::RunCoSim(f, 1e-3, 0.5);
+  ExpectRel(r.peak_force, ref["peak_force"].get<double>(), 1e-9, "peak force");
+  ExpectRel(r.max_disp, ref["max_disp"].get<double>(), 1e-9, "max disp");
+}
+
 }  // namespace
 }  // namespace hrimpact
