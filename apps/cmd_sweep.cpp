@@ -35,8 +35,9 @@ constexpr FieldFlag kSweepPlanFlags[] = {{"random", "--random"}};
 
 struct SweepArgs : IsoFlags {
   std::string model, depth, decel, params, contact = "bilateral", output = "-";
-  MotionArgs motion;       // --motion and the reactive inputs (each a value or a range)
-  UrdfMassArgs urdf_mass;  // --urdf ...: the robot mass as the robot's m_u(q)
+  std::string contact_law;  // --contact-law (empty: the --params file's, else Kelvin–Voigt)
+  MotionArgs motion;        // --motion and the reactive inputs (each a value or a range)
+  UrdfMassArgs urdf_mass;   // --urdf ...: the robot mass as the robot's m_u(q)
   std::vector<std::string> sets;
   int threads = 0;
   std::uint64_t random = 0;
@@ -76,7 +77,7 @@ SweepPlan BuildPlan(const SweepArgs& a) {
     else
       fixed.push_back(s);
   }
-  plan.base = LoadModelParams(kind, a.params, fixed);
+  plan.base = LoadModelParams(kind, a.params, fixed, ParseContactLawFlag(a.contact_law));
   plan.contact = ParseContactFlag(a.contact);
   plan.t_end = a.t_end.empty() ? 0.0 : ParseEndTime(a.t_end, "--t-end");
   plan.options.rtol = CheckRtol(a.rtol);
@@ -88,7 +89,7 @@ SweepPlan BuildPlan(const SweepArgs& a) {
     const std::string flag = fmt::format("--set {}", name);
     if (name == "depth" || name == "decel")
       throw InputError(fmt::format("{}: use --{} for the robot's motion", flag, name));
-    plan.axes.push_back(ParseSweepAxis(name, range, kind, random, flag));
+    plan.axes.push_back(ParseSweepAxis(name, range, plan.base, random, flag));
   }
   if (std::string why = plan.Validate(); !why.empty())
     throw InputError(fmt::format("sweep: {}", FieldsToFlags(why, kSweepPlanFlags)));
@@ -319,6 +320,8 @@ void RegisterSweep(CLI::App& app) {
       "sweep a parameter NAME=A:B:STEP (repeatable, cartesian grid), or fix NAME=VALUE");
   cmd->add_option("--params", a->params, "parameter file (TOML) for the values not swept");
   cmd->add_option("--contact", a->contact, "bilateral (default) | unilateral");
+  cmd->add_option("--contact-law", a->contact_law,
+                  "kelvin-voigt | hunt-crossley (default: the --params file's, else kelvin-voigt)");
   cmd->add_option("--threads", a->threads,
                   "worker threads (default: all cores; under MPI, the rank's share of its node)");
   cmd->add_option("--random", a->random,

@@ -371,7 +371,12 @@ void RunSweep(const SweepPlan& plan, const SweepRunOptions& options,
 
 SweepAxis ParseSweepAxis(std::string_view name, std::string_view text, ModelKind kind, bool random,
                          std::string_view flag) {
-  const ModelParams probe(kind);
+  return ParseSweepAxis(name, text, ModelParams(kind), random, flag);
+}
+
+SweepAxis ParseSweepAxis(std::string_view name, std::string_view text, const ModelParams& probe,
+                         bool random, std::string_view flag) {
+  const ModelKind kind = probe.kind();
   const int target = AxisTarget(probe, name);
   if (target == kUnknown) {
     std::string known;

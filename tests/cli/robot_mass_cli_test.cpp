@@ -133,5 +133,30 @@ TEST(RobotMassCli, SweepAxisRowsAreTheSimulationsOfTheirMass) {
   EXPECT_EQ(rows, 4);
 }
 
+// sweep --contact-law hunt-crossley sweeps that law's parameters (--set Kh=A:B:STEP), each
+// row the simulation of its value.
+TEST(RobotMassCli, SweepTakesTheContactLawAndItsParameters) {
+  const CliResult r = RunCli(
+      "sweep --model pmla --depth 20mm --decel 3 --contact-law hunt-crossley --set Kh=2e4:4e4:1e4 "
+      "--quiet --output -");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::istringstream in(r.out);
+  std::string header, line;
+  std::getline(in, header);
+  EXPECT_EQ(header.rfind("index,model,contact,depth,decel,Kh,v_init,t_imp,peak_force,", 0), 0u);
+  for (double kh : {2e4, 3e4, 4e4}) {
+    ASSERT_TRUE(std::getline(in, line));
+    std::vector<std::string> cells;
+    std::istringstream cs(line);
+    for (std::string c; std::getline(cs, c, ',');) cells.push_back(c);
+    ASSERT_GT(cells.size(), 8u);
+    const json m = Parse(RunCli(fmt::format(
+        "simulate --model pmla --depth 20mm --decel 3 --contact-law hunt-crossley --set Kh={} "
+        "--rtol 1e-6 --metrics-json",
+        kh)));
+    EXPECT_EQ(std::stod(cells[8]), m["peak_force"].get<double>()) << kh;
+  }
+}
+
 }  // namespace
 }  // namespace hrimpact

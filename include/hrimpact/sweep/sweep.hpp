@@ -180,6 +180,10 @@ SweepResult SweepResultFromRows(const SweepPlan& plan, std::span<const SweepRow>
 /// lengths: 5mm, 2cm, 0.02m). Throws InputError naming `flag`.
 SweepAxis ParseSweepAxis(std::string_view name, std::string_view text, ModelKind kind, bool random,
                          std::string_view flag);
+/// The same for the parameters of `base` (its tissue law's: Kh, n, lambda for
+/// Hunt–Crossley, docs/model.md §12).
+SweepAxis ParseSweepAxis(std::string_view name, std::string_view text, const ModelParams& base,
+                         bool random, std::string_view flag);
 
 /// Checks a typed axis for `kind`'s model as ParseSweepAxis checks a text: a known input
 /// (depth, decel, a reactive input or a parameter), finite, lo <= hi, a grid range with a
