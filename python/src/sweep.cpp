@@ -29,9 +29,9 @@ namespace {
 // the library's ParseSweepAxis. Checked by CheckSweepAxis, naming `field`.
 template <class Value>
 std::optional<SweepAxis> AxisArg(const pb::handle& v, std::string_view name, std::string_view field,
-                                 ModelKind kind, bool random, Value&& value) {
+                                 const ModelParams& base, bool random, Value&& value) {
   if (v.is_none()) return std::nullopt;
-  if (PyUnicode_Check(v.ptr())) return ParseSweepAxis(name, Str(v, field), kind, random, field);
+  if (PyUnicode_Check(v.ptr())) return ParseSweepAxis(name, Str(v, field), base, random, field);
   SweepAxis a;
   a.name = std::string(name);
   if (PyTuple_Check(v.ptr()) || PyList_Check(v.ptr())) {
@@ -44,7 +44,7 @@ std::optional<SweepAxis> AxisArg(const pb::handle& v, std::string_view name, std
   } else {
     a.lo = a.hi = value(v, field);
   }
-  CheckSweepAxis(a, kind, random, field);
+  CheckSweepAxis(a, base, random, field);
   return a;
 }
 
@@ -309,7 +309,7 @@ SweepKwargs ParseSweepKwargs(const std::string& model, const pb::kwargs& kw) {
       {"drive_force", &MotionAxes::drive_force, Quantity::kForce}};
   for (const MotionAxis& a : kAxes)
     if (const auto it = motion_axes.find(a.name); it != motion_axes.end())
-      m.*a.field = AxisArg(it->second, a.name, a.name, kind, random, QuantityOf(a.q));
+      m.*a.field = AxisArg(it->second, a.name, a.name, plan.base, random, QuantityOf(a.q));
   AddMotionAxes(m, kind, random, plan);
   if (axes) {
     if (!PyDict_Check(axes->ptr())) WrongType("axes", "a dict name -> range", *axes);
@@ -326,7 +326,7 @@ SweepKwargs ParseSweepKwargs(const std::string& model, const pb::kwargs& kw) {
         return Float(x, what);
       };
       if (v.is_none()) WrongType(field, "a value, (lo, hi, step), (lo, hi) or a str", v);
-      plan.axes.push_back(*AxisArg(v, name, field, kind, random, value));
+      plan.axes.push_back(*AxisArg(v, name, field, plan.base, random, value));
     }
   }
   if (std::string why = plan.Validate(); !why.empty())

@@ -86,3 +86,13 @@ def test_wrong_type_and_unknown_law_are_named():
         hrimpact.simulate("pmla", contact_law="hertz", **REACTIVE_KW)
     with pytest.raises(hrimpact.InputError, match="robot_mass"):
         hrimpact.RealtimeSession("pmla", robot_mass=10, **REACTIVE_KW)
+
+
+def test_sweep_contact_law_sweeps_its_parameters():
+    s = hrimpact.sweep("pmla", depth=0.02, decel=3, contact_law="hunt-crossley",
+                       axes={"Kh": (2e4, 4e4, 1e4)})
+    _, out, _ = run_cli("sweep", "--model", "pmla", "--depth", "20mm", "--decel", "3",
+                        "--contact-law", "hunt-crossley", "--set", "Kh=2e4:4e4:1e4", "--quiet",
+                        "--output", "-")
+    cli = [float(line.split(",")[8]) for line in out.splitlines()[1:]]
+    assert list(s["peak_force"]) == cli and list(s["Kh"]) == [2e4, 3e4, 4e4]

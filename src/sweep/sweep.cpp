@@ -444,7 +444,12 @@ SweepAxis ParseSweepAxis(std::string_view name, std::string_view text, const Mod
 }
 
 void CheckSweepAxis(const SweepAxis& a, ModelKind kind, bool random, std::string_view field) {
-  const ModelParams probe(kind);
+  CheckSweepAxis(a, ModelParams(kind), random, field);
+}
+
+void CheckSweepAxis(const SweepAxis& a, const ModelParams& probe, bool random,
+                    std::string_view field) {
+  const ModelKind kind = probe.kind();
   const int target = AxisTarget(probe, a.name);
   if (target == kUnknown) {
     std::string known;

@@ -191,6 +191,9 @@ SweepAxis ParseSweepAxis(std::string_view name, std::string_view text, const Mod
 /// in the input's domain (> 0; >= 0 for the latency and the parameters that allow it).
 /// Throws InputError naming `field`.
 void CheckSweepAxis(const SweepAxis& axis, ModelKind kind, bool random, std::string_view field);
+/// The same for the parameters of `base` (its tissue law's).
+void CheckSweepAxis(const SweepAxis& axis, const ModelParams& base, bool random,
+                    std::string_view field);
 
 /// The robot's motion of a sweep as requested: its kind and each input's range (nullopt:
 /// not given; SweepAxis::name is set from the field).
