@@ -274,6 +274,7 @@ Script HeatScript(const Figure& f, const HeatMap& h) {
      << "set palette defined (0 '#440154', 1 '#3b528b', 2 '#21918c', 3 '#5ec962', 4 '#fde725')\n"
      << "set key bmargin center horizontal box font \",11\"\n"
      << "set bmargin 6\n"
+     << "set rmargin 14\n"  // the colour box and its label (gnuplot's default clips a long one)
      << "set view map\n";
   std::vector<std::string> plots = {"datafile index 0 using 1:2:3 with image notitle"};
   int series = 1;
@@ -288,9 +289,12 @@ Script HeatScript(const Figure& f, const HeatMap& h) {
   if (!iso.empty()) {
     table("$iso", iso);
     double step = iso.size() > 1 ? iso[1] - iso[0] : 0;
-    std::string label = step > 0 ? fmt::format("iso-lines every {} {}", Num(step),
-                                               h.zlabel.find("[N]") != std::string::npos ? "N" : "")
-                                 : fmt::format("iso-line {}", Num(iso[0]));
+    // The unit is the z label's, in brackets at its end ("model's limit [m/s]" -> m/s).
+    const std::size_t ub = h.zlabel.rfind('['), ue = h.zlabel.rfind(']');
+    const std::string unit =
+        ub != std::string::npos && ue > ub ? h.zlabel.substr(ub + 1, ue - ub - 1) : "";
+    std::string label = step > 0 ? fmt::format("iso-lines every {} {}", Num(step), unit)
+                                 : fmt::format("iso-line {} {}", Num(iso[0]), unit);
     while (!label.empty() && label.back() == ' ') label.pop_back();
     plots.push_back("$iso using 1:2 with lines lw 1.5 lc rgb '#ffffff' dt 2 title " + Quote(label));
     // Their values, written on each line (one label per contour segment).
