@@ -271,6 +271,14 @@ json ToJson(const Assessment& a) {
               {"domain", a.run.domain}}},
             {"effective_mass", {{"model", a.model_effective_mass}, {"iso", a.iso_effective_mass}}},
             {"energy", energy}});
+  // A robot of finite mass (docs/model.md §11): the mass and what it did, as the metrics
+  // JSON gives them; a prescribed robot's output is unchanged.
+  if (a.scenario.robot.finite_mass())
+    j.update({{"robot_mass", a.scenario.robot.robot_mass},
+              {"drive_force", a.scenario.robot.drive_force},
+              {"reached_depth", m.reached_depth},
+              {"robot_speed_at_peak", m.robot_speed_at_peak},
+              {"t_stop", m.t_stop ? json(*m.t_stop) : json(nullptr)}});
   return j;
 }
 

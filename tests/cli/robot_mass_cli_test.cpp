@@ -88,6 +88,25 @@ TEST(RobotMassCli, AssessShowsTheSpringModelOfTheSameMass) {
   EXPECT_EQ(p.out.find("spring model"), std::string::npos) << p.out;
 }
 
+// assess --json carries the robot's own figures as the metrics JSON gives them (a 20 N
+// threshold, so the robot detects, brakes and stops); a prescribed robot's has none.
+TEST(RobotMassCli, AssessJsonCarriesTheRobotFigures) {
+  const std::string detecting =
+      "--model pmla --motion reactive --speed 0.3 --detect-force 20 --latency 10ms --brake 5";
+  const json a = Parse(RunCli("assess " + detecting +
+                              " --robot-mass 10kg --drive-force 2 --region lower-arm --json"));
+  const json m =
+      Parse(RunCli("simulate " + detecting + " --robot-mass 10kg --drive-force 2 --metrics-json"));
+  for (const char* key : {"robot_mass", "drive_force", "reached_depth", "robot_speed_at_peak",
+                          "t_stop", "peak_force"})
+    EXPECT_EQ(a[key], m[key]) << key << "\n" << a.dump();
+  EXPECT_EQ(a["robot_mass"].get<double>(), 10.0);
+  EXPECT_GT(a["t_stop"].get<double>(), 0.0);
+  const json p = Parse(RunCli("assess " + detecting + " --region lower-arm --json"));
+  EXPECT_FALSE(p.contains("robot_mass")) << p.dump();
+  EXPECT_FALSE(p.contains("reached_depth")) << p.dump();
+}
+
 // limit with a mass searches the contact speed of that robot: the printed limit passes
 // and a hair beyond it does not, judged by assess with the same mass.
 TEST(RobotMassCli, LimitSearchesTheSpeedOfThatMass) {
