@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "hrimpact/util/error.hpp"
+#include "safety/robot_body_json.hpp"
 #include "util/json_null.hpp"
 #include "util/name_table.hpp"
 
@@ -272,13 +273,9 @@ json ToJson(const Assessment& a) {
             {"effective_mass", {{"model", a.model_effective_mass}, {"iso", a.iso_effective_mass}}},
             {"energy", energy}});
   // A robot of finite mass (docs/model.md §11): the mass and what it did, as the metrics
-  // JSON gives them; a prescribed robot's output is unchanged.
-  if (a.scenario.robot.finite_mass())
-    j.update({{"robot_mass", a.scenario.robot.robot_mass},
-              {"drive_force", a.scenario.robot.drive_force},
-              {"reached_depth", m.reached_depth},
-              {"robot_speed_at_peak", m.robot_speed_at_peak},
-              {"t_stop", m.t_stop ? json(*m.t_stop) : json(nullptr)}});
+  // JSON gives them, and its stop; a prescribed robot's output is unchanged.
+  detail::RobotBodyKeys(a.scenario.robot, m, j);
+  if (a.scenario.robot.finite_mass()) j["t_stop"] = m.t_stop ? json(*m.t_stop) : json(nullptr);
   return j;
 }
 

@@ -9,6 +9,7 @@
 
 #include "hrimpact/safety/assessment.hpp"
 #include "hrimpact/safety/iso.hpp"
+#include "safety/robot_body_json.hpp"
 #include "util/json_null.hpp"
 
 namespace hrimpact {
@@ -81,12 +82,7 @@ nlohmann::json MetricsObject(ModelKind kind, std::optional<ContactLaw> law, cons
   j["t_react"] = m.t_react;
   j["t_stop"] = m.t_stop;
   j["stop_depth"] = m.stop_depth;
-  if (sc.robot.finite_mass()) {  // docs/model.md §11
-    j["robot_mass"] = sc.robot.robot_mass;
-    j["drive_force"] = sc.robot.drive_force;
-    j["reached_depth"] = m.reached_depth;
-    j["robot_speed_at_peak"] = m.robot_speed_at_peak;
-  }
+  detail::RobotBodyKeys(sc.robot, m, j);
   j["switches"] = m.switches;
   j["steps"] = m.steps;
   j["rhs_evals"] = m.rhs_evals;
