@@ -38,6 +38,7 @@ add_executable(hrimpact_tests
   unit/data/csv_test.cpp
   unit/data/params_io_test.cpp
   unit/data/synth_test.cpp
+  unit/engine/dopri5_test.cpp
   unit/engine/hybrid_test.cpp
   unit/engine/hybrid_toy_test.cpp
   unit/engine/realtime_input_test.cpp

@@ -1,75 +1,72 @@
 // Dormand–Prince 5(4) with its 4th-order dense output, one of the driver's two steppers
 // (private header; the concept is stepper.hpp, the other stepper dop853.hpp).
 //
-// The stepper is Boost.Odeint's runge_kutta_dopri5 over std::array (array_algebra) under
-// its controlled_runge_kutta, with its dense-output interpolant: for 2–5 states the whole
-// cost is the right-hand side (≈ 10–20 ns here) and the bookkeeping around it; odeint
-// over std::array keeps everything on the stack (no allocation) and inlines it. We drive
-// the controlled stepper ourselves (as odeint's dense_output_runge_kutta does) so that
-// the FSAL derivative at each step's end is ours to read. SUNDIALS CVODE costs ≈ 1 µs
-// per step for such tiny systems (its N_Vector machinery dominates) and its Debian
-// package pulls ~140 packages; it is not used.
+// The method: J. R. Dormand, P. J. Prince, "A family of embedded Runge-Kutta formulae",
+// J. Comp. Appl. Math. 6 (1980); the dense output is Shampine's, as in Hairer, Nørsett &
+// Wanner, "Solving Ordinary Differential Equations I", 2nd ed., §II.6 (pp. 191-192).
+// The step is the same arithmetic, operation for operation, as Boost.Odeint's
+// runge_kutta_dopri5 under controlled_runge_kutta with its default_error_checker (max
+// norm of |err_i| / (eps_abs + eps_rel (|x_i| + dt |x'_i|)) at the step's start), so its
+// results are odeint's bit for bit; tests/unit/engine/dopri5_test.cpp holds it to that
+// against odeint itself. It is written out here rather than driven through odeint
+// because for 2–5 states the bookkeeping around the right-hand side is most of a step's
+// cost: one loop per stage over a fixed-size array, the stages kept for the dense output
+// and its derivative (which odeint keeps private), nothing else.
+//
+// SUNDIALS CVODE costs ≈ 1 µs per step for such tiny systems (its N_Vector machinery
+// dominates) and its Debian package pulls ~140 packages; it is not used.
 
 #pragma once
 
 #include <algorithm>
 #include <array>
-#include <boost/numeric/odeint.hpp>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 
 #include "engine/stepper.hpp"
 
 namespace hrimpact::detail {
 
-/// Boost.Odeint's Dormand–Prince 5(4) (FSAL, controlled, 4th-order dense output), driven
-/// step by step the way odeint's dense_output_runge_kutta drives it, but keeping the
-/// state/derivative pairs here so that the FSAL derivative at a step's end is visible
-/// (observables there cost no extra right-hand side) and a failed step-size adjustment
-/// is a status instead of an exception.
 template <std::size_t N>
 class Dopri5 {
  public:
   using State = std::array<double, N>;
 
   Dopri5(double eps_abs, double eps_rel, double max_dt)
-      : checker_(eps_abs, eps_rel), adjuster_(max_dt) {}
+      : eps_abs_(eps_abs), eps_rel_(eps_rel), max_dt_(max_dt) {}
 
   /// Starts at (t, x) whose derivative is dxdt, with a first trial step dt.
   void Initialize(const State& x, const State& dxdt, double t, double dt) {
     x1_ = x;
-    k1_ = dxdt;
+    k7_ = dxdt;
     t1_ = t;
     dt_ = dt;
   }
 
   /// One accepted step (retrying rejected ones). Returns false when the step size
-  /// could not be adjusted within 500 tries (where odeint would throw
-  /// step_adjustment_error).
-  // Flattened: odeint's stages with the six right-hand sides inlined into one body (as
-  // GCC does on its own for a small RHS); out of line, each stage's call spills the state.
+  /// could not be adjusted within 500 tries.
+  // Flattened: the six right-hand sides inlined into one body with the stages (as GCC
+  // does on its own for a small RHS); out of line, each stage's call spills the state.
   template <class Sys>
   [[gnu::flatten]] bool DoStep(Sys& sys) {
     x0_ = x1_;
-    k0_ = k1_;
+    k1_ = k7_;
     t0_ = t1_;
-    double t = t0_;
     bool rejected = false;
     for (int tries = 0; tries < 500; ++tries) {
       const double dt_try = dt_;
-      if (!TryStep(sys, t)) {
+      if (!TryStep(sys)) {
         rejected = true;
         continue;
       }
-      // odeint accepts a step whose error estimate is NaN (NaN > 1 is false): a trial step
-      // so long that the right-hand side overflowed (e.g. exp of a Stribeck term). Reject
-      // it and try a quarter of it.
-      if (!AllFinite(x1_) || !AllFinite(k1_)) {
-        dt_ = (t - t0_) / 4;
-        t = t0_;
+      // A trial step so long that the right-hand side overflowed (e.g. exp of a Stribeck
+      // term) has a NaN error estimate, which the test err > 1 lets through: reject it
+      // and try a quarter of it.
+      if (!AllFinite(x1_) || !AllFinite(k7_)) {
+        dt_ = (t1_ - t0_) / 4;
         continue;
       }
-      t1_ = t;
       // As in Hairer & Wanner's DOPRI5: no step increase right after a rejection, which
       // otherwise alternates rejected and accepted steps (e.g. approaching slip -> stick).
       if (rejected) dt_ = std::min(dt_, dt_try);
@@ -78,18 +75,34 @@ class Dopri5 {
     return false;
   }
 
-  /// The accepted step's error estimate (odeint's default_error_checker: max norm).
+  /// The accepted step's error estimate (max norm, <= 1).
   double error() const { return err_; }
 
-  /// Dense output at t in [t_old, t_new] (odeint's dopri5 interpolant, from the stages
-  /// the step kept: no right-hand side).
+  /// Dense output at t in [t_old, t_new] from the stages the step kept (no RHS).
   template <class Sys>
-  [[gnu::flatten]] void CalcState(Sys& /*sys*/, double t, State& x) const {
-    stepper_.calc_state(t, x, x0_, k0_, t0_, x1_, k1_, t1_);
+  void CalcState(Sys& /*sys*/, double t, State& x) const {
+    const double dt = t1_ - t0_;
+    const double theta = (t - t0_) / dt;
+    const Weights w = DenseWeights(theta);
+    const double w1 = dt * w.b1, w3 = dt * w.b3, w4 = dt * w.b4, w5 = dt * w.b5, w6 = dt * w.b6,
+                 w7 = dt * w.b7;
+    for (std::size_t i = 0; i < N; ++i)
+      x[i] = x0_[i] + w1 * k1_[i] + w3 * k3_[i] + w4 * k4_[i] + w5 * k5_[i] + w6 * k6_[i] +
+             w7 * k7_[i];
+  }
+
+  /// The dense output's time derivative at t (the interpolant differentiated: equal to
+  /// the right-hand side at both ends of the step, O(h^4) accurate inside; no RHS).
+  void CalcDerivative(double t, State& dx) const {
+    const double theta = (t - t0_) / (t1_ - t0_);
+    const Weights w = DenseRates(theta);
+    for (std::size_t i = 0; i < N; ++i)
+      dx[i] = w.b1 * k1_[i] + w.b3 * k3_[i] + w.b4 * k4_[i] + w.b5 * k5_[i] + w.b6 * k6_[i] +
+              w.b7 * k7_[i];
   }
 
   const State& state() const { return x1_; }    ///< at the step's end
-  const State& deriv() const { return k1_; }    ///< RHS at the step's end (FSAL)
+  const State& deriv() const { return k7_; }    ///< RHS at the step's end (FSAL)
   double time() const { return t1_; }           ///< the step's end
   double previous_time() const { return t0_; }  ///< the step's start
   double next_step() const { return dt_; }      ///< proposed next step size
@@ -97,62 +110,132 @@ class Dopri5 {
   /// Discards the last step: back to its start, next trial step dt.
   void Retry(double dt) {
     x1_ = x0_;
-    k1_ = k0_;
+    k7_ = k1_;
     t1_ = t0_;
     dt_ = dt;
   }
 
  private:
-  using Stepper = boost::numeric::odeint::runge_kutta_dopri5<State, double, State, double,
-                                                             boost::numeric::odeint::array_algebra>;
-  using ErrorChecker =
-      boost::numeric::odeint::default_error_checker<double, boost::numeric::odeint::array_algebra,
-                                                    boost::numeric::odeint::default_operations>;
-  /// The step-size rule after an accepted step: Hairer & Wanner's (DOPRI5), dt *= 0.9
-  /// err^(-1/5) on every accepted step, growth at most x4.5. odeint's default keeps dt
-  /// unchanged for 0.5 <= err <= 1, so the error creeps up to a rejection, every few
-  /// steps (default human scenario: 4 rejections); shrinking the step as soon as err
-  /// exceeds 0.59 avoids them.
-  struct StepAdjuster : boost::numeric::odeint::default_step_adjuster<double, double> {
-    using Base = boost::numeric::odeint::default_step_adjuster<double, double>;
-    using Base::Base;
-    double increase_step(double dt, double error, const int stepper_order) const {
-      const double clamp = stepper_order == 5 ? 3.2e-4 : std::pow(5.0, -stepper_order);
-      // A step-size factor needs no more than float precision: powf is a third of
-      // pow's cost (which was 5-8 % of a simulation); the clamp needs no pow at all.
-      dt *= error <= clamp ? 4.5
-                           : 0.9 * static_cast<double>(
-                                       std::pow(static_cast<float>(error), -1.0f / stepper_order));
-      if (m_max_dt != 0) dt = std::min(dt, m_max_dt);
-      return dt;
-    }
-  };
+  // The tableau (Dormand & Prince 1980), each entry the quotient of its two integers.
+  static constexpr double a2 = 1.0 / 5, a3 = 3.0 / 10, a4 = 4.0 / 5, a5 = 8.0 / 9;
+  static constexpr double b21 = 1.0 / 5;
+  static constexpr double b31 = 3.0 / 40, b32 = 9.0 / 40;
+  static constexpr double b41 = 44.0 / 45, b42 = -56.0 / 15, b43 = 32.0 / 9;
+  static constexpr double b51 = 19372.0 / 6561, b52 = -25360.0 / 2187, b53 = 64448.0 / 6561,
+                          b54 = -212.0 / 729;
+  static constexpr double b61 = 9017.0 / 3168, b62 = -355.0 / 33, b63 = 46732.0 / 5247,
+                          b64 = 49.0 / 176, b65 = -5103.0 / 18656;
+  // The 5th-order weights (b2 = 0, b7 = 0) and the differences to the 4th-order ones.
+  static constexpr double c1 = 35.0 / 384, c3 = 500.0 / 1113, c4 = 125.0 / 192, c5 = -2187.0 / 6784,
+                          c6 = 11.0 / 84;
+  static constexpr double dc1 = c1 - 5179.0 / 57600, dc3 = c3 - 7571.0 / 16695,
+                          dc4 = c4 - 393.0 / 640, dc5 = c5 - -92097.0 / 339200,
+                          dc6 = c6 - 187.0 / 2100, dc7 = -1.0 / 40;
 
-  // odeint's controlled_runge_kutta::try_step for an FSAL stepper, step for step (the
-  // same results), with the error estimate kept. t advances on success.
+  struct Weights {
+    double b1, b3, b4, b5, b6, b7;
+  };
+  // Shampine's continuous extension in Hairer's form (HNW I, p. 192):
+  //   b_i(θ) = A b_i ∓ C X_i(θ) (+ D for i = 1), b_7(θ) = B + C X_7(θ), with
+  //   A = θ²(3 − 2θ), B = θ²(θ − 1), C = θ²(θ − 1)², D = θ(θ − 1)², X_i linear in θ.
+  struct Xs {
+    double x1, x3, x4, x5, x6, x7;
+  };
+  static Xs DenseX(double theta) {
+    return {5.0 * (2558722523.0 - 31403016.0 * theta) / 11282082432.0,
+            100.0 * (882725551.0 - 15701508.0 * theta) / 32700410799.0,
+            25.0 * (443332067.0 - 31403016.0 * theta) / 1880347072.0,
+            32805.0 * (23143187.0 - 3489224.0 * theta) / 199316789632.0,
+            55.0 * (29972135.0 - 7076736.0 * theta) / 822651844.0,
+            10.0 * (7414447.0 - 829305.0 * theta) / 29380423.0};
+  }
+  // dX_i/dθ.
+  static constexpr Xs kDX{5.0 * -31403016.0 / 11282082432.0, 100.0 * -15701508.0 / 32700410799.0,
+                          25.0 * -31403016.0 / 1880347072.0, 32805.0 * -3489224.0 / 199316789632.0,
+                          55.0 * -7076736.0 / 822651844.0,   10.0 * -829305.0 / 29380423.0};
+  static Weights DenseWeights(double theta) {
+    const Xs X = DenseX(theta);
+    const double theta_m_1 = theta - 1.0;
+    const double theta_sq = theta * theta;
+    const double A = theta_sq * (3.0 - 2.0 * theta);
+    const double B = theta_sq * theta_m_1;
+    const double C = theta_sq * theta_m_1 * theta_m_1;
+    const double D = theta * theta_m_1 * theta_m_1;
+    return {A * c1 - C * X.x1 + D, A * c3 + C * X.x3, A * c4 - C * X.x4,
+            A * c5 + C * X.x5,     A * c6 - C * X.x6, B + C * X.x7};
+  }
+  // d b_i(θ)/dθ (the weights of the interpolant's derivative: dx/dt = Σ b_i'(θ) k_i).
+  static Weights DenseRates(double theta) {
+    const Xs X = DenseX(theta);
+    const double tm1 = theta - 1.0;
+    const double C = theta * theta * tm1 * tm1;
+    const double dA = 6.0 * theta * (1.0 - theta);
+    const double dB = theta * (3.0 * theta - 2.0);
+    const double dC = 2.0 * theta * tm1 * (2.0 * theta - 1.0);
+    const double dD = tm1 * (3.0 * theta - 1.0);
+    return {dA * c1 - (dC * X.x1 + C * kDX.x1) + dD, dA * c3 + (dC * X.x3 + C * kDX.x3),
+            dA * c4 - (dC * X.x4 + C * kDX.x4),      dA * c5 + (dC * X.x5 + C * kDX.x5),
+            dA * c6 - (dC * X.x6 + C * kDX.x6),      dB + (dC * X.x7 + C * kDX.x7)};
+  }
+
+  // One trial step of dt_ from (t0_, x0_, k1_); on success (err <= 1) the step's end is
+  // (t1_, x1_, k7_) and dt_ the next step's proposal, else dt_ is shrunk.
   template <class Sys>
-  bool TryStep(Sys& sys, double& t) {
-    if (!adjuster_.check_step_size_limit(dt_)) {
-      dt_ = adjuster_.get_max_dt();
+  bool TryStep(Sys& sys) {
+    if (!(dt_ - max_dt_ <= std::numeric_limits<double>::epsilon())) {
+      dt_ = max_dt_;
       return false;
     }
-    State xerr;
-    stepper_.do_step(std::ref(sys), x0_, k0_, t, x1_, k1_, dt_, xerr);
-    const double err = checker_.error(stepper_.algebra(), x0_, k0_, xerr, dt_);
+    const double dt = dt_, t = t0_;
+    State xt;
+    for (std::size_t i = 0; i < N; ++i) xt[i] = x0_[i] + dt * b21 * k1_[i];
+    sys(xt, k2_, t + dt * a2);
+    for (std::size_t i = 0; i < N; ++i) xt[i] = x0_[i] + dt * b31 * k1_[i] + dt * b32 * k2_[i];
+    sys(xt, k3_, t + dt * a3);
+    for (std::size_t i = 0; i < N; ++i)
+      xt[i] = x0_[i] + dt * b41 * k1_[i] + dt * b42 * k2_[i] + dt * b43 * k3_[i];
+    sys(xt, k4_, t + dt * a4);
+    for (std::size_t i = 0; i < N; ++i)
+      xt[i] =
+          x0_[i] + dt * b51 * k1_[i] + dt * b52 * k2_[i] + dt * b53 * k3_[i] + dt * b54 * k4_[i];
+    sys(xt, k5_, t + dt * a5);
+    for (std::size_t i = 0; i < N; ++i)
+      xt[i] = x0_[i] + dt * b61 * k1_[i] + dt * b62 * k2_[i] + dt * b63 * k3_[i] +
+              dt * b64 * k4_[i] + dt * b65 * k5_[i];
+    sys(xt, k6_, t + dt);
+    for (std::size_t i = 0; i < N; ++i)
+      x1_[i] = x0_[i] + dt * c1 * k1_[i] + dt * c3 * k3_[i] + dt * c4 * k4_[i] + dt * c5 * k5_[i] +
+               dt * c6 * k6_[i];
+    sys(x1_, k7_, t + dt);
+    double err = 0;
+    for (std::size_t i = 0; i < N; ++i) {
+      const double e = dt * dc1 * k1_[i] + dt * dc3 * k3_[i] + dt * dc4 * k4_[i] +
+                       dt * dc5 * k5_[i] + dt * dc6 * k6_[i] + dt * dc7 * k7_[i];
+      err = std::max(err, std::abs(e) / (eps_abs_ + eps_rel_ * (std::abs(x0_[i]) +
+                                                                std::abs(dt) * std::abs(k1_[i]))));
+    }
     if (err > 1.0) {
-      dt_ = adjuster_.decrease_step(dt_, err, Stepper::error_order_value);
+      // Shrink: 0.9 err^(-1/(q-1)) for the embedded order q = 4, at least x0.2.
+      dt_ = std::min(dt * std::max(0.9 * std::pow(err, -1.0 / 3), 0.2), max_dt_);
       return false;
     }
-    t += dt_;
+    t1_ = t + dt;
     err_ = err;
-    dt_ = adjuster_.increase_step(dt_, err, Stepper::stepper_order_value);
+    // Grow (Hairer & Wanner's rule): dt *= 0.9 err^(-1/5) on every accepted step, at most
+    // x4.5 (odeint's default keeps dt for 0.5 <= err <= 1, so the error creeps up to a
+    // rejection every few steps; shrinking as soon as err exceeds 0.59 avoids them). A
+    // step-size factor needs no more than float precision: powf is a third of pow's
+    // cost; the clamp (err <= 5^-5) needs no pow at all.
+    dt_ = std::min(
+        dt * (err <= 3.2e-4 ? 4.5
+                            : 0.9 * static_cast<double>(std::pow(static_cast<float>(err), -0.2f))),
+        max_dt_);
     return true;
   }
 
-  mutable Stepper stepper_;  // calc_state reads the last step's stages (const in use)
-  ErrorChecker checker_;
-  StepAdjuster adjuster_;
-  State x0_{}, k0_{}, x1_{}, k1_{};
+  double eps_abs_, eps_rel_, max_dt_;
+  State x0_{}, x1_{};                                     // the step's ends
+  State k1_{}, k2_{}, k3_{}, k4_{}, k5_{}, k6_{}, k7_{};  // its stages (k7: FSAL, at x1_)
   double t0_ = 0, t1_ = 0, dt_ = 0, err_ = 0;
 };
 
