@@ -1,5 +1,6 @@
 // hrimpact sweep: a cartesian grid (or Monte Carlo samples) of scenarios and parameters,
 // simulated in parallel, one CSV row per scenario in a deterministic order.
+#include <fmt/compile.h>
 #include <fmt/format.h>
 #include <sched.h>
 #include <unistd.h>
@@ -114,10 +115,15 @@ struct SweepSetup {
 void AddMotionColumns(SweepSetup& s) {
   if (s.plan.motion.kind != MotionKind::kReactive) return;
   s.extra.push_back({"t_detect", [](const SweepPlan&, const SweepRow& row, std::string& o) {
-                       o += row.metrics.t_detect ? fmt::format("{}", *row.metrics.t_detect) : "nan";
+                       if (row.metrics.t_detect)
+                         fmt::format_to(std::back_inserter(o), FMT_COMPILE("{}"),
+                                        *row.metrics.t_detect);
+                       else
+                         o += "nan";
                      }});
   s.extra.push_back({"stop_depth", [](const SweepPlan&, const SweepRow& row, std::string& o) {
-                       o += fmt::format("{}", row.metrics.stop_depth);
+                       fmt::format_to(std::back_inserter(o), FMT_COMPILE("{}"),
+                                      row.metrics.stop_depth);
                      }});
 }
 

@@ -1,6 +1,7 @@
 // Sweeps: index -> scenario map, RunChunk, CSV rows, the threaded driver.
 #include "hrimpact/sweep/sweep.hpp"
 
+#include <fmt/compile.h>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -260,12 +261,14 @@ void AppendSweepCsv(const SweepPlan& plan, std::span<const SweepRow> rows, std::
   const std::string_view contact = ContactName(plan.contact);
   auto it = std::back_inserter(out);
   for (const SweepRow& r : rows) {
-    fmt::format_to(it, "{},{},{}", r.index, model, contact);
-    for (std::size_t k = 0; k < plan.axes.size(); ++k) fmt::format_to(it, ",{}", r.inputs[k]);
+    fmt::format_to(it, FMT_COMPILE("{},{},{}"), r.index, model, contact);
+    for (std::size_t k = 0; k < plan.axes.size(); ++k)
+      fmt::format_to(it, FMT_COMPILE(",{}"), r.inputs[k]);
     const Metrics& m = r.metrics;
-    fmt::format_to(it, ",{},{},{},{},{},{},{},{},{},{},{},{},{}", m.v_init, m.t_imp, m.peak_force,
-                   m.t_peak_force, m.peak_vel, m.max_disp, m.final_force, m.final_disp,
-                   m.max_rotation, m.switches, m.steps, m.rhs_evals, SimStatusName(r.status));
+    fmt::format_to(it, FMT_COMPILE(",{},{},{},{},{},{},{},{},{},{},{},{},{}"), m.v_init, m.t_imp,
+                   m.peak_force, m.t_peak_force, m.peak_vel, m.max_disp, m.final_force,
+                   m.final_disp, m.max_rotation, m.switches, m.steps, m.rhs_evals,
+                   SimStatusName(r.status));
     for (const auto& c : extra) {
       out += ',';
       c.append(plan, r, out);
