@@ -92,7 +92,7 @@ void BM_Rhs(benchmark::State& state, ModelKind kind) {
 BENCHMARK_CAPTURE(BM_Rhs, pmla, ModelKind::kPmla);
 BENCHMARK_CAPTURE(BM_Rhs, human, ModelKind::kHuman);
 
-// The integrator's floor: as many bare odeint dopri5 steps of the slipping model as the
+// The integrator's floor: as many bare steps of the default stepper on the slipping model as the
 // default simulation takes (no events, extrema or output); ratio as for BM_Simulate.
 void BM_StepperFloor(benchmark::State& state, ModelKind kind) {
   const ModelParams p(kind);

@@ -6,7 +6,7 @@ set -euo pipefail
 pkgs=(
   cmake ninja-build g++ make pkg-config
   libgtest-dev libgmock-dev libbenchmark-dev  # tests, benchmarks
-  libboost-dev                                # Boost.Odeint (header-only)
+  libboost-dev                                # Boost.UUID (FMU GUIDs), Boost.Odeint (dopri5 test)
   libnlopt-cxx-dev                            # bounded / global optimizers
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev
   libeigen3-dev                               # small linear algebra (identifiability)

@@ -249,13 +249,11 @@ TEST(PropertySimulate, SamplesAgreeAcrossRates) {
 // Found by the property search over the default fit bounds: a stiff PMLA
 // (J = 1.09e-3 kg m^2, r = 0.5 m, Kr = 3.9e4 N/m, Kstri = 209 s/rad, all inside
 // ParamInfo's fit bounds) sticks for 6.4 ms, during which the step size grows to
-// max_step (the RHS is zero while stuck). The first slip step then starts at 5 ms, the
-// Stribeck exp() overflows inside the trial step, the error estimate is NaN, odeint's
-// controlled stepper accepts it (NaN > 1 is false) and RunHybrid reports kNonFinite at
-// t = 0.01142 s (src/engine/hybrid.hpp: Dopri5::DoStep accepts non-finite trial steps; the
-// phase restart reuses the stuck phase's step size). With max_step = 1e-5 the same case
-// simulates fine (peak F = 136.6 N). Skipped while the core still shows the bug; active
-// (and checked against the small-step run) once it is fixed.
+// max_step (the RHS is zero while stuck). The first slip step then starts at 5 ms and
+// the Stribeck exp() overflows inside the trial step: its error estimate is NaN, which
+// the test err > 1 lets through, so a stepper that accepted it reported kNonFinite at
+// t = 0.01142 s. The steppers reject a non-finite trial step (src/engine/dopri5.hpp,
+// dop853.hpp); the run must match one with max_step = 1e-5 (peak F = 136.6 N).
 TEST(PropertySimulate, StiffSlipAfterLongStickIsIntegrated) {
   const PmlaParams p{0.00108825, 0.499286, 38773.3, 13.8543,   0.00129941,
                      0.176044,   364.43,   25.2775, 0.0409123, 209.162};
@@ -275,10 +273,6 @@ TEST(PropertySimulate, StiffSlipAfterLongStickIsIntegrated) {
   SimOptions def;
   def.sampling = Sampling::None();
   const SimResult& r = Simulate(ModelParams(p), sc, def, ws);
-  if (r.status == SimStatus::kNonFinite)
-    GTEST_SKIP() << "known core bug (src/engine/hybrid.hpp): NaN trial step accepted after a long "
-                    "stick phase: "
-                 << r.message;
   ASSERT_EQ(r.status, SimStatus::kOk) << r.message;
   EXPECT_NEAR(r.metrics.peak_force, want.peak_force, 1e-5 * want.peak_force);
   EXPECT_NEAR(r.metrics.max_disp, want.max_disp, 1e-5 * want.max_disp);
