@@ -80,6 +80,8 @@ double ValueOf(Instance& inst, const FmuVariable& v) {
       return o.mode2;
     case kS:
       return o.s;
+    case kV:
+      return o.v;
     default:
       return 0;
   }

@@ -122,6 +122,7 @@ std::string AdvanceBuiltIn(const FmuConfig& c, double t, SimData& ws, std::vecto
                 t > 0 ? m.peak_force : q.force,
                 t > 0 ? m.max_disp : 0.0,
                 q.s,
+                q.sdot,
                 TimeOr(m.t_detect),
                 TimeOr(m.t_stop),
                 q.mode1,
@@ -149,6 +150,7 @@ Outputs DrivenOutputs(const TickResult& r, const Metrics& m) {
                  or_start(m.peak_force, r.force),
                  or_start(m.max_disp, r.disp),
                  r.s,
+                 0,  // v: a driven FMU's speed is its input, not an output
                  -1,
                  -1,
                  r.mode1,

@@ -28,6 +28,7 @@ struct Outputs {
   double peak_force = 0;  ///< largest force since the start [N]
   double max_disp = 0;    ///< largest disp since the start [m]
   double s = 0;           ///< robot position [m]
+  double v = 0;           ///< built-in motion: robot speed s' [m/s] (a body's own, §11)
   double t_detect = -1;   ///< reactive detection time since contact [s]; -1 before it
   double t_stop = -1;     ///< built-in robot's stop time since contact [s]; -1 before it
   int mode1 = 0, mode2 = 0;

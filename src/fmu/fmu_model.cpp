@@ -165,6 +165,10 @@ void AddMotion(const FmuConfig& c, std::vector<FmuVariable>& v) {
     return;
   }
   v.push_back(Output(kS, "s", "m", "robot position into the arm surface"));
+  v.push_back(Output(kV, "v", "m/s",
+                     c.robot.finite_mass()
+                         ? "robot speed into the arm (its own under the contact force)"
+                         : "robot speed into the arm (prescribed)"));
   if (c.motion == FmuMotion::kDecel) {
     v.push_back(
         Bounded(Parameter(kDepth, "depth", "m", "stop depth h", c.robot.depth), 0, kMaxStopDepth));

@@ -26,7 +26,7 @@ enum Vr : unsigned {
   kStatus = 22,  ///< FmuRunStatus of a run ending at the communication point
   // robot position: an input of a driven FMU, an output of a built-in motion
   kS = 30,
-  kV = 31,  ///< robot speed: an input of a driven FMU
+  kV = 31,  ///< robot speed: an input of a driven FMU, an output of a built-in motion
   // parameters
   kModelParam0 = 100,  ///< model parameter i has 100 + i (order of ParamInfo)
   kHapticScale = 200,

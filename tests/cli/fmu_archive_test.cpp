@@ -32,9 +32,9 @@ TEST(FmuArchive, ModelDescriptionHasTheExactVariables) {
   c.motion = FmuMotion::kReactive;
   const std::string xml = ModelDescriptionXml(c);
   using V = std::vector<std::string>;
-  EXPECT_EQ(Names(xml, "output"),
-            (V{"force", "render_force", "x", "disp", "vel", "phi1", "omega1", "phi2", "omega2",
-               "peak_force", "max_disp", "t_detect", "t_stop", "mode1", "mode2", "status", "s"}));
+  EXPECT_EQ(Names(xml, "output"), (V{"force", "render_force", "x", "disp", "vel", "phi1", "omega1",
+                                     "phi2", "omega2", "peak_force", "max_disp", "t_detect",
+                                     "t_stop", "mode1", "mode2", "status", "s", "v"}));
   EXPECT_EQ(Names(xml, "parameter"), (V{"speed",        "detect_force",
                                         "latency",      "brake",
                                         "after",        "retract_speed",

@@ -3,6 +3,7 @@
 // `hrimpact simulate` with the same mass, and absent from a prescribed FMU.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -40,6 +41,28 @@ TEST(FmuRobotMass, CoSimulationEqualsTheCli) {
       ExpectRel(r.max_disp, ref["max_disp"].get<double>(), 1e-9, "max disp");
       ExpectRel(r.final_force, ref["final_force"].get<double>(), 1e-9, "final force");
     }
+  }
+  // The robot's own speed is an output: at the end of the window it equals the CLI's
+  // last sample's sdot; a prescribed FMU's is the motion's (0 once it stopped).
+  {
+    fmi2Component c = f.Start("speed", 0.5);
+    ASSERT_NE(c, nullptr);
+    EXPECT_EQ(f.Real(c, "v"), 0.3);  // the contact speed, at contact
+    ASSERT_EQ(f.fmi2DoStep(c, 0, 0.03, fmi2True), fmi2OK);
+    const testing::CliResult s = testing::RunCli(
+        "simulate " + kReaction + " --robot-mass 10 --t-end 0.03 --dt 30ms --output -");
+    ASSERT_EQ(s.code, 0) << s.err;
+    const std::string header = s.out.substr(0, s.out.find('\n'));
+    const std::string last = s.out.substr(s.out.rfind('\n', s.out.size() - 2) + 1);
+    const std::size_t at = header.find(",sdot,");
+    ASSERT_NE(at, std::string::npos) << header;
+    const auto k = std::count(header.begin(), header.begin() + static_cast<long>(at) + 1, ',');
+    std::size_t b = 0;
+    for (long i = 0; i < k; ++i) b = last.find(',', b) + 1;
+    const double v = f.Real(c, "v");
+    ExpectRel(v, std::stod(last.substr(b, last.find(',', b) - b)), 1e-9, "robot speed at 30 ms");
+    EXPECT_LT(v, 0.29);  // the arm has slowed the robot
+    f.fmi2FreeInstance(c);
   }
   // An importer's mass <= 0 is refused naming the parameter.
   fmi2Component c = f.Instantiate("bad");

@@ -32,9 +32,9 @@ constexpr Kind kKinds[] = {
 };
 
 // A few steps into the impact (a driven FMU fed a ramp at 0.2 m/s).
-void StepInto(UnpackedFmu& f, fmi2Component c, int steps, double& t) {
+void StepInto(UnpackedFmu& f, fmi2Component c, const Kind& kind, int steps, double& t) {
   for (int k = 0; k < steps; ++k, t += 1e-3) {
-    if (f.vr.count("v")) {
+    if (kind.driven) {
       ASSERT_EQ(f.SetReal(c, "s", 0.2 * t), fmi2OK);
       ASSERT_EQ(f.SetReal(c, "v", 0.2), fmi2OK);
     }
@@ -62,7 +62,7 @@ TEST(FmuState, EveryCorruptedByteIsRefusedInEveryKind) {
     fmi2Component c = f.Start("state");
     ASSERT_NE(c, nullptr);
     double t = 0;
-    StepInto(f, c, 20, t);
+    StepInto(f, c, k, 20, t);
     const std::vector<fmi2Byte> good = Serialized(f, c);
     ASSERT_GT(good.size(), 24u);
     FmuLog().clear();
@@ -99,7 +99,7 @@ TEST(FmuState, EveryCorruptedByteIsRefusedInEveryKind) {
     ASSERT_EQ(f.fmi2DeSerializeFMUstate(c, good.data(), good.size(), &st), fmi2OK);
     ASSERT_EQ(f.fmi2SetFMUstate(c, st), fmi2OK);
     f.fmi2FreeFMUstate(c, &st);
-    StepInto(f, c, 2, t);
+    StepInto(f, c, k, 2, t);
     EXPECT_TRUE(std::isfinite(f.Real(c, "force")));
     f.fmi2FreeInstance(c);
   }
