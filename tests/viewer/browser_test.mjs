@@ -84,13 +84,29 @@ try {
       console.log(`SKIP simulate = CLI: ${name} (motion not in this build: ${caps.motions})`);
       continue;
     }
-    let page; let ref;
+    let page; let ref; let sdot;
     try {
-      page = await tab.evaluate((r) => window.hrimpact.simulate(r).metrics, sc);
+      ({ page, sdot } = await tab.evaluate((r) => {
+        const run = window.hrimpact.simulate(r);
+        return { page: run.metrics, sdot: run.samples.sdot };
+      }, sc));
       ref = cliJson(cliArgs(sc));
     } catch (e) {
       check(`simulate = CLI: ${name}`, false, e.message.split('\n')[0]);
       continue;
+    }
+    // The robot's speed column: the contact speed at contact; with a finite mass, the
+    // CLI's sdot (its samples CSV, 12 digits) at 30 ms.
+    const v0 = sc.motion === 'decel' ? Math.sqrt(2 * sc.depth * sc.decel) : sc.speed;
+    check(`robot speed at contact: ${name}`, Array.isArray(sdot) && relDiff(sdot[0], v0) <= 1e-12,
+      `sdot[0] ${sdot && sdot[0]}, contact speed ${v0}`);
+    if (sc.robot_mass) {
+      const csv = execFileSync(cli, [...cliArgs(sc).filter((a) => a !== '--metrics-json'),
+        '--t-end', '0.03', '--dt', '30ms', '--output', '-'], { encoding: 'utf8' }).trim().split('\n');
+      const col = csv[0].split(',').indexOf('sdot');
+      const cliSdot = Number(csv[csv.length - 1].split(',')[col]);
+      check(`robot speed = CLI at 30 ms: ${name}`, relDiff(sdot[30], cliSdot) <= 1e-9,
+        `page ${sdot[30]}, CLI ${cliSdot}`);
     }
     const worst = Math.max(...['peak_force', 'max_disp', 'final_force'].map((k) => relDiff(page[k], ref[k])));
     check(`simulate = CLI: ${name}`, worst <= 1e-9, `largest relative difference ${worst}`);

@@ -71,7 +71,10 @@ function plotAll(run, experiment) {
   const meas = (ch) => (experiment && experiment[ch]
     ? [{ t: experiment.t, y: experiment[ch], color: '#b0bec5', label: `measured ${experiment.name}`, dots: true }] : []);
   plots.force.setSeries([...meas('force'), model(s.force)], tEnd);
-  plots.vel.setSeries([...meas('vel'), model(s.vel)], tEnd);
+  // The robot's speed beside the arm's: the contact closes while the robot is the
+  // faster; a robot of finite mass (robot_mass) is visibly slowed by the arm.
+  const robot = { t: s.t, y: s.sdot, color: '#ffb74d', label: 'robot speed' };
+  plots.vel.setSeries([...meas('vel'), model(s.vel), robot], tEnd);
   plots.disp.setSeries([...meas('disp'), model(s.disp)], tEnd);
 }
 
@@ -151,7 +154,7 @@ async function start() {
   scene = new Scene($('scene'));
   plots = {
     force: new Plot($('plot-force'), { title: 'contact force F', unit: 'N' }),
-    vel: new Plot($('plot-vel'), { title: 'impact point velocity', unit: 'm/s' }),
+    vel: new Plot($('plot-vel'), { title: 'impact point and robot speed', unit: 'm/s' }),
     disp: new Plot($('plot-disp'), { title: 'impact point displacement', unit: 'mm', scale: 1000 }),
   };
   viewer.plots = plots;

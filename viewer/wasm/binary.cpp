@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <iterator>
 #include <nlohmann/json.hpp>
 
 #include "hrimpact/core/motion.hpp"
@@ -243,8 +244,9 @@ const SimResult& RunRequest(const Request& req) {
   st.data.resize(st.count * kSampleColumns.size());
   for (std::size_t i = 0; i < st.count; ++i) {
     const Sample& s = res.samples[i];
-    const double row[] = {s.t,   s.s,    s.force,  s.x,    s.disp,
-                          s.vel, s.phi1, s.omega1, s.phi2, s.omega2};
+    const double row[] = {s.t,   s.s,    s.sdot,   s.force, s.x,     s.disp,
+                          s.vel, s.phi1, s.omega1, s.phi2,  s.omega2};
+    static_assert(std::size(row) == kSampleColumns.size());
     for (std::size_t c = 0; c < kSampleColumns.size(); ++c) st.data[c * st.count + i] = row[c];
   }
   return res;

@@ -22,8 +22,8 @@
 namespace hrimpact::wasm {
 
 /// The sample columns samples() returns, in order.
-inline constexpr std::array<std::string_view, 10> kSampleColumns = {
-    "t", "s", "force", "x", "disp", "vel", "phi1", "omega1", "phi2", "omega2"};
+inline constexpr std::array<std::string_view, 11> kSampleColumns = {
+    "t", "s", "sdot", "force", "x", "disp", "vel", "phi1", "omega1", "phi2", "omega2"};
 
 /// The motions a request may name.
 /// (profile is not among them: its knots come from a file; drive mode records one.)
