@@ -19,6 +19,7 @@
 #include "hrimpact/util/error.hpp"
 #include "hrimpact/util/file_io.hpp"
 #include "motion_flags.hpp"
+#include "robot_flags.hpp"
 #include "util/message_text.hpp"
 
 namespace hrimpact::cli {
@@ -37,6 +38,7 @@ struct ReportArgs : IsoFlags {
   bool no_png = false;
   // The robot motion judged with each section's parameters (none unless given).
   MotionArgs motion;
+  UrdfMassArgs urdf_mass;  // --urdf ...: the judged robot's mass as its m_u(q)
   std::string depth, decel, contact = "bilateral";
   const CLI::Option* motion_flag = nullptr;
 };
@@ -121,6 +123,7 @@ void AddReportFlags(CLI::App* cmd, ReportArgs& a) {
                   "contact speed V [m/s] of the judged motion (decel: instead of --depth)");
   cmd->add_option("--contact", a.contact,
                   "contact law of the judged motion: bilateral (default) | unilateral");
+  AddUrdfMassFlags(cmd, a.urdf_mass);
 }
 
 // The report command itself, as it was given (the last line of "Reproduce"): each flag
@@ -162,7 +165,13 @@ std::string ReproduceCommand(const ReportArgs& a) {
       {"--profile", one(m.profile)},
       {"--profile-columns", one(m.profile_columns)},
       {"--profile-scale", one(m.profile_scale)},
-      {"--robot-mass", one(m.robot_mass)},
+      {"--robot-mass", a.urdf_mass.urdf.empty() ? one(m.robot_mass) : Values{}},
+      {"--urdf", one(a.urdf_mass.urdf)},
+      {"--tip", one(a.urdf_mass.tip)},
+      {"--q", one(a.urdf_mass.q)},
+      {"--direction", one(a.urdf_mass.direction)},
+      {"--offset", one(a.urdf_mass.offset)},
+      {"--payload", one(a.urdf_mass.payload)},
       {"--drive-force", one(m.drive_force)},
       {"--contact", one(a.contact, "bilateral")},
       {"--mass-study", one(a.mass_study)}};
@@ -260,10 +269,16 @@ void RunReport(const ReportArgs& a) {
       !a.motion.speed.empty()) {
     in.motion = ParseMotionFlags(a.motion, a.depth, a.decel);
     in.motion_text = DescribeMotion(*in.motion);
+    if (!a.urdf_mass.urdf.empty())
+      in.motion_text += fmt::format(" (m_R: the effective mass m_u of {}'s {} at q = {})",
+                                    fs::path(a.urdf_mass.urdf).filename().string(), a.urdf_mass.tip,
+                                    a.urdf_mass.q);
   } else {
     RefuseOtherMotionFlags(a.motion, MotionKind::kDecel);
-    for (const auto& [text, flag] : {std::pair{&a.motion.robot_mass, "--robot-mass"},
-                                     {&a.motion.drive_force, "--drive-force"}})
+    for (const auto& [text, flag] :
+         {std::pair{&a.urdf_mass.urdf, "--urdf"},
+          {a.urdf_mass.urdf.empty() ? &a.motion.robot_mass : &a.urdf_mass.urdf, "--robot-mass"},
+          {&a.motion.drive_force, "--drive-force"}})
       if (!text->empty())
         throw InputError(fmt::format(
             "{}: a property of the judged motion: give it with --motion or --depth/--decel", flag));
@@ -331,7 +346,12 @@ void RegisterReport(CLI::App& app) {
       "--decel) it also judges that robot motion with each section's parameters.");
   auto a = std::make_shared<ReportArgs>();
   AddReportFlags(cmd, *a);
-  cmd->callback([a] { RunReport(*a); });
+  cmd->callback([a] {
+    WithFlags([&] {
+      ApplyUrdfMass(a->urdf_mass, a->motion);
+      RunReport(*a);
+    });
+  });
 }
 
 }  // namespace hrimpact::cli

@@ -375,5 +375,58 @@ TEST(RobotCli, UrdfFlagsSetTheRobotMassToTheEffectiveMass) {
   }
 }
 
+// report --urdf ... judges its motion with the robot's m_u(q) as robot mass: the same
+// "Robot motion" table as --robot-mass m_u, the motion's line naming the robot, and the
+// reproduce command giving the robot's flags; without a judged motion it is refused.
+TEST(RobotCli, ReportJudgesItsMotionWithTheRobotsEffectiveMass) {
+  const fs::path data = fs::path(HRIMPACT_SOURCE_DIR) / "data";
+  const std::string urdf = (data / "robots" / "ur5e.urdf").string();
+  const std::string robot = "--urdf " + urdf +
+                            " --tip tool0 --offset 0,0,0.05 --q 0,-90deg,90deg,-90deg,-90deg,0 "
+                            "--direction 0,0,-1 --payload 1";
+  const testing::CliResult m = RunCli("robot mass " + robot + " --json");
+  ASSERT_EQ(m.code, 0) << m.err;
+  const double mu = json::parse(m.out)["effective_mass"].get<double>();
+  const std::string base = fmt::format(
+      "report --campaign {} --params {} --no-png --figures no --motion reactive --speed 0.3 "
+      "--detect-force 20 --latency 10ms --brake 5 ",
+      (data / "campaigns" / "pmla").string(),
+      (data / "campaigns" / "pmla" / "true-params.toml").string());
+  auto motion_table = [](const fs::path& html_file) {
+    const std::string html = testing::Slurp(html_file);
+    const std::size_t a = html.find("<h2 id=motion>");
+    const std::size_t b = html.find("<h2", a + 1);
+    std::string t = html.substr(a, b == std::string::npos ? std::string::npos : b - a);
+    // The robot's own note on the motion's line, which --robot-mass has not.
+    if (const std::size_t n = t.find(" (m_R: the effective mass m_u of"); n != std::string::npos)
+      t.erase(n, t.find(')', n) + 1 - n);
+    return t;
+  };
+  const fs::path with_urdf = Dir() / "report_urdf", with_mass = Dir() / "report_mass";
+  const testing::CliResult u = RunCli(base + robot + " --out " + with_urdf.string());
+  ASSERT_EQ(u.code, 0) << u.err;
+  const testing::CliResult r =
+      RunCli(base + fmt::format("--robot-mass {:.17g} --out {}", mu, with_mass.string()));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string table = motion_table(with_urdf / "report.html");
+  ASSERT_NE(table.find("<b>"), std::string::npos) << table;  // it has a verdict
+  EXPECT_EQ(table, motion_table(with_mass / "report.html"));
+  const std::string html = testing::Slurp(with_urdf / "report.html");
+  EXPECT_NE(html.find("robot mass 4.067 kg (m_R: the effective mass m_u of ur5e.urdf's tool0 at "
+                      "q = 0,-90deg,90deg,-90deg,-90deg,0)"),
+            std::string::npos);
+  EXPECT_NE(html.find("--urdf " + urdf + " --tip tool0"), std::string::npos);
+  // --urdf is a property of the judged motion.
+  const testing::CliResult none =
+      RunCli(fmt::format("report --campaign {} --params {} --no-png {} --out {}",
+                         (data / "campaigns" / "pmla").string(),
+                         (data / "campaigns" / "pmla" / "true-params.toml").string(), robot,
+                         (Dir() / "report_none").string()));
+  EXPECT_EQ(none.code, 2);
+  EXPECT_NE(none.err.find("--urdf: a property of the judged motion"), std::string::npos)
+      << none.err;
+  EXPECT_FALSE(fs::exists(Dir() / "report_none"));
+}
+
 }  // namespace
 }  // namespace hrimpact
