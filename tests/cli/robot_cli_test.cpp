@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -328,14 +329,23 @@ TEST(RobotCli, MapWithAModelIsTheLimitSearchWithEachPointsEffectiveMass) {
 
 // assess, limit and sweep with --urdf ... take the robot's m_u(q) as their --robot-mass: the
 // same output as with --robot-mass set to robot mass's m_u; bad combinations exit 2.
+// The UR5e of docs/robot.md's example at its home pose, as the --urdf option group, and
+// its m_u as `robot mass` prints it.
+const std::string kUr5e =
+    (fs::path(HRIMPACT_SOURCE_DIR) / "data" / "robots" / "ur5e.urdf").string();
+const std::string kUr5eHome = "--urdf " + kUr5e +
+                              " --tip tool0 --offset 0,0,0.05 --q 0,-90deg,90deg,-90deg,-90deg,0 "
+                              "--direction 0,0,-1 --payload 1";
+double Ur5eHomeMass() {
+  const testing::CliResult m = RunCli("robot mass " + kUr5eHome + " --json");
+  EXPECT_EQ(m.code, 0) << m.err;
+  return m.code == 0 ? json::parse(m.out)["effective_mass"].get<double>() : std::nan("");
+}
+
 TEST(RobotCli, UrdfFlagsSetTheRobotMassToTheEffectiveMass) {
-  const std::string urdf = fs::path(HRIMPACT_SOURCE_DIR) / "data" / "robots" / "ur5e.urdf";
-  const std::string robot = "--urdf " + urdf +
-                            " --tip tool0 --offset 0,0,0.05 --q 0,-90deg,90deg,-90deg,-90deg,0 "
-                            "--direction 0,0,-1 --payload 1";
-  const testing::CliResult m = RunCli("robot mass " + robot + " --json");
-  ASSERT_EQ(m.code, 0) << m.err;
-  const double mu = json::parse(m.out)["effective_mass"].get<double>();
+  const std::string& urdf = kUr5e;
+  const std::string& robot = kUr5eHome;
+  const double mu = Ur5eHomeMass();
   EXPECT_NEAR(mu, 4.0672, 1e-4);  // docs/robot.md's example
   const std::string mass = fmt::format("--robot-mass {:.17g}", mu);
   const std::string cmds[] = {
@@ -380,13 +390,9 @@ TEST(RobotCli, UrdfFlagsSetTheRobotMassToTheEffectiveMass) {
 // reproduce command giving the robot's flags; without a judged motion it is refused.
 TEST(RobotCli, ReportJudgesItsMotionWithTheRobotsEffectiveMass) {
   const fs::path data = fs::path(HRIMPACT_SOURCE_DIR) / "data";
-  const std::string urdf = (data / "robots" / "ur5e.urdf").string();
-  const std::string robot = "--urdf " + urdf +
-                            " --tip tool0 --offset 0,0,0.05 --q 0,-90deg,90deg,-90deg,-90deg,0 "
-                            "--direction 0,0,-1 --payload 1";
-  const testing::CliResult m = RunCli("robot mass " + robot + " --json");
-  ASSERT_EQ(m.code, 0) << m.err;
-  const double mu = json::parse(m.out)["effective_mass"].get<double>();
+  const std::string& urdf = kUr5e;
+  const std::string& robot = kUr5eHome;
+  const double mu = Ur5eHomeMass();
   const std::string base = fmt::format(
       "report --campaign {} --params {} --no-png --figures no --motion reactive --speed 0.3 "
       "--detect-force 20 --latency 10ms --brake 5 ",
