@@ -10,8 +10,8 @@
 // results are odeint's bit for bit; tests/unit/engine/dopri5_test.cpp holds it to that
 // against odeint itself. It is written out here rather than driven through odeint
 // because for 2–5 states the bookkeeping around the right-hand side is most of a step's
-// cost: one loop per stage over a fixed-size array, the stages kept for the dense output
-// and its derivative (which odeint keeps private), nothing else.
+// cost: one loop per stage over a fixed-size array, the stages kept for the dense output,
+// nothing else.
 //
 // SUNDIALS CVODE costs ≈ 1 µs per step for such tiny systems (its N_Vector machinery
 // dominates) and its Debian package pulls ~140 packages; it is not used.
@@ -91,16 +91,6 @@ class Dopri5 {
              w7 * k7_[i];
   }
 
-  /// The dense output's time derivative at t (the interpolant differentiated: equal to
-  /// the right-hand side at both ends of the step, O(h^4) accurate inside; no RHS).
-  void CalcDerivative(double t, State& dx) const {
-    const double theta = (t - t0_) / (t1_ - t0_);
-    const Weights w = DenseRates(theta);
-    for (std::size_t i = 0; i < N; ++i)
-      dx[i] = w.b1 * k1_[i] + w.b3 * k3_[i] + w.b4 * k4_[i] + w.b5 * k5_[i] + w.b6 * k6_[i] +
-              w.b7 * k7_[i];
-  }
-
   const State& state() const { return x1_; }    ///< at the step's end
   const State& deriv() const { return k7_; }    ///< RHS at the step's end (FSAL)
   double time() const { return t1_; }           ///< the step's end
@@ -149,10 +139,6 @@ class Dopri5 {
             55.0 * (29972135.0 - 7076736.0 * theta) / 822651844.0,
             10.0 * (7414447.0 - 829305.0 * theta) / 29380423.0};
   }
-  // dX_i/dθ.
-  static constexpr Xs kDX{5.0 * -31403016.0 / 11282082432.0, 100.0 * -15701508.0 / 32700410799.0,
-                          25.0 * -31403016.0 / 1880347072.0, 32805.0 * -3489224.0 / 199316789632.0,
-                          55.0 * -7076736.0 / 822651844.0,   10.0 * -829305.0 / 29380423.0};
   static Weights DenseWeights(double theta) {
     const Xs X = DenseX(theta);
     const double theta_m_1 = theta - 1.0;
@@ -164,20 +150,6 @@ class Dopri5 {
     return {A * c1 - C * X.x1 + D, A * c3 + C * X.x3, A * c4 - C * X.x4,
             A * c5 + C * X.x5,     A * c6 - C * X.x6, B + C * X.x7};
   }
-  // d b_i(θ)/dθ (the weights of the interpolant's derivative: dx/dt = Σ b_i'(θ) k_i).
-  static Weights DenseRates(double theta) {
-    const Xs X = DenseX(theta);
-    const double tm1 = theta - 1.0;
-    const double C = theta * theta * tm1 * tm1;
-    const double dA = 6.0 * theta * (1.0 - theta);
-    const double dB = theta * (3.0 * theta - 2.0);
-    const double dC = 2.0 * theta * tm1 * (2.0 * theta - 1.0);
-    const double dD = tm1 * (3.0 * theta - 1.0);
-    return {dA * c1 - (dC * X.x1 + C * kDX.x1) + dD, dA * c3 + (dC * X.x3 + C * kDX.x3),
-            dA * c4 - (dC * X.x4 + C * kDX.x4),      dA * c5 + (dC * X.x5 + C * kDX.x5),
-            dA * c6 - (dC * X.x6 + C * kDX.x6),      dB + (dC * X.x7 + C * kDX.x7)};
-  }
-
   // One trial step of dt_ from (t0_, x0_, k1_); on success (err <= 1) the step's end is
   // (t1_, x1_, k7_) and dt_ the next step's proposal, else dt_ is shrunk.
   template <class Sys>

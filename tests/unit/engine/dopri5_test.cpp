@@ -1,8 +1,6 @@
 // The Dormand–Prince 5(4) stepper (src/engine/dopri5.hpp) against Boost.Odeint's
 // runge_kutta_dopri5 under controlled_runge_kutta: the same arithmetic, so every
-// accepted step, proposed step size and dense-output value must be equal bit for bit;
-// and the interpolant's derivative against the right-hand side at the step's ends and
-// against central differences of the dense output inside.
+// accepted step, proposed step size and dense-output value must be equal bit for bit.
 #include "engine/dopri5.hpp"
 
 #include <gtest/gtest.h>
@@ -109,37 +107,6 @@ TEST(Dopri5, EqualsOdeintBitForBit) {
     }
   }
   EXPECT_GT(ours.time(), 5.0);  // the run went through max-step and shrinking steps
-}
-
-TEST(Dopri5, DenseDerivativeMatchesRhsAtEndsAndDifferencesInside) {
-  Pendulum sys;
-  Dopri5<3> st(1e-10, 1e-8, 0.05);
-  State x{1.2, 0.0, 0.5}, dx{};
-  sys(x, dx, 0.0);
-  st.Initialize(x, dx, 0.0, 1e-3);
-  for (int i = 0; i < 60; ++i) {
-    const State k0 = st.deriv();
-    ASSERT_TRUE(st.DoStep(sys));
-    const double ta = st.previous_time(), tb = st.time(), h = tb - ta;
-    State d;
-    st.CalcDerivative(ta, d);
-    for (std::size_t j = 0; j < 3; ++j) EXPECT_NEAR(d[j], k0[j], 1e-12 * (1 + std::abs(k0[j])));
-    st.CalcDerivative(tb, d);
-    for (std::size_t j = 0; j < 3; ++j)
-      EXPECT_NEAR(d[j], st.deriv()[j], 1e-12 * (1 + std::abs(st.deriv()[j])));
-    const double t = ta + 0.37 * h, e = 1e-4 * h;
-    State xp, xm;
-    st.CalcState(sys, t + e, xp);
-    st.CalcState(sys, t - e, xm);
-    st.CalcDerivative(t, d);
-    for (std::size_t j = 0; j < 3; ++j)
-      EXPECT_NEAR(d[j], (xp[j] - xm[j]) / (2 * e), 1e-6 * (1 + std::abs(d[j]))) << "step " << i;
-    // Against the true derivative inside the step (the RHS on the dense state).
-    State xi, fi;
-    st.CalcState(sys, t, xi);
-    sys(xi, fi, t);
-    for (std::size_t j = 0; j < 3; ++j) EXPECT_NEAR(d[j], fi[j], 1e-5 * (1 + std::abs(fi[j])));
-  }
 }
 
 }  // namespace
