@@ -275,10 +275,10 @@ void RunReport(const ReportArgs& a) {
                                     a.urdf_mass.q);
   } else {
     RefuseOtherMotionFlags(a.motion, MotionKind::kDecel);
-    for (const auto& [text, flag] :
-         {std::pair{&a.urdf_mass.urdf, "--urdf"},
-          {a.urdf_mass.urdf.empty() ? &a.motion.robot_mass : &a.urdf_mass.urdf, "--robot-mass"},
-          {&a.motion.drive_force, "--drive-force"}})
+    // --urdf first: it has set robot_mass, which the user did not give.
+    for (const auto& [text, flag] : {std::pair{&a.urdf_mass.urdf, "--urdf"},
+                                     {&a.motion.robot_mass, "--robot-mass"},
+                                     {&a.motion.drive_force, "--drive-force"}})
       if (!text->empty())
         throw InputError(fmt::format(
             "{}: a property of the judged motion: give it with --motion or --depth/--decel", flag));
