@@ -43,6 +43,7 @@ add_executable(hrimpact_tests
   unit/engine/hybrid_toy_test.cpp
   unit/engine/realtime_input_test.cpp
   unit/engine/realtime_test.cpp
+  unit/engine/simulate_batch_test.cpp
   unit/engine/simulate_test.cpp
   unit/engine/sincos_test.cpp
   unit/estimation/criterion_test.cpp

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -124,8 +125,7 @@ std::string ValidateOptions(const SimOptions& o, double t_end) {
 }
 
 // The result cleared for a new run, with the figures known before it.
-SimResult& BeginResult(const Scenario& scenario, SimData& data) {
-  SimResult& res = data.result;
+SimResult& BeginResult(const Scenario& scenario, SimResult& res) {
   res.status = SimStatus::kOk;
   res.message.clear();
   res.metrics = Metrics{};
@@ -144,18 +144,20 @@ const SimResult& Invalid(SimResult& res, std::string why) {
   return res;
 }
 
-}  // namespace
-
-const SimResult& Simulate(const Model& model, const Scenario& scenario, const SimOptions& options,
-                          SimData& data) {
-  SimResult& res = BeginResult(scenario, data);
+// The result begun and the run's options, or false with the result invalid: what every
+// run does before the engine. The options' given sample times before contact are
+// emitted here (the arm at rest, the robot approaching at v_init: gap = s < 0); the
+// engine samples the rest.
+bool Prepare(const Scenario& scenario, const SimOptions& options, SimResult& res, SimOptions& opt) {
+  BeginResult(scenario, res);
   std::string why = ValidateScenario(scenario);
   if (why.empty()) why = ValidateOptions(options, scenario.t_end);
-  if (!why.empty()) return Invalid(res, std::move(why));
-  SimOptions opt = options;
+  if (!why.empty()) {
+    Invalid(res, std::move(why));
+    return false;
+  }
+  opt = options;
   if (opt.sampling.kind == Sampling::Kind::kTimes) {
-    // Pre-contact times: the arm at rest, the robot approaching at v_init (gap = s < 0);
-    // the engine samples the rest.
     const std::span<const double> times = opt.sampling.times;
     const auto first = std::lower_bound(times.begin(), times.end(), 0.0);
     res.samples.reserve(times.size());
@@ -166,6 +168,16 @@ const SimResult& Simulate(const Model& model, const Scenario& scenario, const Si
     }
     opt.sampling.times = times.subspan(static_cast<std::size_t>(first - times.begin()));
   }
+  return true;
+}
+
+}  // namespace
+
+const SimResult& Simulate(const Model& model, const Scenario& scenario, const SimOptions& options,
+                          SimData& data) {
+  SimResult& res = data.result;
+  SimOptions opt;
+  if (!Prepare(scenario, options, res, opt)) return res;
   if (model.kind() == ModelKind::kPmla)
     detail::SimulatePmla(model.params().pmla(), model.pmla_constants(), scenario, opt, res);
   else
@@ -173,12 +185,37 @@ const SimResult& Simulate(const Model& model, const Scenario& scenario, const Si
   return res;
 }
 
+void SimulateBatch(const Model& model, std::span<const Scenario> scenarios,
+                   const SimOptions& options, std::span<SimResult> results) {
+  // Up to a block of valid scenarios at a time, on the stack: no allocation per call.
+  constexpr std::size_t kBlock = 64;
+  std::array<const Scenario*, kBlock> sc;
+  std::array<SimResult*, kBlock> res;
+  SimOptions opt;  // the same for every scenario (Prepare depends on them only to check)
+  const std::size_t count = std::min(scenarios.size(), results.size());
+  for (std::size_t a = 0; a < count;) {
+    std::size_t n = 0;
+    for (; a < count && n < kBlock; ++a) {
+      if (!Prepare(scenarios[a], options, results[a], opt)) continue;
+      sc[n] = &scenarios[a];
+      res[n++] = &results[a];
+    }
+    if (n == 0) continue;
+    const std::span<const Scenario* const> s(sc.data(), n);
+    const std::span<SimResult* const> r(res.data(), n);
+    if (model.kind() == ModelKind::kPmla)
+      detail::SimulatePmlaBatch(model.params().pmla(), model.pmla_constants(), s, opt, r);
+    else
+      detail::SimulateHumanBatch(model.params().human(), model.human_constants(), s, opt, r);
+  }
+}
+
 const SimResult& Simulate(const ModelParams& params, const Scenario& scenario,
                           const SimOptions& options, SimData& data) {
   try {
     return Simulate(Model(params), scenario, options, data);
   } catch (const InputError& e) {
-    return Invalid(BeginResult(scenario, data), e.what());
+    return Invalid(BeginResult(scenario, data.result), e.what());
   }
 }
 

@@ -50,29 +50,37 @@ class Dopri5 {
   // does on its own for a small RHS); out of line, each stage's call spills the state.
   template <class Sys>
   [[gnu::flatten]] bool DoStep(Sys& sys) {
-    x0_ = x1_;
-    k1_ = k7_;
-    t0_ = t1_;
-    bool rejected = false;
-    for (int tries = 0; tries < 500; ++tries) {
-      const double dt_try = dt_;
-      if (!TryStep(sys)) {
-        rejected = true;
-        continue;
-      }
-      // A trial step so long that the right-hand side overflowed (e.g. exp of a Stribeck
-      // term) has a NaN error estimate, which the test err > 1 lets through: reject it
-      // and try a quarter of it.
-      if (!AllFinite(x1_) || !AllFinite(k7_)) {
-        dt_ = (t1_ - t0_) / 4;
-        continue;
-      }
-      // As in Hairer & Wanner's DOPRI5: no step increase right after a rejection, which
-      // otherwise alternates rejected and accepted steps (e.g. approaching slip -> stick).
-      if (rejected) dt_ = std::min(dt_, dt_try);
-      return true;
+    BeginStep();
+    const double dt_try = dt_;
+    return EndStep(sys, TryStep(sys), dt_try);
+  }
+
+  /// One accepted step of each of L independent steppers on their systems, the first
+  /// trial's stages interleaved across the lanes (one lane's stage, then the next
+  /// lane's): each system's right-hand side waits for its previous stage, so one lane
+  /// leaves the core idle while its chain of stages runs, and L chains fill it. Each
+  /// lane's arithmetic is DoStep's, so its results are DoStep's bit for bit; a lane whose
+  /// first trial is rejected retries alone. ok[l]: DoStep's result for lane l.
+  template <std::size_t L, class Sys>
+  [[gnu::flatten]] static void DoStepLanes(const std::array<Dopri5*, L>& s,
+                                           const std::array<Sys*, L>& sys,
+                                           std::array<bool, L>& ok) {
+    bool fits = true;
+    for (std::size_t l = 0; l < L; ++l) {
+      s[l]->BeginStep();
+      fits = fits && s[l]->TrialFits();
     }
-    return false;
+    if (!fits) {  // a trial longer than max_dt (rare): each lane on its own
+      for (std::size_t l = 0; l < L; ++l) {
+        const double dt_try = s[l]->dt_;
+        ok[l] = s[l]->EndStep(*sys[l], s[l]->TryStep(*sys[l]), dt_try);
+      }
+      return;
+    }
+    std::array<double, L> dt_try;
+    for (std::size_t l = 0; l < L; ++l) dt_try[l] = s[l]->dt_;
+    Stages(s, sys);
+    for (std::size_t l = 0; l < L; ++l) ok[l] = s[l]->EndStep(*sys[l], s[l]->Judge(), dt_try[l]);
   }
 
   /// The accepted step's error estimate (max norm, <= 1).
@@ -150,35 +158,102 @@ class Dopri5 {
     return {A * c1 - C * X.x1 + D, A * c3 + C * X.x3, A * c4 - C * X.x4,
             A * c5 + C * X.x5,     A * c6 - C * X.x6, B + C * X.x7};
   }
+  void BeginStep() {
+    x0_ = x1_;
+    k1_ = k7_;
+    t0_ = t1_;
+  }
+  bool TrialFits() const { return dt_ - max_dt_ <= std::numeric_limits<double>::epsilon(); }
+  // The retries after a first trial (accepted: its result; dt_try: its step): DoStep's
+  // loop of at most 500 trials.
+  template <class Sys>
+  bool EndStep(Sys& sys, bool accepted, double dt_try) {
+    bool rejected = false;
+    for (int tries = 1;; ++tries) {
+      if (!accepted) {
+        rejected = true;
+      } else if (!AllFinite(x1_) || !AllFinite(k7_)) {
+        // A trial step so long that the right-hand side overflowed (e.g. exp of a
+        // Stribeck term) has a NaN error estimate, which the test err > 1 lets through:
+        // reject it and try a quarter of it.
+        dt_ = (t1_ - t0_) / 4;
+      } else {
+        // As in Hairer & Wanner's DOPRI5: no step increase right after a rejection, which
+        // otherwise alternates rejected and accepted steps (e.g. approaching slip ->
+        // stick).
+        if (rejected) dt_ = std::min(dt_, dt_try);
+        return true;
+      }
+      if (tries == 500) return false;
+      dt_try = dt_;
+      accepted = TryStep(sys);
+    }
+  }
   // One trial step of dt_ from (t0_, x0_, k1_); on success (err <= 1) the step's end is
   // (t1_, x1_, k7_) and dt_ the next step's proposal, else dt_ is shrunk.
   template <class Sys>
   bool TryStep(Sys& sys) {
-    if (!(dt_ - max_dt_ <= std::numeric_limits<double>::epsilon())) {
+    if (!TrialFits()) {
       dt_ = max_dt_;
       return false;
     }
+    Stages(std::array<Dopri5*, 1>{this}, std::array<Sys*, 1>{&sys});
+    return Judge();
+  }
+  // The stages of a trial step of dt_ from (t0_, x0_, k1_) for each lane, stage by stage:
+  // x1_ and k2_ ... k7_ (k7_ at x1_).
+  template <std::size_t L, class Sys>
+  static void Stages(const std::array<Dopri5*, L>& s, const std::array<Sys*, L>& sys) {
+    State xt[L];
+    for (std::size_t l = 0; l < L; ++l) {
+      const Dopri5& q = *s[l];
+      const double dt = q.dt_;
+      for (std::size_t i = 0; i < N; ++i) xt[l][i] = q.x0_[i] + dt * b21 * q.k1_[i];
+      (*sys[l])(xt[l], s[l]->k2_, q.t0_ + dt * a2);
+    }
+    for (std::size_t l = 0; l < L; ++l) {
+      const Dopri5& q = *s[l];
+      const double dt = q.dt_;
+      for (std::size_t i = 0; i < N; ++i)
+        xt[l][i] = q.x0_[i] + dt * b31 * q.k1_[i] + dt * b32 * q.k2_[i];
+      (*sys[l])(xt[l], s[l]->k3_, q.t0_ + dt * a3);
+    }
+    for (std::size_t l = 0; l < L; ++l) {
+      const Dopri5& q = *s[l];
+      const double dt = q.dt_;
+      for (std::size_t i = 0; i < N; ++i)
+        xt[l][i] = q.x0_[i] + dt * b41 * q.k1_[i] + dt * b42 * q.k2_[i] + dt * b43 * q.k3_[i];
+      (*sys[l])(xt[l], s[l]->k4_, q.t0_ + dt * a4);
+    }
+    for (std::size_t l = 0; l < L; ++l) {
+      const Dopri5& q = *s[l];
+      const double dt = q.dt_;
+      for (std::size_t i = 0; i < N; ++i)
+        xt[l][i] = q.x0_[i] + dt * b51 * q.k1_[i] + dt * b52 * q.k2_[i] + dt * b53 * q.k3_[i] +
+                   dt * b54 * q.k4_[i];
+      (*sys[l])(xt[l], s[l]->k5_, q.t0_ + dt * a5);
+    }
+    for (std::size_t l = 0; l < L; ++l) {
+      const Dopri5& q = *s[l];
+      const double dt = q.dt_;
+      for (std::size_t i = 0; i < N; ++i)
+        xt[l][i] = q.x0_[i] + dt * b61 * q.k1_[i] + dt * b62 * q.k2_[i] + dt * b63 * q.k3_[i] +
+                   dt * b64 * q.k4_[i] + dt * b65 * q.k5_[i];
+      (*sys[l])(xt[l], s[l]->k6_, q.t0_ + dt);
+    }
+    for (std::size_t l = 0; l < L; ++l) {
+      Dopri5& q = *s[l];
+      const double dt = q.dt_;
+      for (std::size_t i = 0; i < N; ++i)
+        q.x1_[i] = q.x0_[i] + dt * c1 * q.k1_[i] + dt * c3 * q.k3_[i] + dt * c4 * q.k4_[i] +
+                   dt * c5 * q.k5_[i] + dt * c6 * q.k6_[i];
+      (*sys[l])(q.x1_, q.k7_, q.t0_ + dt);
+    }
+  }
+  // The error test of the trial step just staged: accepted (t1_ = t0_ + dt_, dt_ the next
+  // step's proposal) or rejected (dt_ shrunk).
+  bool Judge() {
     const double dt = dt_, t = t0_;
-    State xt;
-    for (std::size_t i = 0; i < N; ++i) xt[i] = x0_[i] + dt * b21 * k1_[i];
-    sys(xt, k2_, t + dt * a2);
-    for (std::size_t i = 0; i < N; ++i) xt[i] = x0_[i] + dt * b31 * k1_[i] + dt * b32 * k2_[i];
-    sys(xt, k3_, t + dt * a3);
-    for (std::size_t i = 0; i < N; ++i)
-      xt[i] = x0_[i] + dt * b41 * k1_[i] + dt * b42 * k2_[i] + dt * b43 * k3_[i];
-    sys(xt, k4_, t + dt * a4);
-    for (std::size_t i = 0; i < N; ++i)
-      xt[i] =
-          x0_[i] + dt * b51 * k1_[i] + dt * b52 * k2_[i] + dt * b53 * k3_[i] + dt * b54 * k4_[i];
-    sys(xt, k5_, t + dt * a5);
-    for (std::size_t i = 0; i < N; ++i)
-      xt[i] = x0_[i] + dt * b61 * k1_[i] + dt * b62 * k2_[i] + dt * b63 * k3_[i] +
-              dt * b64 * k4_[i] + dt * b65 * k5_[i];
-    sys(xt, k6_, t + dt);
-    for (std::size_t i = 0; i < N; ++i)
-      x1_[i] = x0_[i] + dt * c1 * k1_[i] + dt * c3 * k3_[i] + dt * c4 * k4_[i] + dt * c5 * k5_[i] +
-               dt * c6 * k6_[i];
-    sys(x1_, k7_, t + dt);
     double err = 0;
     for (std::size_t i = 0; i < N; ++i) {
       const double e = dt * dc1 * k1_[i] + dt * dc3 * k3_[i] + dt * dc4 * k4_[i] +

@@ -21,6 +21,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <string>
 #include <vector>
@@ -38,32 +39,6 @@ namespace hrimpact::detail {
 inline constexpr double kRetryMinStep = 1e-12;  // [s] shortest step retried for a witness
 inline constexpr double kEventAim = 1.25;       // next step <= 1.25 x predicted crossing
 inline constexpr double kEventAimFloor = 1e-3;  // ... but >= 1e-3 max_step
-
-/// The monitors at (t, x) with the derivative re-evaluated in the system's current modes
-/// (at t_end: e.g. whether the force still rises); the extra right-hand side is not
-/// counted as work of the integrator.
-template <HybridSystem System>
-MonitorValues<System::kMonitors.size()> FreshMonitorsAt(const System& sys, double t,
-                                                        const typename System::State& x) {
-  typename System::State dxdt{};
-  const long evals = sys.rhs_evals;
-  sys(x, dxdt, t);
-  sys.rhs_evals = evals;
-  return sys.Observe(t, x, dxdt);
-}
-
-/// The persistent part of a run: everything a later AdvanceTo() starts from.
-template <class State, std::size_t M>
-struct HybridCore {
-  State x{};
-  double t = 0;
-  double dt_guess = 0;
-  long steps = 0;
-  int switches = 0;
-  std::array<ExtremumTracker, M> max{}, neg_max{};  // each monitor's max and max of -value
-  MonitorValues<M> o_last{};
-  bool o_last_valid = false;
-};
 
 template <HybridSystem System, class Sink, template <std::size_t> class StepperT>
 class HybridRun {
@@ -113,7 +88,22 @@ class HybridRun {
   }
 
   /// Integrates to t_target (>= t) with at most `budget` more steps. kOk: t == t_target.
-  SimStatus AdvanceTo(double t_target, long budget, Sink& events, SampleGrid* grid);
+  SimStatus AdvanceTo(double t_target, long budget, Sink& events, SampleGrid* grid) {
+    Next n = Enter(t_target, budget, events, grid);
+    while (n == Next::kStep) n = Stepped(p_.stepper.DoStep(sys_));
+    return status_;
+  }
+
+  /// AdvanceTo() as a loop the caller turns, so that several runs can share their
+  /// steppers' steps (hybrid_batch.hpp): Enter() starts the call, and while the answer
+  /// is kStep the caller takes one stepper().DoStep(system()) and hands its result to
+  /// Stepped(). kDone: at the target; kFail: stopped (status(), FailMessage()).
+  enum class Next : std::uint8_t { kStep, kDone, kFail };
+  Next Enter(double t_target, long budget, Sink& events, SampleGrid* grid);
+  Next Stepped(bool stepped);
+  Stepper& stepper() { return p_.stepper; }
+  System& system() { return sys_; }
+  SimStatus status() const { return status_; }
   /// Steps aimed at each AdvanceTo() target (ending just past it), as at a break point:
   /// a driven session, whose robot input may change its piece at any tick.
   void AimAtTargets(bool on) { aim_targets_ = on; }
@@ -230,13 +220,24 @@ class HybridRun {
     return CountSwitches(n);
   }
 
-  // One phase from the current (t, x) to an event or t_target; the result says whether
-  // the run goes on (true) or failed.
-  bool Phase(double t_target, long step_limit, Sink& events, SampleGrid* grid);
+  // The current AdvanceTo() call: its target, step limit and outputs.
+  struct Call {
+    double t_target = 0;
+    long step_limit = 0;
+    Sink* events = nullptr;
+    SampleGrid* grid = nullptr;
+  };
+  // From a phase boundary: new phases until one needs a step, or the target.
+  Next NextPhase();
+  // A step is wanted: within the step limit, kStep.
+  Next WantStep();
+  // The step [ta, tb] just taken or resumed: its event, extrema and samples; the run's
+  // next move.
+  Next EndStep(StepEnd& e);
   // A new phase at the current (t, x): false when it failed; done: no steps to take (a
   // switch at once, or a stationary state carried to the target).
   bool BeginPhase(double t_target, Sink& events, SampleGrid* grid, bool& done);
-  bool TakeStep(double t_target, long step_limit, StepEnd& e);
+  bool StepTaken(double t_target, StepEnd& e);
   void ResumeStep(double t_target, StepEnd& e);
   void EndOfStep(double t_target, StepEnd& e);
   // The earliest event in (ta, tb] (k_ev < 0: none); true: retry with a shorter step.
@@ -250,6 +251,8 @@ class HybridRun {
   std::array<ExtremumTracker, M> tick_max_{};
   PhaseState p_;
   bool aim_targets_ = false;
+  Call call_{};
+  bool resume_ = false;  // the step in EndStep() is the rest of one cut at a target
   State dxdt_{}, xi_{};
   SimStatus status_ = SimStatus::kOk;
   double fail_t_ = 0;
@@ -257,14 +260,48 @@ class HybridRun {
 };
 
 template <HybridSystem System, class Sink, template <std::size_t> class StepperT>
-SimStatus HybridRun<System, Sink, StepperT>::AdvanceTo(double t_target, long budget, Sink& events,
-                                                       SampleGrid* grid) {
+auto HybridRun<System, Sink, StepperT>::Enter(double t_target, long budget, Sink& events,
+                                              SampleGrid* grid) -> Next {
   status_ = SimStatus::kOk;
-  const long step_limit = c_.steps + budget;
+  call_ = {t_target, c_.steps + budget, &events, grid};
   EmitConstant(grid, std::min(c_.t, t_target));
-  while (c_.t < t_target)
-    if (!Phase(t_target, step_limit, events, grid)) return status_;
-  return status_;
+  if (!(c_.t < t_target)) return Next::kDone;  // nothing to do: a pending rest stays
+  resume_ = p_.carry;
+  p_.carry = false;
+  if (!resume_) return NextPhase();
+  StepEnd e;
+  ResumeStep(t_target, e);
+  return EndStep(e);
+}
+
+template <HybridSystem System, class Sink, template <std::size_t> class StepperT>
+auto HybridRun<System, Sink, StepperT>::NextPhase() -> Next {
+  while (c_.t < call_.t_target) {
+    bool done = true;
+    if (!BeginPhase(call_.t_target, *call_.events, call_.grid, done)) return Next::kFail;
+    if (!done) return WantStep();
+  }
+  return Next::kDone;
+}
+
+template <HybridSystem System, class Sink, template <std::size_t> class StepperT>
+auto HybridRun<System, Sink, StepperT>::WantStep() -> Next {
+  if (c_.steps >= call_.step_limit) {
+    Fail(SimStatus::kTooManySteps, c_.t);
+    return Next::kFail;
+  }
+  return Next::kStep;
+}
+
+template <HybridSystem System, class Sink, template <std::size_t> class StepperT>
+auto HybridRun<System, Sink, StepperT>::Stepped(bool stepped) -> Next {
+  if (!stepped) {
+    Fail(SimStatus::kStepUnderflow, c_.t, true);
+    return Next::kFail;
+  }
+  StepEnd e;
+  if (!StepTaken(call_.t_target, e)) return Next::kFail;
+  return EndStep(e);
 }
 
 template <HybridSystem System, class Sink, template <std::size_t> class StepperT>
@@ -299,61 +336,50 @@ bool HybridRun<System, Sink, StepperT>::BeginPhase(double t_target, Sink& events
 }
 
 template <HybridSystem System, class Sink, template <std::size_t> class StepperT>
-bool HybridRun<System, Sink, StepperT>::Phase(double t_target, long step_limit, Sink& events,
-                                              SampleGrid* grid) {
-  bool resume = p_.carry;
-  p_.carry = false;
-  if (!resume) {
-    bool done = true;
-    const bool ok = BeginPhase(t_target, events, grid, done);
-    if (!ok || done) return ok;
+auto HybridRun<System, Sink, StepperT>::EndStep(StepEnd& e) -> Next {
+  int k_ev = -1;
+  double t_ev = e.tb;
+  if (LocateEvent(e, k_ev, t_ev)) {
+    if (resume_) {  // cannot shorten a step begun before: restart at t
+      resume_ = false;
+      return NextPhase();
+    }
+    p_.stepper.Retry((e.tb - e.ta) / 8);
+    return WantStep();
   }
-  for (;;) {
-    StepEnd e;
-    if (resume) {
-      ResumeStep(t_target, e);
-    } else if (!TakeStep(t_target, step_limit, e)) {
-      return false;
-    }
-    int k_ev = -1;
-    double t_ev = e.tb;
-    if (LocateEvent(e, k_ev, t_ev)) {
-      if (resume) return true;  // cannot shorten a step begun before: restart at t
-      p_.stepper.Retry((e.tb - e.ta) / 8);
-      continue;
-    }
-    resume = false;
-    const double t_stop = (k_ev >= 0) ? t_ev : e.tb;
-    State xs;
-    if (t_stop == e.tb1) {
-      xs = p_.stepper.state();
-    } else {
-      p_.stepper.CalcState(sys_, t_stop, xs);
-      e.o1_valid = false;
-    }
-    if (!e.o1_valid) e.o1 = Observe(t_stop, xs);
-    if (t_stop > e.ta) InteriorExtrema(e.ta, t_stop, e.o1);
-    Offer(t_stop, e.o1);
-    EmitDense(grid, t_stop);
-    if (k_ev < 0 && !e.last) AimNextStep(e, t_target);
-    p_.o0 = e.o1;
-    p_.g_prev = e.g1;
-    c_.t = t_stop;
-    c_.x = xs;
-    c_.o_last = e.o1;
-    c_.o_last_valid = true;
-    if (k_ev >= 0) return SwitchModes(k_ev, events);  // a new phase starts at t
-    if (e.last) {
-      p_.carry = e.tb < e.tb1;  // the step's rest (tb, tb1] is the next call's
-      return true;
-    }
+  resume_ = false;
+  const double t_stop = (k_ev >= 0) ? t_ev : e.tb;
+  State xs;
+  if (t_stop == e.tb1) {
+    xs = p_.stepper.state();
+  } else {
+    p_.stepper.CalcState(sys_, t_stop, xs);
+    e.o1_valid = false;
   }
+  if (!e.o1_valid) e.o1 = Observe(t_stop, xs);
+  if (t_stop > e.ta) InteriorExtrema(e.ta, t_stop, e.o1);
+  Offer(t_stop, e.o1);
+  EmitDense(call_.grid, t_stop);
+  if (k_ev < 0 && !e.last) AimNextStep(e, call_.t_target);
+  p_.o0 = e.o1;
+  p_.g_prev = e.g1;
+  c_.t = t_stop;
+  c_.x = xs;
+  c_.o_last = e.o1;
+  c_.o_last_valid = true;
+  if (k_ev >= 0) {  // a new phase starts at t
+    if (!SwitchModes(k_ev, *call_.events)) return Next::kFail;
+    return NextPhase();
+  }
+  if (e.last) {
+    p_.carry = e.tb < e.tb1;  // the step's rest (tb, tb1] is the next call's
+    return Next::kDone;
+  }
+  return WantStep();
 }
 
 template <HybridSystem System, class Sink, template <std::size_t> class StepperT>
-bool HybridRun<System, Sink, StepperT>::TakeStep(double t_target, long step_limit, StepEnd& e) {
-  if (c_.steps >= step_limit) return Fail(SimStatus::kTooManySteps, c_.t);
-  if (!p_.stepper.DoStep(sys_)) return Fail(SimStatus::kStepUnderflow, c_.t, true);
+bool HybridRun<System, Sink, StepperT>::StepTaken(double t_target, StepEnd& e) {
   e.ta = p_.stepper.previous_time();
   e.tb1 = p_.stepper.time();
   ++c_.steps;
@@ -554,36 +580,6 @@ std::string HybridRun<System, Sink, StepperT>::FailMessage() const {
     default:
       return {};
   }
-}
-
-/// A batch simulation over [0, t_end] into `res` (events, samples, metrics) with stepper
-/// StepperT.
-template <template <std::size_t> class StepperT, HybridSystem System>
-void RunHybridWith(System& sys, const Scenario& sc, const SimOptions& opt, SimResult& res) {
-  HybridRun<System, std::vector<Event>, StepperT> run(sys, opt);
-  SampleGrid grid(opt, sc.t_end, res.samples);
-  SimStatus st = SimStatus::kOk;
-  typename System::State x0{};  // at rest; a model may start part of its state moving
-  if constexpr (requires { sys.InitialState(x0); }) sys.InitialState(x0);
-  if (!run.Start(0.0, x0, res.events)) st = SimStatus::kTooManySwitches;
-  if (st == SimStatus::kOk) st = run.AdvanceTo(sc.t_end, opt.max_steps, res.events, &grid);
-  if (st != SimStatus::kOk) {
-    res.status = st;
-    res.message = run.FailMessage();
-    return;
-  }
-  const auto summary = run.Finish(res.metrics);
-  sys.Finish(sc.t_end, run.core().x, summary, res.metrics);
-  res.metrics.rhs_evals = sys.rhs_evals;
-}
-
-/// A batch simulation with the stepper SimOptions::method names.
-template <HybridSystem System>
-void RunHybrid(System& sys, const Scenario& sc, const SimOptions& opt, SimResult& res) {
-  if (opt.method == Method::kDop853)
-    RunHybridWith<Dop853>(sys, sc, opt, res);
-  else
-    RunHybridWith<Dopri5>(sys, sc, opt, res);
 }
 
 }  // namespace hrimpact::detail

@@ -197,4 +197,30 @@ concept HybridSystem = requires(S& s, const S& cs, const typename S::State& x,
   cs.Finish(t, x, sum, m);
 };
 
+/// The monitors at (t, x) with the derivative re-evaluated in the system's current modes
+/// (at t_end: e.g. whether the force still rises); the extra right-hand side is not
+/// counted as work of the integrator.
+template <HybridSystem System>
+MonitorValues<System::kMonitors.size()> FreshMonitorsAt(const System& sys, double t,
+                                                        const typename System::State& x) {
+  typename System::State dxdt{};
+  const long evals = sys.rhs_evals;
+  sys(x, dxdt, t);
+  sys.rhs_evals = evals;
+  return sys.Observe(t, x, dxdt);
+}
+
+/// The persistent part of a run: everything a later AdvanceTo() starts from.
+template <class State, std::size_t M>
+struct HybridCore {
+  State x{};
+  double t = 0;
+  double dt_guess = 0;
+  long steps = 0;
+  int switches = 0;
+  std::array<ExtremumTracker, M> max{}, neg_max{};  // each monitor's max and max of -value
+  MonitorValues<M> o_last{};
+  bool o_last_valid = false;
+};
+
 }  // namespace hrimpact::detail

@@ -7,7 +7,7 @@
 // energy exactly; no energy balance is asserted for it.
 #include <cmath>
 
-#include "engine/hybrid.hpp"
+#include "engine/hybrid_batch.hpp"
 #include "engine/session_engine.hpp"
 #include "engine/sincos.hpp"
 #include "hrimpact/core/probes.hpp"
@@ -268,10 +268,19 @@ void RunHuman(const HumanParams& p, const HumanConstants& k, const Scenario& sc,
               const SimOptions& opt, SimResult& res) {
   HumanSystem<kDetect, kBody> sys(p, k, sc.contact, MotionTrack(sc.robot));
   RunHybrid(sys, sc, opt, res);
-  if constexpr (kBody)
-    BodyMetrics(sys.m.track, sc.robot, sys.s_end, res.metrics);
-  else
-    res.metrics.reached_depth = res.metrics.stop_depth;
+  RobotRunMetrics<kBody>(sys, sc, res.metrics);
+}
+
+template <bool kDetect, bool kBody>
+void RunHumanBatch(const HumanParams& p, const HumanConstants& k,
+                   std::span<const Scenario* const> sc, const SimOptions& opt,
+                   std::span<SimResult* const> res) {
+  using Sys = HumanSystem<kDetect, kBody>;
+  RunHybridBatch<Sys>(
+      sc, res, opt, [&](const Scenario& s) { return Sys(p, k, s.contact, MotionTrack(s.robot)); },
+      [](const Scenario& s, const Sys& sys, SimResult& r) {
+        RobotRunMetrics<kBody>(sys, s, r.metrics);
+      });
 }
 
 }  // namespace
@@ -293,12 +302,31 @@ HumanConstants DeriveHuman(const HumanParams& p, ContactLaw law) {
 
 void SimulateHuman(const HumanParams& p, const HumanConstants& k, const Scenario& sc,
                    const SimOptions& opt, SimResult& res) {
-  if (sc.robot.finite_mass())
-    RunHuman<true, true>(p, k, sc, opt, res);
-  else if (sc.robot.kind == MotionKind::kReactive)
-    RunHuman<true, false>(p, k, sc, opt, res);
-  else
-    RunHuman<false, false>(p, k, sc, opt, res);
+  switch (RobotKindOf(sc)) {
+    case kRobotBody:
+      return RunHuman<true, true>(p, k, sc, opt, res);
+    case kRobotDetect:
+      return RunHuman<true, false>(p, k, sc, opt, res);
+    default:
+      return RunHuman<false, false>(p, k, sc, opt, res);
+  }
+}
+
+void SimulateHumanBatch(const HumanParams& p, const HumanConstants& k,
+                        std::span<const Scenario* const> sc, const SimOptions& opt,
+                        std::span<SimResult* const> res) {
+  ForStretchesOfKey(sc, RobotKindOf, [&](int kind, std::size_t a, std::size_t n) {
+    const auto s = sc.subspan(a, n);
+    const auto r = res.subspan(a, n);
+    switch (kind) {
+      case kRobotBody:
+        return RunHumanBatch<true, true>(p, k, s, opt, r);
+      case kRobotDetect:
+        return RunHumanBatch<true, false>(p, k, s, opt, r);
+      default:
+        return RunHumanBatch<false, false>(p, k, s, opt, r);
+    }
+  });
 }
 
 std::unique_ptr<SessionEngine> MakeHumanEngine(const HumanParams& p, ContactLaw law,

@@ -2,7 +2,7 @@
 // the robot prescribed (§1, §9) or a body of finite mass (§11), the tissue law of §2/§12.
 #include <cmath>
 
-#include "engine/hybrid.hpp"
+#include "engine/hybrid_batch.hpp"
 #include "engine/session_engine.hpp"
 #include "engine/sincos.hpp"
 #include "hrimpact/core/probes.hpp"
@@ -255,10 +255,18 @@ void RunPmla(const PmlaParams& p, const PmlaConstants& k, const Scenario& sc, co
              SimResult& res) {
   PmlaSystem<kEnergy, kDetect, kBody> sys(p, k, sc.contact, MotionTrack(sc.robot));
   RunHybrid(sys, sc, opt, res);
-  if constexpr (kBody)
-    BodyMetrics(sys.m.track, sc.robot, sys.s_end, res.metrics);
-  else
-    res.metrics.reached_depth = res.metrics.stop_depth;
+  RobotRunMetrics<kBody>(sys, sc, res.metrics);
+}
+
+template <bool kEnergy, bool kDetect, bool kBody>
+void RunPmlaBatch(const PmlaParams& p, const PmlaConstants& k, std::span<const Scenario* const> sc,
+                  const SimOptions& opt, std::span<SimResult* const> res) {
+  using Sys = PmlaSystem<kEnergy, kDetect, kBody>;
+  RunHybridBatch<Sys>(
+      sc, res, opt, [&](const Scenario& s) { return Sys(p, k, s.contact, MotionTrack(s.robot)); },
+      [](const Scenario& s, const Sys& sys, SimResult& r) {
+        RobotRunMetrics<kBody>(sys, s, r.metrics);
+      });
 }
 }  // namespace
 
@@ -274,16 +282,39 @@ PmlaConstants DerivePmla(const PmlaParams& p, ContactLaw law) {
 
 void SimulatePmla(const PmlaParams& p, const PmlaConstants& k, const Scenario& sc,
                   const SimOptions& opt, SimResult& res) {
-  const bool detect = sc.robot.kind == MotionKind::kReactive;
-  if (sc.robot.finite_mass())
-    opt.track_energy ? RunPmla<true, true, true>(p, k, sc, opt, res)
-                     : RunPmla<false, true, true>(p, k, sc, opt, res);
-  else if (opt.track_energy)
-    detect ? RunPmla<true, true, false>(p, k, sc, opt, res)
-           : RunPmla<true, false, false>(p, k, sc, opt, res);
-  else
-    detect ? RunPmla<false, true, false>(p, k, sc, opt, res)
-           : RunPmla<false, false, false>(p, k, sc, opt, res);
+  const bool e = opt.track_energy;
+  switch (RobotKindOf(sc)) {
+    case kRobotBody:
+      return e ? RunPmla<true, true, true>(p, k, sc, opt, res)
+               : RunPmla<false, true, true>(p, k, sc, opt, res);
+    case kRobotDetect:
+      return e ? RunPmla<true, true, false>(p, k, sc, opt, res)
+               : RunPmla<false, true, false>(p, k, sc, opt, res);
+    default:
+      return e ? RunPmla<true, false, false>(p, k, sc, opt, res)
+               : RunPmla<false, false, false>(p, k, sc, opt, res);
+  }
+}
+
+void SimulatePmlaBatch(const PmlaParams& p, const PmlaConstants& k,
+                       std::span<const Scenario* const> sc, const SimOptions& opt,
+                       std::span<SimResult* const> res) {
+  const bool e = opt.track_energy;
+  ForStretchesOfKey(sc, RobotKindOf, [&](int kind, std::size_t a, std::size_t n) {
+    const auto s = sc.subspan(a, n);
+    const auto r = res.subspan(a, n);
+    switch (kind) {
+      case kRobotBody:
+        return e ? RunPmlaBatch<true, true, true>(p, k, s, opt, r)
+                 : RunPmlaBatch<false, true, true>(p, k, s, opt, r);
+      case kRobotDetect:
+        return e ? RunPmlaBatch<true, true, false>(p, k, s, opt, r)
+                 : RunPmlaBatch<false, true, false>(p, k, s, opt, r);
+      default:
+        return e ? RunPmlaBatch<true, false, false>(p, k, s, opt, r)
+                 : RunPmlaBatch<false, false, false>(p, k, s, opt, r);
+    }
+  });
 }
 
 std::unique_ptr<SessionEngine> MakePmlaEngine(const PmlaParams& p, ContactLaw law, Contact contact,

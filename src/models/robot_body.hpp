@@ -115,4 +115,14 @@ inline void BodyMetrics(const MotionTrack& tr, const RobotMotion& motion, double
   m.t_imp = m.t_stop ? *m.t_stop : std::numeric_limits<double>::quiet_NaN();
 }
 
+/// The robot's metrics after a run of an arm system with (kBody) or without a robot
+/// body: BodyMetrics, or a prescribed motion's depth, which it reaches by construction.
+template <bool kBody, class ArmSystem>
+void RobotRunMetrics(const ArmSystem& sys, const Scenario& sc, Metrics& m) {
+  if constexpr (kBody)
+    BodyMetrics(sys.m.track, sc.robot, sys.s_end, m);
+  else
+    m.reached_depth = m.stop_depth;
+}
+
 }  // namespace hrimpact::detail

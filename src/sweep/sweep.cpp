@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <condition_variable>
@@ -13,6 +14,7 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <span>
 #include <thread>
 
 #include "hrimpact/core/request.hpp"
@@ -218,23 +220,44 @@ void RunChunk(const SweepPlan& plan, IndexRange range, SimData& ws, std::vector<
   // The model is compiled once per distinct parameter set: once for the chunk when no
   // axis sweeps a parameter, else when the parameters change from the previous point.
   std::optional<Model> model;
+  // Rows of one model are simulated in blocks (SimulateBatch: several at a time).
+  constexpr std::size_t kBlock = 64;
+  std::array<Scenario, kBlock> block;
+  std::array<SimResult, kBlock> results;
+  std::size_t n = 0, first = 0;  // the block's size and its first row in `rows`
+  auto flush = [&] {
+    SimulateBatch(*model, std::span(block.data(), n), opt, std::span(results.data(), n));
+    for (std::size_t k = 0; k < n; ++k) {
+      rows[first + k].status = results[k].status;
+      rows[first + k].metrics = results[k].metrics;
+    }
+    n = 0;
+  };
   for (std::size_t i = range.begin; i < range.end; ++i) {
     SweepRow row;
     row.index = i;
     plan.PointAt(i, params, sc, row.inputs);
     if (!model || !SameParams(model->params(), params)) {
+      if (n > 0) flush();
       model.reset();
       try {
         model.emplace(params);
       } catch (const InputError&) {
       }
     }
-    // Rejected parameters: the overload that makes them a status (kInvalidInput).
-    const SimResult& res = model ? Simulate(*model, sc, opt, ws) : Simulate(params, sc, opt, ws);
-    row.status = res.status;
-    row.metrics = res.metrics;
+    if (!model) {  // rejected parameters: the overload that makes them a status
+      const SimResult& res = Simulate(params, sc, opt, ws);
+      row.status = res.status;
+      row.metrics = res.metrics;
+      rows.push_back(row);
+      continue;
+    }
+    if (n == 0) first = rows.size();
     rows.push_back(row);
+    block[n++] = sc;
+    if (n == kBlock) flush();
   }
+  if (n > 0) flush();
 }
 
 std::vector<SweepRow> RunChunk(const SweepPlan& plan, IndexRange range) {

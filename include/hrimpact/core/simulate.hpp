@@ -208,6 +208,14 @@ class SimData {
 const SimResult& Simulate(const Model& model, const Scenario& scenario, const SimOptions& options,
                           SimData& data);
 
+/// Simulate() of each scenarios[i] into results[i] (sizes equal), several scenarios at a
+/// time: on one core the steps of up to four scenarios run interleaved, which uses the
+/// core's parallelism one simulation's chain of stages leaves idle (a sweep's rows run
+/// ≈ 1.5x faster). Each result is Simulate()'s bit for bit; the results keep their
+/// buffers' capacity for the next call. Never throws.
+void SimulateBatch(const Model& model, std::span<const Scenario> scenarios,
+                   const SimOptions& options, std::span<SimResult> results);
+
 /// The same for parameters that change at every call (a fit's evaluations, a sweep over
 /// parameters): builds the Model and maps its InputError to kInvalidInput, so that such
 /// callers treat a rejected point as a status, as they treat a numerical failure.
