@@ -51,36 +51,46 @@ class Dopri5 {
   template <class Sys>
   [[gnu::flatten]] bool DoStep(Sys& sys) {
     BeginStep();
-    const double dt_try = dt_;
-    return EndStep(sys, TryStep(sys), dt_try);
+    return FinishStep(sys);
   }
 
-  /// One accepted step of each of L independent steppers on their systems, the first
-  /// trial's stages interleaved across the lanes (one lane's stage, then the next
+  /// DoStep() in trials, for lanes: BeginStep() starts a step from the last one's end;
+  /// each trial (TrialLanes, or FinishStep for all the remaining ones) ends it, or not.
+  void BeginStep() {
+    x0_ = x1_;
+    k1_ = k7_;
+    t0_ = t1_;
+    tries_ = 0;
+    rejected_ = false;
+  }
+  /// The trials that end the step begun (DoStep's result).
+  template <class Sys>
+  [[gnu::flatten]] bool FinishStep(Sys& sys) {
+    for (;;) {
+      dt_try_ = dt_;
+      if (const int r = AfterTrial(TryStep(sys)); r != 0) return r > 0;
+    }
+  }
+  /// One trial of each of L independent steppers, each in a step begun, on their
+  /// systems, the stages interleaved across the lanes (one lane's stage, then the next
   /// lane's): each system's right-hand side waits for its previous stage, so one lane
   /// leaves the core idle while its chain of stages runs, and L chains fill it. Each
-  /// lane's arithmetic is DoStep's, so its results are DoStep's bit for bit; a lane whose
-  /// first trial is rejected retries alone. ok[l]: DoStep's result for lane l.
+  /// lane's arithmetic is DoStep's, so its steps are DoStep's bit for bit. r[l]: 1 the
+  /// step is accepted, 0 it needs another trial, -1 it failed (DoStep's false).
   template <std::size_t L, class Sys>
-  [[gnu::flatten]] static void DoStepLanes(const std::array<Dopri5*, L>& s,
-                                           const std::array<Sys*, L>& sys,
-                                           std::array<bool, L>& ok) {
+  [[gnu::flatten]] static void TrialLanes(const std::array<Dopri5*, L>& s,
+                                          const std::array<Sys*, L>& sys, std::array<int, L>& r) {
     bool fits = true;
     for (std::size_t l = 0; l < L; ++l) {
-      s[l]->BeginStep();
+      s[l]->dt_try_ = s[l]->dt_;
       fits = fits && s[l]->TrialFits();
     }
     if (!fits) {  // a trial longer than max_dt (rare): each lane on its own
-      for (std::size_t l = 0; l < L; ++l) {
-        const double dt_try = s[l]->dt_;
-        ok[l] = s[l]->EndStep(*sys[l], s[l]->TryStep(*sys[l]), dt_try);
-      }
+      for (std::size_t l = 0; l < L; ++l) r[l] = s[l]->AfterTrial(s[l]->TryStep(*sys[l]));
       return;
     }
-    std::array<double, L> dt_try;
-    for (std::size_t l = 0; l < L; ++l) dt_try[l] = s[l]->dt_;
     Stages(s, sys);
-    for (std::size_t l = 0; l < L; ++l) ok[l] = s[l]->EndStep(*sys[l], s[l]->Judge(), dt_try[l]);
+    for (std::size_t l = 0; l < L; ++l) r[l] = s[l]->AfterTrial(s[l]->Judge());
   }
 
   /// The accepted step's error estimate (max norm, <= 1).
@@ -158,36 +168,25 @@ class Dopri5 {
     return {A * c1 - C * X.x1 + D, A * c3 + C * X.x3, A * c4 - C * X.x4,
             A * c5 + C * X.x5,     A * c6 - C * X.x6, B + C * X.x7};
   }
-  void BeginStep() {
-    x0_ = x1_;
-    k1_ = k7_;
-    t0_ = t1_;
-  }
   bool TrialFits() const { return dt_ - max_dt_ <= std::numeric_limits<double>::epsilon(); }
-  // The retries after a first trial (accepted: its result; dt_try: its step): DoStep's
-  // loop of at most 500 trials.
-  template <class Sys>
-  bool EndStep(Sys& sys, bool accepted, double dt_try) {
-    bool rejected = false;
-    for (int tries = 1;; ++tries) {
-      if (!accepted) {
-        rejected = true;
-      } else if (!AllFinite(x1_) || !AllFinite(k7_)) {
-        // A trial step so long that the right-hand side overflowed (e.g. exp of a
-        // Stribeck term) has a NaN error estimate, which the test err > 1 lets through:
-        // reject it and try a quarter of it.
-        dt_ = (t1_ - t0_) / 4;
-      } else {
-        // As in Hairer & Wanner's DOPRI5: no step increase right after a rejection, which
-        // otherwise alternates rejected and accepted steps (e.g. approaching slip ->
-        // stick).
-        if (rejected) dt_ = std::min(dt_, dt_try);
-        return true;
-      }
-      if (tries == 500) return false;
-      dt_try = dt_;
-      accepted = TryStep(sys);
+  // After a trial of the step begun (accepted: its result; dt_try_: its step): 1 the
+  // step is done, 0 another trial, -1 failed (500 trials).
+  int AfterTrial(bool accepted) {
+    ++tries_;
+    if (!accepted) {
+      rejected_ = true;
+    } else if (!AllFinite(x1_) || !AllFinite(k7_)) {
+      // A trial step so long that the right-hand side overflowed (e.g. exp of a Stribeck
+      // term) has a NaN error estimate, which the test err > 1 lets through: reject it
+      // and try a quarter of it.
+      dt_ = (t1_ - t0_) / 4;
+    } else {
+      // As in Hairer & Wanner's DOPRI5: no step increase right after a rejection, which
+      // otherwise alternates rejected and accepted steps (e.g. approaching slip -> stick).
+      if (rejected_) dt_ = std::min(dt_, dt_try_);
+      return 1;
     }
+    return tries_ == 500 ? -1 : 0;
   }
   // One trial step of dt_ from (t0_, x0_, k1_); on success (err <= 1) the step's end is
   // (t1_, x1_, k7_) and dt_ the next step's proposal, else dt_ is shrunk.
@@ -284,6 +283,9 @@ class Dopri5 {
   State x0_{}, x1_{};                                     // the step's ends
   State k1_{}, k2_{}, k3_{}, k4_{}, k5_{}, k6_{}, k7_{};  // its stages (k7: FSAL, at x1_)
   double t0_ = 0, t1_ = 0, dt_ = 0, err_ = 0;
+  double dt_try_ = 0;      // the current trial's step
+  int tries_ = 0;          // trials of the step begun
+  bool rejected_ = false;  // one of them was rejected
 };
 
 }  // namespace hrimpact::detail

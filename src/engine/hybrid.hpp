@@ -126,8 +126,12 @@ class HybridRun {
   const PhaseState& phase() const { return p_; }
   Core& core() { return c_; }
   const Core& core() const { return c_; }
-  /// Restarts the monitors' maxima of the current tick (a session's tick).
-  void ResetTickPeak() { tick_max_ = {}; }
+  /// Restarts the monitors' maxima of the current tick (a session's tick); from the first
+  /// call on, the run tracks them (a batch run has no ticks).
+  void ResetTickPeak() {
+    tick_max_ = {};
+    track_tick_ = true;
+  }
   const std::array<ExtremumTracker, M>& tick_max() const { return tick_max_; }
 
  private:
@@ -186,11 +190,11 @@ class HybridRun {
   }
   void Offer(double tt, const Obs& o) {
     CaptureAtMax(tt, o, c_.max);
-    CaptureAtMax(tt, o, tick_max_);
+    if (track_tick_) CaptureAtMax(tt, o, tick_max_);
     for (std::size_t j = 0; j < M; ++j) {
       if (System::kMonitors[j].track == Track::kAtMaxOf) continue;
       c_.max[j].Offer(tt, o[j].value);
-      tick_max_[j].Offer(tt, o[j].value);
+      if (track_tick_) tick_max_[j].Offer(tt, o[j].value);
       if (System::kMonitors[j].track == Track::kMaxMin) c_.neg_max[j].Offer(tt, -o[j].value);
     }
   }
@@ -251,6 +255,7 @@ class HybridRun {
   std::array<ExtremumTracker, M> tick_max_{};
   PhaseState p_;
   bool aim_targets_ = false;
+  bool track_tick_ = false;
   Call call_{};
   bool resume_ = false;  // the step in EndStep() is the rest of one cut at a target
   State dxdt_{}, xi_{};
@@ -529,7 +534,7 @@ void HybridRun<System, Sink, StepperT>::InteriorExtrema(double ta, double t_stop
   for (std::size_t j = 0; j < M; ++j) {
     const Track track = System::kMonitors[j].track;
     if (track == Track::kMaxAtPoints || track == Track::kAtMaxOf) continue;
-    interior_max(j, 1.0, c_.max[j], &tick_max_);
+    interior_max(j, 1.0, c_.max[j], track_tick_ ? &tick_max_ : nullptr);
     if (track == Track::kMaxMin) interior_max(j, -1.0, c_.neg_max[j], nullptr);
   }
 }

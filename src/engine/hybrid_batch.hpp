@@ -4,11 +4,11 @@
 // Lanes: one simulation's stages form a chain, each right-hand side waiting for the one
 // before, so a single run leaves most of the core's execution units idle. Independent
 // scenarios fill them: each lane holds a run of its own, and when every lane wants a
-// step the stepper takes the lanes' trial steps together (Dopri5::DoStepLanes), stage
-// by stage across the lanes. Between steps each lane runs the driver alone (its
-// witnesses, events, extrema and samples), and a finished lane takes the next scenario.
-// Each lane's arithmetic is the single run's, so every result is RunHybrid's bit for
-// bit (tests/unit/engine/simulate_batch_test.cpp).
+// step the stepper takes the lanes' trial steps together (Dopri5::TrialLanes), stage
+// by stage across the lanes; a lane whose trial was rejected retries in the next round. Between
+// steps each lane runs the driver alone (its witnesses, events, extrema and samples), and a
+// finished lane takes the next scenario. Each lane's arithmetic is the single run's, so every
+// result is RunHybrid's bit for bit (tests/unit/engine/simulate_batch_test.cpp).
 #pragma once
 
 #include <array>
@@ -92,7 +92,8 @@ void RunHybridLanes(std::span<const Scenario* const> sc, std::span<SimResult* co
     std::optional<System> sys;  // before the run, which refers to it
     std::optional<B> run;
     std::size_t i = 0;
-    bool busy = false;
+    bool busy = false;     // a scenario wants steps
+    bool in_step = false;  // its stepper's step is begun, a trial rejected
   };
   std::array<Lane, kLanes> lanes;
   std::size_t next_i = 0;
@@ -115,6 +116,7 @@ void RunHybridLanes(std::span<const Scenario* const> sc, std::span<SimResult* co
     }
   };
   auto stepped = [&](Lane& ln, bool ok) {
+    ln.in_step = false;
     const Next n = ln.run->run().Stepped(ok);
     if (n != Next::kStep) {
       finish(ln, n);
@@ -126,22 +128,31 @@ void RunHybridLanes(std::span<const Scenario* const> sc, std::span<SimResult* co
     std::size_t busy = 0;
     for (const Lane& ln : lanes) busy += ln.busy ? 1 : 0;
     if (busy == 0) return;
-    if constexpr (requires { &Stepper::template DoStepLanes<kLanes, System>; }) {
-      if (busy == kLanes) {
+    if constexpr (requires { &Stepper::template TrialLanes<kLanes, System>; }) {
+      if (busy == kLanes) {  // one trial of every lane: a new step or a retry
         std::array<Stepper*, kLanes> st;
         std::array<System*, kLanes> sy;
-        std::array<bool, kLanes> ok;
+        std::array<int, kLanes> r;
         for (std::size_t l = 0; l < kLanes; ++l) {
           st[l] = &lanes[l].run->run().stepper();
           sy[l] = &*lanes[l].sys;
+          if (!lanes[l].in_step) st[l]->BeginStep();
+          lanes[l].in_step = true;
         }
-        Stepper::template DoStepLanes<kLanes>(st, sy, ok);
-        for (std::size_t l = 0; l < kLanes; ++l) stepped(lanes[l], ok[l]);
+        Stepper::template TrialLanes<kLanes>(st, sy, r);
+        for (std::size_t l = 0; l < kLanes; ++l)
+          if (r[l] != 0) stepped(lanes[l], r[l] > 0);
         continue;
       }
+      for (Lane& ln : lanes) {  // the last scenarios: each on its own
+        if (!ln.busy) continue;
+        Stepper& st = ln.run->run().stepper();
+        stepped(ln, ln.in_step ? st.FinishStep(*ln.sys) : st.DoStep(*ln.sys));
+      }
+    } else {
+      for (Lane& ln : lanes)
+        if (ln.busy) stepped(ln, ln.run->run().stepper().DoStep(*ln.sys));
     }
-    for (Lane& ln : lanes)
-      if (ln.busy) stepped(ln, ln.run->run().stepper().DoStep(*ln.sys));
   }
 }
 
