@@ -113,6 +113,11 @@ TEST_P(AllocTest, NoAllocationOnceTheSimDataHasGrown) {
               for (int i = 0; i < 10; ++i) Simulate(params, warm, opt, ws);
             }),
             0);
+  // The same grid in lanes (SimulateBatch): once its results have grown, none either.
+  const Model model(params);
+  std::vector<SimResult> results(grid.size());
+  SimulateBatch(model, grid, opt, results);
+  EXPECT_EQ(AllocationsDuring([&] { SimulateBatch(model, grid, opt, results); }), 0);
 }
 
 // Each model and contact law, with and without samples, with either stepper.
