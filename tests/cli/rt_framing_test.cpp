@@ -239,9 +239,12 @@ long MaxRssKib(long n) {
 
 TEST(RtFraming, MemoryDoesNotGrowWithTheNumberOfTicks) {
   const long small = MaxRssKib(10000), large = MaxRssKib(1000000);
-  // 8 bytes a tick would be 7.8 MiB more; allow 1 MiB of noise.
-  EXPECT_LT(large - small, 1024) << small << " KiB after 10^4 ticks, " << large
-                                 << " KiB after 10^6";
+  // 8 bytes a tick would be 7.8 MiB more. The peak RSS also counts the executable's
+  // pages, and how many of them a page fault maps depends on what other processes have
+  // read into the page cache (the kernel's fault-around): under a parallel ctest the
+  // two runs have differed by over 1 MiB with no heap growth. Allow 3 MiB.
+  EXPECT_LT(large - small, 3 * 1024)
+      << small << " KiB after 10^4 ticks, " << large << " KiB after 10^6";
 }
 
 }  // namespace
