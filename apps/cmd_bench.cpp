@@ -3,7 +3,8 @@
 // samples and metrics only, steps, RHS evaluations, ns per RHS evaluation, the overhead
 // ratio time / (RHS evals x ns per RHS) and the ratio to the stepper's bare floor; and
 // the same scenario with a robot of finite mass (10 kg), metrics only, against the
-// prescribed one.
+// prescribed one; and the time per simulation of the default scenario, metrics only, run
+// in lanes (SimulateBatch, as a sweep runs its rows).
 #include <fmt/format.h>
 #include <time.h>
 
@@ -64,7 +65,12 @@ struct ModelFigures {
   // The same scenario with a robot of finite mass (docs/model.md §11), metrics only.
   Timing body;
   long body_steps, body_rhs_evals;
+  // Metrics only, kBenchBatch copies of the scenario through SimulateBatch: per simulation.
+  Timing lanes;
 };
+
+// Simulations per SimulateBatch call of the lanes figure.
+constexpr int kBenchBatch = 200;
 
 // The robot effective mass of the bench's finite-mass case [kg] (a 20-kg cobot's m_R).
 constexpr double kBenchRobotMass = 10.0;
@@ -96,6 +102,15 @@ ModelFigures MeasureModel(ModelKind kind, Method method, int reps) {
   f.body_steps = ws.result.metrics.steps;
   f.body_rhs_evals = ws.result.metrics.rhs_evals;
   f.body = Measure(reps, 200, [&] { Simulate(model, body, opt, ws); });
+  const std::vector<Scenario> copies(kBenchBatch, sc);
+  std::vector<SimResult> results(copies.size());
+  SimulateBatch(model, copies, opt, results);
+  for (const SimResult& r : results)
+    if (r.status != SimStatus::kOk || r.metrics.steps != f.steps)
+      throw CliExit(3, "bench: the default scenario in lanes differs from one run: " + r.message);
+  const Timing batch = Measure(reps, 1, [&] { SimulateBatch(model, copies, opt, results); });
+  f.lanes = {batch.wall_us / kBenchBatch, batch.cpu_us / kBenchBatch,
+             batch.best_cpu_us / kBenchBatch};
   const long n = 20000;
   volatile double sink = 0;
   Timing t = Measure(reps, 1, [&] {
@@ -149,7 +164,13 @@ void AddJson(nlohmann::json& out, const ModelFigures& f, Method method) {
                                     {"best_cpu_us", f.body.best_cpu_us},
                                     {"steps", f.body_steps},
                                     {"rhs_evals", f.body_rhs_evals},
-                                    {"vs_prescribed", f.body.cpu_us / f.metrics.cpu_us}}}};
+                                    {"vs_prescribed", f.body.cpu_us / f.metrics.cpu_us}}},
+                                  {"lanes",
+                                   {{"cpu_us", f.lanes.cpu_us},
+                                    {"wall_us", f.lanes.wall_us},
+                                    {"best_cpu_us", f.lanes.best_cpu_us},
+                                    {"floor_ratio", f.lanes.cpu_us / f.floor.cpu_us},
+                                    {"vs_metrics_only", f.lanes.cpu_us / f.metrics.cpu_us}}}};
   nlohmann::json& m = out["models"][f.model];
   m[std::string(MethodName(method))] = figures;
   if (method == SimOptions{}.method) m.update(figures);
@@ -168,6 +189,10 @@ void PrintRows(const ModelFigures& f, Method method) {
               f.model.c_str(), name, "mass", f.body.cpu_us, f.body.wall_us, f.body.best_cpu_us,
               f.body_steps, f.body_rhs_evals, f.rhs_ns.cpu_us, Ratio(f, f.body, f.body_rhs_evals),
               f.body.cpu_us / f.floor.cpu_us, f.body.cpu_us / f.metrics.cpu_us);
+  std::printf("%-6s %-7s %-8s %9.2f %9.2f %8.2f %6ld %9ld %7.2f %6.2f %6.2f  (%.2fx metrics)\n",
+              f.model.c_str(), name, "lanes", f.lanes.cpu_us, f.lanes.wall_us, f.lanes.best_cpu_us,
+              f.steps, f.rhs_evals, f.rhs_ns.cpu_us, Ratio(f, f.lanes, f.rhs_evals),
+              f.lanes.cpu_us / f.floor.cpu_us, f.lanes.cpu_us / f.metrics.cpu_us);
 }
 
 }  // namespace
@@ -215,7 +240,9 @@ void RegisterBench(CLI::App& app) {
           "ratio = cpu_us / (rhs_evals x ns/rhs); floor = cpu_us / the floor's cpu_us, the floor\n"
           "being the same number of bare steps of the same stepper on the slipping model (no\n"
           "events, no output); samples: 1 kHz (501 per run); mass: metrics only with a robot\n"
-          "of 10 kg (docs/model.md §11), its time / metrics' in parentheses\n");
+          "of 10 kg (docs/model.md §11), its time / metrics' in parentheses; lanes: metrics\n"
+          "only, 200 copies per SimulateBatch call (four at a time interleaved, as a sweep\n"
+          "runs its rows), per simulation and its time / metrics'\n");
   });
 }
 

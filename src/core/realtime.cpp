@@ -88,8 +88,11 @@ struct Fnv {
   }
 };
 
-std::uint64_t ConfigTag(const RealtimeConfig& c) {
+// The configuration and the engine's snapshot size: a state saved by a build whose
+// integrator state has another layout (a stepper with more fields) is refused, not misread.
+std::uint64_t ConfigTag(const RealtimeConfig& c, std::size_t snapshot_bytes) {
   Fnv f;
+  f.Add(snapshot_bytes);
   f.Add(c.params.kind());
   if (c.params.kind() == ModelKind::kPmla)
     f.Add(c.params.pmla());
@@ -217,7 +220,6 @@ RealtimeSession::RealtimeSession(const RealtimeConfig& config) : impl_(std::make
   if (std::string why = ValidateConfig(config); !why.empty())
     throw InputError(fmt::format("real-time session: {}", why));
   impl_->cfg = config;
-  impl_->tag = ConfigTag(config);
   const SimOptions& o = config.options;
   // Driven ticks never detect; a built-in reactive motion does.
   const bool detect = config.motion.kind == MotionKind::kReactive;
@@ -228,6 +230,7 @@ RealtimeSession::RealtimeSession(const RealtimeConfig& config) : impl_(std::make
                                                 config.contact, o, detect);
   if (impl_->engine->SnapshotSize() + sizeof(Header) > SessionState::kBytes)
     throw InputError("real-time session: state snapshot too large");  // a build defect
+  impl_->tag = ConfigTag(config, impl_->engine->SnapshotSize());
 }
 
 RealtimeSession::~RealtimeSession() = default;

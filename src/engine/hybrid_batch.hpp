@@ -4,11 +4,12 @@
 // Lanes: one simulation's stages form a chain, each right-hand side waiting for the one
 // before, so a single run leaves most of the core's execution units idle. Independent
 // scenarios fill them: each lane holds a run of its own, and when every lane wants a
-// step the stepper takes the lanes' trial steps together (Dopri5::TrialLanes), stage
-// by stage across the lanes; a lane whose trial was rejected retries in the next round. Between
-// steps each lane runs the driver alone (its witnesses, events, extrema and samples), and a
-// finished lane takes the next scenario. Each lane's arithmetic is the single run's, so every
-// result is RunHybrid's bit for bit (tests/unit/engine/simulate_batch_test.cpp).
+// trial step the stepper takes the lanes' trials together, stage by stage across the
+// lanes (Dopri5::TrialLanes); a lane whose trial was rejected retries in the next round.
+// Between steps each lane runs the driver alone (its witnesses, events, extrema and
+// samples), and a finished lane takes the next scenario. Each lane's arithmetic is the
+// single run's, so every result is RunHybrid's bit for bit
+// (tests/unit/engine/simulate_batch_test.cpp).
 #pragma once
 
 #include <array>

@@ -48,6 +48,9 @@ TEST(CliBench, JsonCountsMatchTheSimulation) {
     EXPECT_EQ(m["finite_mass"]["steps"].get<long>(), mb.steps) << name;
     EXPECT_EQ(m["finite_mass"]["rhs_evals"].get<long>(), mb.rhs_evals) << name;
     EXPECT_GT(m["finite_mass"]["vs_prescribed"].get<double>(), 0) << name;
+    // In lanes: a time per simulation, each of its runs checked against one run.
+    EXPECT_GT(m["lanes"]["cpu_us"].get<double>(), 0) << name;
+    EXPECT_LE(m["lanes"]["best_cpu_us"].get<double>(), m["lanes"]["cpu_us"].get<double>()) << name;
   }
 }
 
