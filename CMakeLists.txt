@@ -173,13 +173,18 @@ target_compile_definitions(hrimpact_cli PRIVATE
   HRIMPACT_FMU_LIBDIR="${CMAKE_INSTALL_FULL_LIBDIR}/hrimpact")
 add_dependencies(hrimpact_cli hrimpact_fmu)
 # MPI for `sweep` across ranks (its C API, from C++; only the CLI links it, not the library).
+# The C API only: mpi.h leaves out the deprecated C++ bindings (the two definitions) and the
+# linker drops their library (--as-needed), which would otherwise be loaded and its static
+# constructors run at every start of the tool.
 set(HRIMPACT_WITH_MPI OFF)
 if(HRIMPACT_MPI)
   find_package(MPI COMPONENTS CXX)
   if(MPI_CXX_FOUND)
     set(HRIMPACT_WITH_MPI ON)
     target_link_libraries(hrimpact_cli PRIVATE MPI::MPI_CXX)
-    target_compile_definitions(hrimpact_cli PRIVATE HRIMPACT_WITH_MPI=1)
+    target_compile_definitions(hrimpact_cli PRIVATE HRIMPACT_WITH_MPI=1 OMPI_SKIP_MPICXX=1
+                                                    MPICH_SKIP_MPICXX=1)
+    target_link_options(hrimpact_cli PRIVATE LINKER:--as-needed)
   endif()
 endif()
 message(STATUS "hrimpact: MPI sweeps ${HRIMPACT_WITH_MPI}")
