@@ -191,8 +191,11 @@ void SimulateBatch(const Model& model, std::span<const Scenario> scenarios,
   constexpr std::size_t kBlock = 64;
   std::array<const Scenario*, kBlock> sc;
   std::array<SimResult*, kBlock> res;
+  if (scenarios.size() != results.size())
+    throw InputError(fmt::format("SimulateBatch: {} results for {} scenarios", results.size(),
+                                 scenarios.size()));
   SimOptions opt;  // the same for every scenario (Prepare depends on them only to check)
-  const std::size_t count = std::min(scenarios.size(), results.size());
+  const std::size_t count = scenarios.size();
   for (std::size_t a = 0; a < count;) {
     std::size_t n = 0;
     for (; a < count && n < kBlock; ++a) {

@@ -220,13 +220,15 @@ void RunChunk(const SweepPlan& plan, IndexRange range, SimData& ws, std::vector<
   // The model is compiled once per distinct parameter set: once for the chunk when no
   // axis sweeps a parameter, else when the parameters change from the previous point.
   std::optional<Model> model;
-  // Rows of one model are simulated in blocks (SimulateBatch: several at a time).
+  // Rows of one model are simulated in blocks (SimulateBatch: several at a time), their
+  // results kept in the thread's SimData with their buffers (no allocation per row).
   constexpr std::size_t kBlock = 64;
   std::array<Scenario, kBlock> block;
-  std::array<SimResult, kBlock> results;
+  if (ws.batch.size() < kBlock) ws.batch.resize(kBlock);
+  const std::span<SimResult> results(ws.batch.data(), kBlock);
   std::size_t n = 0, first = 0;  // the block's size and its first row in `rows`
   auto flush = [&] {
-    SimulateBatch(*model, std::span(block.data(), n), opt, std::span(results.data(), n));
+    SimulateBatch(*model, std::span(block.data(), n), opt, results.first(n));
     for (std::size_t k = 0; k < n; ++k) {
       rows[first + k].status = results[k].status;
       rows[first + k].metrics = results[k].metrics;

@@ -201,6 +201,9 @@ struct SimResult {
 class SimData {
  public:
   SimResult result;
+  /// Results of batches (SimulateBatch) that a caller keeps here, with their buffers, for
+  /// its next batch: a sweep's blocks of rows.
+  std::vector<SimResult> batch;
 };
 
 /// Simulates one impact of `model` in `scenario`: the entry point. Never throws: a
@@ -211,8 +214,9 @@ const SimResult& Simulate(const Model& model, const Scenario& scenario, const Si
 /// Simulate() of each scenarios[i] into results[i] (sizes equal), several scenarios at a
 /// time: on one core the steps of up to four scenarios run interleaved, which uses the
 /// core's parallelism one simulation's chain of stages leaves idle (a sweep's rows run
-/// ≈ 1.5x faster). Each result is Simulate()'s bit for bit; the results keep their
-/// buffers' capacity for the next call. Never throws.
+/// ≈ 1.2x faster). Each result is Simulate()'s bit for bit; the results keep their
+/// buffers' capacity for the next call. Throws InputError when the two sizes differ;
+/// otherwise never throws (a failed scenario is its result's status).
 void SimulateBatch(const Model& model, std::span<const Scenario> scenarios,
                    const SimOptions& options, std::span<SimResult> results);
 

@@ -104,7 +104,8 @@ struct IndexRange {
 IndexRange PartRange(std::size_t total, std::size_t k, std::size_t n);
 
 /// Simulates the plan's scenarios `range` in index order, appending one row each to
-/// `rows`. Does not allocate per scenario beyond `rows`' growth (reserve it). The plan
+/// `rows`, four at a time in lanes (SimulateBatch, its results kept in `ws`). Does not
+/// allocate per scenario once `ws` has grown, beyond `rows`' growth (reserve it). The plan
 /// must be valid (Validate()); invalid parameter values give rows with kInvalidInput.
 void RunChunk(const SweepPlan& plan, IndexRange range, SimData& ws, std::vector<SweepRow>& rows);
 /// Convenience: the rows of `range` with a fresh SimData.

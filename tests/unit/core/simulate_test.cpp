@@ -16,6 +16,8 @@
 #include <vector>
 
 #include "hrimpact/core/params.hpp"
+#include "hrimpact/sweep/sweep.hpp"
+#include "hrimpact/util/error.hpp"
 #include "param_name.hpp"
 
 namespace {
@@ -133,6 +135,35 @@ std::vector<AllocCase> AllocCases() {
 }
 INSTANTIATE_TEST_SUITE_P(Models, AllocTest, ::testing::ValuesIn(AllocCases()),
                          hrimpact::testing::PrintedName());
+
+// A sweep's chunk runs its rows in lanes with the results kept in the thread's SimData: a
+// second chunk allocates nothing either (its rows' vector reserved).
+TEST(AllocTest, SweepChunkInLanesAllocatesNothingOnceGrown) {
+  SweepPlan plan;
+  plan.base = ModelParams(ModelKind::kPmla);
+  plan.axes = {{"depth", 0.010, 0.030, 0.002}, {"decel", 1, 5, 0.5}};
+  SimData ws;
+  std::vector<SweepRow> rows;
+  rows.reserve(plan.size());
+  RunChunk(plan, {0, plan.size()}, ws, rows);
+  ASSERT_EQ(rows.size(), plan.size());
+  rows.clear();
+  EXPECT_EQ(AllocationsDuring([&] { RunChunk(plan, {0, plan.size()}, ws, rows); }), 0);
+  EXPECT_EQ(rows.size(), plan.size());
+}
+
+TEST(SimulateBatchContract, SizesMustMatch) {
+  const Model model{ModelParams(ModelKind::kPmla)};
+  const std::vector<Scenario> sc(3, Scenario{.robot = {.depth = 0.02, .decel = 3.0}});
+  std::vector<SimResult> res(2);
+  try {
+    SimulateBatch(model, sc, SimOptions{}, res);
+    FAIL() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("2 results for 3 scenarios"), std::string::npos)
+        << e.what();
+  }
+}
 
 // A failed simulation (message formatted) may allocate; a valid one after it must not
 // need to again beyond the message buffer it already holds.
