@@ -204,42 +204,32 @@ class Dopri5 {
   template <std::size_t L, class Sys>
   static void Stages(const std::array<Dopri5*, L>& s, const std::array<Sys*, L>& sys) {
     State xt[L];
-    for (std::size_t l = 0; l < L; ++l) {
-      const Dopri5& q = *s[l];
-      const double dt = q.dt_;
-      for (std::size_t i = 0; i < N; ++i) xt[l][i] = q.x0_[i] + dt * b21 * q.k1_[i];
-      (*sys[l])(xt[l], s[l]->k2_, q.t0_ + dt * a2);
-    }
-    for (std::size_t l = 0; l < L; ++l) {
-      const Dopri5& q = *s[l];
-      const double dt = q.dt_;
-      for (std::size_t i = 0; i < N; ++i)
-        xt[l][i] = q.x0_[i] + dt * b31 * q.k1_[i] + dt * b32 * q.k2_[i];
-      (*sys[l])(xt[l], s[l]->k3_, q.t0_ + dt * a3);
-    }
-    for (std::size_t l = 0; l < L; ++l) {
-      const Dopri5& q = *s[l];
-      const double dt = q.dt_;
-      for (std::size_t i = 0; i < N; ++i)
-        xt[l][i] = q.x0_[i] + dt * b41 * q.k1_[i] + dt * b42 * q.k2_[i] + dt * b43 * q.k3_[i];
-      (*sys[l])(xt[l], s[l]->k4_, q.t0_ + dt * a4);
-    }
-    for (std::size_t l = 0; l < L; ++l) {
-      const Dopri5& q = *s[l];
-      const double dt = q.dt_;
-      for (std::size_t i = 0; i < N; ++i)
-        xt[l][i] = q.x0_[i] + dt * b51 * q.k1_[i] + dt * b52 * q.k2_[i] + dt * b53 * q.k3_[i] +
-                   dt * b54 * q.k4_[i];
-      (*sys[l])(xt[l], s[l]->k5_, q.t0_ + dt * a5);
-    }
-    for (std::size_t l = 0; l < L; ++l) {
-      const Dopri5& q = *s[l];
-      const double dt = q.dt_;
-      for (std::size_t i = 0; i < N; ++i)
-        xt[l][i] = q.x0_[i] + dt * b61 * q.k1_[i] + dt * b62 * q.k2_[i] + dt * b63 * q.k3_[i] +
-                   dt * b64 * q.k4_[i] + dt * b65 * q.k5_[i];
-      (*sys[l])(xt[l], s[l]->k6_, q.t0_ + dt);
-    }
+    // Stage k of every lane: its point from the earlier stages (in the tableau's order of
+    // operations), then the right-hand side there at t0 + c dt into its k.
+    auto stage = [&](State Dopri5::*k, double c, auto&& point) {
+      for (std::size_t l = 0; l < L; ++l) {
+        const Dopri5& q = *s[l];
+        const double dt = q.dt_;
+        for (std::size_t i = 0; i < N; ++i) xt[l][i] = point(q, dt, i);
+        (*sys[l])(xt[l], s[l]->*k, q.t0_ + dt * c);
+      }
+    };
+    stage(&Dopri5::k2_, a2,
+          [](const Dopri5& q, double dt, std::size_t i) { return q.x0_[i] + dt * b21 * q.k1_[i]; });
+    stage(&Dopri5::k3_, a3, [](const Dopri5& q, double dt, std::size_t i) {
+      return q.x0_[i] + dt * b31 * q.k1_[i] + dt * b32 * q.k2_[i];
+    });
+    stage(&Dopri5::k4_, a4, [](const Dopri5& q, double dt, std::size_t i) {
+      return q.x0_[i] + dt * b41 * q.k1_[i] + dt * b42 * q.k2_[i] + dt * b43 * q.k3_[i];
+    });
+    stage(&Dopri5::k5_, a5, [](const Dopri5& q, double dt, std::size_t i) {
+      return q.x0_[i] + dt * b51 * q.k1_[i] + dt * b52 * q.k2_[i] + dt * b53 * q.k3_[i] +
+             dt * b54 * q.k4_[i];
+    });
+    stage(&Dopri5::k6_, 1.0, [](const Dopri5& q, double dt, std::size_t i) {
+      return q.x0_[i] + dt * b61 * q.k1_[i] + dt * b62 * q.k2_[i] + dt * b63 * q.k3_[i] +
+             dt * b64 * q.k4_[i] + dt * b65 * q.k5_[i];
+    });
     for (std::size_t l = 0; l < L; ++l) {
       Dopri5& q = *s[l];
       const double dt = q.dt_;

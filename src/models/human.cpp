@@ -7,11 +7,11 @@
 // energy exactly; no energy balance is asserted for it.
 #include <cmath>
 
-#include "engine/hybrid_batch.hpp"
 #include "engine/session_engine.hpp"
 #include "engine/sincos.hpp"
 #include "hrimpact/core/probes.hpp"
 #include "models/arm_modes.hpp"
+#include "models/arm_runs.hpp"
 #include "models/contact_law.hpp"
 #include "models/models.hpp"
 #include "models/robot_body.hpp"
@@ -263,24 +263,18 @@ struct HumanSystem {
 static_assert(HybridSystem<HumanSystem<false>> && HybridSystem<HumanSystem<true>> &&
               HybridSystem<HumanSystem<true, true>>);
 
-template <bool kDetect, bool kBody>
-void RunHuman(const HumanParams& p, const HumanConstants& k, const Scenario& sc,
-              const SimOptions& opt, SimResult& res) {
-  HumanSystem<kDetect, kBody> sys(p, k, sc.contact, MotionTrack(sc.robot));
-  RunHybrid(sys, sc, opt, res);
-  RobotRunMetrics<kBody>(sys, sc, res.metrics);
-}
-
-template <bool kDetect, bool kBody>
-void RunHumanBatch(const HumanParams& p, const HumanConstants& k,
-                   std::span<const Scenario* const> sc, const SimOptions& opt,
-                   std::span<SimResult* const> res) {
-  using Sys = HumanSystem<kDetect, kBody>;
-  RunHybridBatch<Sys>(
-      sc, res, opt, [&](const Scenario& s) { return Sys(p, k, s.contact, MotionTrack(s.robot)); },
-      [](const Scenario& s, const Sys& sys, SimResult& r) {
-        RobotRunMetrics<kBody>(sys, s, r.metrics);
-      });
+// Calls f.template operator()<Sys, kBody>() with the system type a scenario of this kind
+// (RobotKindOf) runs as: the one dispatch of both entry points.
+template <class F>
+void WithHumanSystem(int kind, F&& f) {
+  switch (kind) {
+    case kRobotBody:
+      return f.template operator()<HumanSystem<true, true>, true>();
+    case kRobotDetect:
+      return f.template operator()<HumanSystem<true, false>, false>();
+    default:
+      return f.template operator()<HumanSystem<false, false>, false>();
+  }
 }
 
 }  // namespace
@@ -302,30 +296,17 @@ HumanConstants DeriveHuman(const HumanParams& p, ContactLaw law) {
 
 void SimulateHuman(const HumanParams& p, const HumanConstants& k, const Scenario& sc,
                    const SimOptions& opt, SimResult& res) {
-  switch (RobotKindOf(sc)) {
-    case kRobotBody:
-      return RunHuman<true, true>(p, k, sc, opt, res);
-    case kRobotDetect:
-      return RunHuman<true, false>(p, k, sc, opt, res);
-    default:
-      return RunHuman<false, false>(p, k, sc, opt, res);
-  }
+  WithHumanSystem(RobotKindOf(sc),
+                  [&]<class Sys, bool kBody>() { RunArm<Sys, kBody>(p, k, sc, opt, res); });
 }
 
 void SimulateHumanBatch(const HumanParams& p, const HumanConstants& k,
                         std::span<const Scenario* const> sc, const SimOptions& opt,
                         std::span<SimResult* const> res) {
   ForStretchesOfKey(sc, RobotKindOf, [&](int kind, std::size_t a, std::size_t n) {
-    const auto s = sc.subspan(a, n);
-    const auto r = res.subspan(a, n);
-    switch (kind) {
-      case kRobotBody:
-        return RunHumanBatch<true, true>(p, k, s, opt, r);
-      case kRobotDetect:
-        return RunHumanBatch<true, false>(p, k, s, opt, r);
-      default:
-        return RunHumanBatch<false, false>(p, k, s, opt, r);
-    }
+    WithHumanSystem(kind, [&]<class Sys, bool kBody>() {
+      RunArmBatch<Sys, kBody>(p, k, sc.subspan(a, n), opt, res.subspan(a, n));
+    });
   });
 }
 

@@ -2,11 +2,11 @@
 // the robot prescribed (§1, §9) or a body of finite mass (§11), the tissue law of §2/§12.
 #include <cmath>
 
-#include "engine/hybrid_batch.hpp"
 #include "engine/session_engine.hpp"
 #include "engine/sincos.hpp"
 #include "hrimpact/core/probes.hpp"
 #include "models/arm_modes.hpp"
+#include "models/arm_runs.hpp"
 #include "models/contact_law.hpp"
 #include "models/models.hpp"
 #include "models/robot_body.hpp"
@@ -250,23 +250,22 @@ struct PmlaSystem {
 static_assert(HybridSystem<PmlaSystem<false, false>> && HybridSystem<PmlaSystem<true, true>> &&
               HybridSystem<PmlaSystem<true, true, true>>);
 
-template <bool kEnergy, bool kDetect, bool kBody>
-void RunPmla(const PmlaParams& p, const PmlaConstants& k, const Scenario& sc, const SimOptions& opt,
-             SimResult& res) {
-  PmlaSystem<kEnergy, kDetect, kBody> sys(p, k, sc.contact, MotionTrack(sc.robot));
-  RunHybrid(sys, sc, opt, res);
-  RobotRunMetrics<kBody>(sys, sc, res.metrics);
-}
-
-template <bool kEnergy, bool kDetect, bool kBody>
-void RunPmlaBatch(const PmlaParams& p, const PmlaConstants& k, std::span<const Scenario* const> sc,
-                  const SimOptions& opt, std::span<SimResult* const> res) {
-  using Sys = PmlaSystem<kEnergy, kDetect, kBody>;
-  RunHybridBatch<Sys>(
-      sc, res, opt, [&](const Scenario& s) { return Sys(p, k, s.contact, MotionTrack(s.robot)); },
-      [](const Scenario& s, const Sys& sys, SimResult& r) {
-        RobotRunMetrics<kBody>(sys, s, r.metrics);
-      });
+// Calls f.template operator()<Sys, kBody>() with the system type a scenario of this kind
+// (RobotKindOf) runs as, with or without the energy terms: the one dispatch of both entry
+// points.
+template <class F>
+void WithPmlaSystem(int kind, bool energy, F&& f) {
+  switch (kind) {
+    case kRobotBody:
+      return energy ? f.template operator()<PmlaSystem<true, true, true>, true>()
+                    : f.template operator()<PmlaSystem<false, true, true>, true>();
+    case kRobotDetect:
+      return energy ? f.template operator()<PmlaSystem<true, true, false>, false>()
+                    : f.template operator()<PmlaSystem<false, true, false>, false>();
+    default:
+      return energy ? f.template operator()<PmlaSystem<true, false, false>, false>()
+                    : f.template operator()<PmlaSystem<false, false, false>, false>();
+  }
 }
 }  // namespace
 
@@ -282,38 +281,17 @@ PmlaConstants DerivePmla(const PmlaParams& p, ContactLaw law) {
 
 void SimulatePmla(const PmlaParams& p, const PmlaConstants& k, const Scenario& sc,
                   const SimOptions& opt, SimResult& res) {
-  const bool e = opt.track_energy;
-  switch (RobotKindOf(sc)) {
-    case kRobotBody:
-      return e ? RunPmla<true, true, true>(p, k, sc, opt, res)
-               : RunPmla<false, true, true>(p, k, sc, opt, res);
-    case kRobotDetect:
-      return e ? RunPmla<true, true, false>(p, k, sc, opt, res)
-               : RunPmla<false, true, false>(p, k, sc, opt, res);
-    default:
-      return e ? RunPmla<true, false, false>(p, k, sc, opt, res)
-               : RunPmla<false, false, false>(p, k, sc, opt, res);
-  }
+  WithPmlaSystem(RobotKindOf(sc), opt.track_energy,
+                 [&]<class Sys, bool kBody>() { RunArm<Sys, kBody>(p, k, sc, opt, res); });
 }
 
 void SimulatePmlaBatch(const PmlaParams& p, const PmlaConstants& k,
                        std::span<const Scenario* const> sc, const SimOptions& opt,
                        std::span<SimResult* const> res) {
-  const bool e = opt.track_energy;
   ForStretchesOfKey(sc, RobotKindOf, [&](int kind, std::size_t a, std::size_t n) {
-    const auto s = sc.subspan(a, n);
-    const auto r = res.subspan(a, n);
-    switch (kind) {
-      case kRobotBody:
-        return e ? RunPmlaBatch<true, true, true>(p, k, s, opt, r)
-                 : RunPmlaBatch<false, true, true>(p, k, s, opt, r);
-      case kRobotDetect:
-        return e ? RunPmlaBatch<true, true, false>(p, k, s, opt, r)
-                 : RunPmlaBatch<false, true, false>(p, k, s, opt, r);
-      default:
-        return e ? RunPmlaBatch<true, false, false>(p, k, s, opt, r)
-                 : RunPmlaBatch<false, false, false>(p, k, s, opt, r);
-    }
+    WithPmlaSystem(kind, opt.track_energy, [&]<class Sys, bool kBody>() {
+      RunArmBatch<Sys, kBody>(p, k, sc.subspan(a, n), opt, res.subspan(a, n));
+    });
   });
 }
 

@@ -4,63 +4,22 @@
 // go on), invalid ones among them, and stretches of different system types.
 #include <gtest/gtest.h>
 
-#include <bit>
-#include <cstdint>
-#include <limits>
-#include <optional>
 #include <string>
 #include <vector>
 
 #include "hrimpact/core/simulate.hpp"
+#include "same_bits.hpp"
 
 namespace hrimpact {
 namespace {
 
-// Bitwise: NaN equals NaN with the same bits, -0 differs from +0.
-std::uint64_t Bits(double v) { return std::bit_cast<std::uint64_t>(v); }
-#define EXPECT_BITS(a, b, what) EXPECT_EQ(Bits(a), Bits(b)) << what << ": " << (a) << " vs " << (b)
-
-void ExpectSameOptional(const std::optional<double>& a, const std::optional<double>& b,
-                        const std::string& what) {
-  ASSERT_EQ(a.has_value(), b.has_value()) << what;
-  if (a) EXPECT_BITS(*a, *b, what);
-}
+using testing::SameBits;
+#define EXPECT_BITS(a, b, what) EXPECT_TRUE(SameBits(a, b)) << what << ": " << (a) << " vs " << (b)
 
 void ExpectSame(const SimResult& a, const SimResult& b, const std::string& where) {
   ASSERT_EQ(a.status, b.status) << where << ": " << a.message << " / " << b.message;
   EXPECT_EQ(a.message, b.message) << where;
-  const Metrics &m = a.metrics, &n = b.metrics;
-  const double Metrics::*fields[] = {&Metrics::v_init,
-                                     &Metrics::t_imp,
-                                     &Metrics::peak_force,
-                                     &Metrics::t_peak_force,
-                                     &Metrics::peak_vel,
-                                     &Metrics::t_peak_vel,
-                                     &Metrics::max_disp,
-                                     &Metrics::t_max_disp,
-                                     &Metrics::final_force,
-                                     &Metrics::final_disp,
-                                     &Metrics::final_force_rate,
-                                     &Metrics::max_rotation,
-                                     &Metrics::stop_depth,
-                                     &Metrics::robot_mass,
-                                     &Metrics::reached_depth,
-                                     &Metrics::robot_speed_at_peak,
-                                     &Metrics::work_robot,
-                                     &Metrics::kinetic,
-                                     &Metrics::dissipated_damper,
-                                     &Metrics::dissipated_friction,
-                                     &Metrics::work_contact,
-                                     &Metrics::work_controller,
-                                     &Metrics::robot_kinetic};
-  for (std::size_t i = 0; i < std::size(fields); ++i)
-    EXPECT_BITS(m.*fields[i], n.*fields[i], where + " metric #" + std::to_string(i));
-  ExpectSameOptional(m.t_detect, n.t_detect, where + " t_detect");
-  ExpectSameOptional(m.t_react, n.t_react, where + " t_react");
-  ExpectSameOptional(m.t_stop, n.t_stop, where + " t_stop");
-  EXPECT_EQ(m.switches, n.switches) << where;
-  EXPECT_EQ(m.steps, n.steps) << where;
-  EXPECT_EQ(m.rhs_evals, n.rhs_evals) << where;
+  EXPECT_EQ(testing::MetricsDiffer(a.metrics, b.metrics), "") << where;
   ASSERT_EQ(a.events.size(), b.events.size()) << where;
   for (std::size_t i = 0; i < a.events.size(); ++i) {
     EXPECT_BITS(a.events[i].t, b.events[i].t, where + " event t");
@@ -115,7 +74,7 @@ void PrintTo(const BatchCase& c, std::ostream* os) {
       << (c.energy ? "_energy" : "") << "_sampling" << static_cast<int>(c.sampling);
 }
 
-class BatchIsSimulate : public testing::TestWithParam<BatchCase> {};
+class BatchIsSimulate : public ::testing::TestWithParam<BatchCase> {};
 
 TEST_P(BatchIsSimulate, BitForBit) {
   const BatchCase& c = GetParam();
@@ -156,7 +115,7 @@ std::vector<BatchCase> Cases() {
       {ModelKind::kPmla, Method::kDopri5, Contact::kUnilateral, true, Sampling::Kind::kNone});
   return v;
 }
-INSTANTIATE_TEST_SUITE_P(Lanes, BatchIsSimulate, testing::ValuesIn(Cases()));
+INSTANTIATE_TEST_SUITE_P(Lanes, BatchIsSimulate, ::testing::ValuesIn(Cases()));
 
 TEST(SimulateBatch, EmptyAndShortBatches) {
   const Model model{ModelParams(ModelKind::kPmla)};

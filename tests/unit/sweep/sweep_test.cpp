@@ -15,6 +15,7 @@
 #include <string>
 
 #include "hrimpact/util/error.hpp"
+#include "same_bits.hpp"
 
 namespace hrimpact {
 namespace {
@@ -28,42 +29,13 @@ SweepPlan SmallGrid() {
   return plan;
 }
 
-// Bit-identical rows, field by field: a memcmp of the structs would also compare their
-// padding and the storage of an empty std::optional, which hold whatever was there.
-bool SameBits(double a, double b) {
-  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
-}
-bool SameBits(const std::optional<double>& a, const std::optional<double>& b) {
-  return a.has_value() == b.has_value() && (!a || SameBits(*a, *b));
-}
-bool SameMetrics(const Metrics& a, const Metrics& b) {
-  constexpr double Metrics::*kValues[] = {&Metrics::v_init,
-                                          &Metrics::t_imp,
-                                          &Metrics::peak_force,
-                                          &Metrics::t_peak_force,
-                                          &Metrics::peak_vel,
-                                          &Metrics::t_peak_vel,
-                                          &Metrics::max_disp,
-                                          &Metrics::t_max_disp,
-                                          &Metrics::final_force,
-                                          &Metrics::final_disp,
-                                          &Metrics::final_force_rate,
-                                          &Metrics::max_rotation,
-                                          &Metrics::stop_depth,
-                                          &Metrics::work_robot,
-                                          &Metrics::kinetic,
-                                          &Metrics::dissipated_damper,
-                                          &Metrics::dissipated_friction};
-  for (auto m : kValues)
-    if (!SameBits(a.*m, b.*m)) return false;
-  return SameBits(a.t_detect, b.t_detect) && SameBits(a.t_react, b.t_react) &&
-         SameBits(a.t_stop, b.t_stop) && a.switches == b.switches && a.steps == b.steps &&
-         a.rhs_evals == b.rhs_evals;
-}
+using testing::SameBits;
+
 bool SameRow(const SweepRow& a, const SweepRow& b) {
   for (std::size_t i = 0; i < a.inputs.size(); ++i)
     if (!SameBits(a.inputs[i], b.inputs[i])) return false;
-  return a.index == b.index && a.status == b.status && SameMetrics(a.metrics, b.metrics);
+  return a.index == b.index && a.status == b.status &&
+         testing::MetricsDiffer(a.metrics, b.metrics).empty();
 }
 
 TEST(SweepPlan, GridSizeOrderAndValues) {
