@@ -38,6 +38,9 @@ bool AllFinite(const std::array<double, N>& s) {
 ///     whose interpolant needs extra stages evaluates them with sys on first use.
 ///   state()/deriv(): the state and its derivative (FSAL) at the step's end, time().
 ///   Retry(dt): discard the last step, next trial dt; limit_next_step(dt), next_step().
+/// Optional, for lanes (hybrid_batch.hpp): BeginStep(), FinishStep(sys) and the static
+/// TrialLanes<L>(steppers, systems, results), DoStep() in single trials of several
+/// steppers at once (Dopri5); a stepper without them runs its lanes one after the other.
 template <class S, class Sys>
 concept Stepper = std::is_trivially_copyable_v<S> &&
     requires(S& s, const S& cs, Sys& sys, const typename S::State& xc, typename S::State& x,
