@@ -187,13 +187,13 @@ const SimResult& Simulate(const Model& model, const Scenario& scenario, const Si
 
 void SimulateBatch(const Model& model, std::span<const Scenario> scenarios,
                    const SimOptions& options, std::span<SimResult> results) {
+  if (scenarios.size() != results.size())
+    throw InputError(fmt::format("SimulateBatch: {} results for {} scenarios", results.size(),
+                                 scenarios.size()));
   // Up to a block of valid scenarios at a time, on the stack: no allocation per call.
   constexpr std::size_t kBlock = 64;
   std::array<const Scenario*, kBlock> sc;
   std::array<SimResult*, kBlock> res;
-  if (scenarios.size() != results.size())
-    throw InputError(fmt::format("SimulateBatch: {} results for {} scenarios", results.size(),
-                                 scenarios.size()));
   SimOptions opt;  // the same for every scenario (Prepare depends on them only to check)
   const std::size_t count = scenarios.size();
   for (std::size_t a = 0; a < count;) {

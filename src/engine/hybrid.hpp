@@ -26,12 +26,11 @@
 #include <string>
 #include <vector>
 
-#include "engine/dop853.hpp"
-#include "engine/dopri5.hpp"
 #include "engine/hybrid_system.hpp"
 #include "engine/roots.hpp"
 #include "engine/sample_grid.hpp"
 #include "engine/stepper.hpp"
+#include "engine/steppers.hpp"
 #include "hrimpact/core/simulate.hpp"
 
 namespace hrimpact::detail {

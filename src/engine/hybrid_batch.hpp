@@ -72,10 +72,8 @@ void RunHybridWith(System& sys, const Scenario& sc, const SimOptions& opt, SimRe
 /// A batch simulation with the stepper SimOptions::method names.
 template <HybridSystem System>
 void RunHybrid(System& sys, const Scenario& sc, const SimOptions& opt, SimResult& res) {
-  if (opt.method == Method::kDop853)
-    RunHybridWith<Dop853>(sys, sc, opt, res);
-  else
-    RunHybridWith<Dopri5>(sys, sc, opt, res);
+  WithStepper(opt.method,
+              [&]<template <std::size_t> class St>() { RunHybridWith<St>(sys, sc, opt, res); });
 }
 
 inline constexpr std::size_t kLanes = 4;  // measured: 2 lanes 1.43x, 4 lanes 1.74x per step
@@ -161,10 +159,9 @@ void RunHybridLanes(std::span<const Scenario* const> sc, std::span<SimResult* co
 template <HybridSystem System, class Make, class Done>
 void RunHybridBatch(std::span<const Scenario* const> sc, std::span<SimResult* const> res,
                     const SimOptions& opt, Make&& make, Done&& done) {
-  if (opt.method == Method::kDop853)
-    RunHybridLanes<Dop853, System>(sc, res, opt, make, done);
-  else
-    RunHybridLanes<Dopri5, System>(sc, res, opt, make, done);
+  WithStepper(opt.method, [&]<template <std::size_t> class St>() {
+    RunHybridLanes<St, System>(sc, res, opt, make, done);
+  });
 }
 
 }  // namespace hrimpact::detail

@@ -202,9 +202,10 @@ class SessionEngineT final : public SessionEngine {
 /// The session engine of `sys` with the stepper SimOptions::method names.
 template <class System>
 std::unique_ptr<SessionEngine> MakeSessionEngine(const System& sys, const SimOptions& opt) {
-  if (opt.method == Method::kDop853)
-    return std::make_unique<SessionEngineT<System, Dop853>>(sys, opt);
-  return std::make_unique<SessionEngineT<System, Dopri5>>(sys, opt);
+  return WithStepper(opt.method,
+                     [&]<template <std::size_t> class St>() -> std::unique_ptr<SessionEngine> {
+                       return std::make_unique<SessionEngineT<System, St>>(sys, opt);
+                     });
 }
 
 /// The session engines of the two models (pmla.cpp, human.cpp); `detect`: the motion

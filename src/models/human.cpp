@@ -303,7 +303,7 @@ void SimulateHuman(const HumanParams& p, const HumanConstants& k, const Scenario
 void SimulateHumanBatch(const HumanParams& p, const HumanConstants& k,
                         std::span<const Scenario* const> sc, const SimOptions& opt,
                         std::span<SimResult* const> res) {
-  ForStretchesOfKey(sc, RobotKindOf, [&](int kind, std::size_t a, std::size_t n) {
+  ForStretchesOfRobotKind(sc, [&](int kind, std::size_t a, std::size_t n) {
     WithHumanSystem(kind, [&]<class Sys, bool kBody>() {
       RunArmBatch<Sys, kBody>(p, k, sc.subspan(a, n), opt, res.subspan(a, n));
     });
@@ -344,9 +344,9 @@ double HumanStepperProbe(const HumanParams& p, const Scenario& sc, int steps, do
                          Method method, long& rhs_evals) {
   HumanSystem<false> sys(p, DeriveHuman(p), sc.contact, MotionTrack(sc.robot));
   sys.m.joint = {1, 1};
-  const double chk = method == Method::kDop853
-                         ? BareSteps<Dop853>(sys, {0.01, 0.2, 0.02, 0.5}, 0.01, steps, rtol)
-                         : BareSteps<Dopri5>(sys, {0.01, 0.2, 0.02, 0.5}, 0.01, steps, rtol);
+  const double chk = WithStepper(method, [&]<template <std::size_t> class St>() {
+    return BareSteps<St>(sys, {0.01, 0.2, 0.02, 0.5}, 0.01, steps, rtol);
+  });
   rhs_evals += sys.rhs_evals;
   return chk;
 }

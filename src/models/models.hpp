@@ -31,14 +31,14 @@ inline int RobotKindOf(const Scenario& sc) {
   return sc.robot.kind == MotionKind::kReactive ? kRobotDetect : kRobotPrescribed;
 }
 
-/// Calls run(key, first, count) for each maximal stretch of consecutive scenarios whose
-/// key(scenario) is the same: a batch runs each system type in lanes of its own.
-template <class Key, class Run>
-void ForStretchesOfKey(std::span<const Scenario* const> sc, Key key, Run run) {
+/// Calls run(kind, first, count) for each maximal stretch of consecutive scenarios of the
+/// same RobotKindOf: a batch runs each system type in lanes of its own.
+template <class Run>
+void ForStretchesOfRobotKind(std::span<const Scenario* const> sc, Run run) {
   for (std::size_t a = 0; a < sc.size();) {
-    const int k = key(*sc[a]);
+    const int k = RobotKindOf(*sc[a]);
     std::size_t b = a + 1;
-    while (b < sc.size() && key(*sc[b]) == k) ++b;
+    while (b < sc.size() && RobotKindOf(*sc[b]) == k) ++b;
     run(k, a, b - a);
     a = b;
   }

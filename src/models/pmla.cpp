@@ -288,7 +288,7 @@ void SimulatePmla(const PmlaParams& p, const PmlaConstants& k, const Scenario& s
 void SimulatePmlaBatch(const PmlaParams& p, const PmlaConstants& k,
                        std::span<const Scenario* const> sc, const SimOptions& opt,
                        std::span<SimResult* const> res) {
-  ForStretchesOfKey(sc, RobotKindOf, [&](int kind, std::size_t a, std::size_t n) {
+  ForStretchesOfRobotKind(sc, [&](int kind, std::size_t a, std::size_t n) {
     WithPmlaSystem(kind, opt.track_energy, [&]<class Sys, bool kBody>() {
       RunArmBatch<Sys, kBody>(p, k, sc.subspan(a, n), opt, res.subspan(a, n));
     });
@@ -335,9 +335,9 @@ double PmlaStepperProbe(const PmlaParams& p, const Scenario& sc, int steps, doub
   q.PL = 0;
   PmlaSystem<false, false> sys(q, DerivePmla(q), sc.contact, MotionTrack(sc.robot));
   sys.SetElbow(1);
-  const double chk = method == Method::kDop853
-                         ? BareSteps<Dop853>(sys, {0.01, 0.3}, 0.01, steps, rtol)
-                         : BareSteps<Dopri5>(sys, {0.01, 0.3}, 0.01, steps, rtol);
+  const double chk = WithStepper(method, [&]<template <std::size_t> class St>() {
+    return BareSteps<St>(sys, {0.01, 0.3}, 0.01, steps, rtol);
+  });
   rhs_evals += sys.rhs_evals;
   return chk;
 }
